@@ -1,0 +1,13 @@
+# Frame model and error type: shared by readers, analyses and tools.
+add_library(flowlayer_frame
+  frame.cpp
+  io/error.cpp
+)
+target_include_directories(flowlayer_frame PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_frame PUBLIC Eigen3::Eigen PRIVATE flowlayer_warnings)
+
+# Readers and writers (run file, LIGGGHTS/LAMMPS dumps, EDEM CSV): see io/CMakeLists.txt.
+add_subdirectory(io)
+
+# Algorithm 1, regimes, KPIs.
+include(analysis_sources.cmake)

@@ -1,0 +1,1 @@
+// placeholder until Algorithm 1 lands

@@ -1,0 +1,218 @@
+// flowlayer DEM — contact laws: Hertz–Mindlin (no slip) with tangential history, and the
+// rolling-resistance models A (constant directional torque) and C (elastic–plastic
+// spring–dashpot, Ai et al. 2011).
+//
+// Reference: van Benten, Padding, Schott, "Modelling free-flowing sodium borohydride in the
+// dense flow regime using DEM" (the paper in shared/paper), eqs. 1–13. SI units.
+//
+// Sign conventions: n is the unit normal pointing from j to i; delta > 0 is the overlap;
+// v_rel is the velocity of i relative to j at the contact point; the returned force acts on i
+// (j receives its negative). Evaluation order, written once in hertz_mindlin(): normal
+// (elastic + damping) -> tangential (spring + damping, Coulomb cap) -> rolling.
+//
+// Choices the paper leaves open are explicit options of ContactLaw (defaults in brackets):
+//  * attractive_normal [false]: the damped normal force F_n = F_n^k + F_n^d (eq. 1) may turn
+//    negative at the end of an impact. Off: F_n is clamped at 0 (no cohesion in a
+//    cohesionless model). LIGGGHTS' default allows it (limitForce off).
+//  * tangential_damping [true]: eq. 6 is applied while sticking; never while sliding.
+//  * history_keep_magnitude [true]: the tangential spring is rotated into the current
+//    tangent plane keeping its length (LIGGGHTS only projects, which shrinks it).
+//  * The Coulomb cap uses mu_s * max(F_n, 0), F_n the total (elastic + damped) normal force;
+//    on sliding the history is truncated to mu_s F_n / k_t (eq. 5). While sticking, if the
+//    spring plus damping force exceeds the cap, the applied force is scaled onto the cap
+//    (the history is kept): |F_t| <= mu_s F_n always holds.
+//  * rolling_stiffness [Paper]: k_r = lambda_r k_n mu_r^2 R_r^2 with the tangent stiffness
+//    k_n of eq. 8 (Paper); LIGGGHTS' epsd uses the secant 4/3 E* sqrt(R* delta) (Secant);
+//    LIGGGHTS' epsd2 uses k_r = k_t R_r^2 (Epsd2, no damping).
+//  * Rolling C: theta_r is integrated from the relative angular velocity omega_i - omega_j
+//    (for walls omega_i - Omega_wall) with the torsional part removed; the spring torque is
+//    kept in the tangent plane; at the limit mu_r R_r F_n the damping is switched off (Ai's
+//    f = 0). I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai 2011), R_r = R*.
+#pragma once
+
+#include "dem/vec.hpp"
+
+#include <cmath>
+
+namespace fl::dem {
+
+enum class RollingModel { None, A, C };
+enum class RollingStiffness { Paper, Secant, Epsd2 };
+enum class RestitutionMapping {
+  LogFormula,    ///< beta = -ln e / sqrt(ln^2 e + pi^2), paper eq. 7
+  Thornton2013,  ///< Thornton, Cummins & Cleary (2013) fit for Hertz without attraction
+};
+
+/// Critical damping ratio beta of eq. 7 (positive for e < 1, zero for e = 1).
+inline double beta_from_restitution(double e, RestitutionMapping mapping = RestitutionMapping::LogFormula) {
+  if (e >= 1.0) return 0.0;
+  if (mapping == RestitutionMapping::LogFormula) {
+    const double l = std::log(e);
+    return -l / std::sqrt(l * l + M_PI * M_PI);
+  }
+  // Thornton et al. (2013), as used in yade's Chung–Ooi scripts (shared/notes/physics-facts.md §3.4).
+  // The fit gives the damping ratio for c_n = 2 beta sqrt(m* k_n) with the tangent stiffness;
+  // our damping carries the extra sqrt(5/6), so divide it out.
+  static constexpr double h[10] = {-6.918798, -16.41105, 146.8049, -796.4559, 2928.711,
+                                   -7206.864, 11494.29,  -11342.18, 6276.757, -1489.915};
+  double poly = h[9];
+  for (int k = 8; k >= 0; --k) poly = h[k] + e * poly;
+  const double alpha = e * poly;
+  const double b = std::sqrt(1.0 / (1.0 - (1.0 + e) * (1.0 + e) * std::exp(alpha)) - 1.0);
+  return b / std::sqrt(5.0 / 6.0);
+}
+
+/// Options of the contact model: see the header comment for what each one decides.
+struct ContactLaw {
+  bool attractive_normal = false;
+  bool tangential_damping = true;
+  bool history_keep_magnitude = true;
+  RollingModel rolling = RollingModel::C;
+  RollingStiffness rolling_stiffness = RollingStiffness::Paper;
+  double lambda_r = 3.0;  ///< rolling stiffness coefficient (eq. 13), paper default 3
+  double eta_r = 0.3;     ///< rolling viscous damping ratio (eq. 12), paper default 0.3
+  RestitutionMapping restitution_mapping = RestitutionMapping::LogFormula;
+  /// Throws std::invalid_argument naming the field and value if impossible.
+  void validate() const;
+};
+
+/// Constants of a material pair, computed once (see make_pair_constants).
+struct PairConstants {
+  double E_star = 0.0;  ///< 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
+  double G_star = 0.0;  ///< 1/G* = 2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j
+  double beta = 0.0;    ///< eq. 7 (or the chosen mapping)
+  double mu_s = 0.0;
+  double mu_r = 0.0;
+};
+
+inline PairConstants make_pair_constants(double E_i, double nu_i, double E_j, double nu_j, double restitution,
+                                         double mu_s, double mu_r,
+                                         RestitutionMapping mapping = RestitutionMapping::LogFormula) {
+  PairConstants c;
+  c.E_star = 1.0 / ((1.0 - nu_i * nu_i) / E_i + (1.0 - nu_j * nu_j) / E_j);
+  c.G_star = 1.0 / (2.0 * (2.0 - nu_i) * (1.0 + nu_i) / E_i + 2.0 * (2.0 - nu_j) * (1.0 + nu_j) / E_j);
+  c.beta = beta_from_restitution(restitution, mapping);
+  c.mu_s = mu_s;
+  c.mu_r = mu_r;
+  return c;
+}
+
+/// Per-contact geometry and effective properties.
+struct ContactGeometry {
+  Vec3 n;               ///< unit normal, from j to i
+  double delta = 0.0;   ///< overlap > 0
+  double R_star = 0.0;  ///< R_i R_j/(R_i+R_j); R_i for walls
+  double m_star = 0.0;  ///< m_i m_j/(m_i+m_j); m_i for walls
+  double I_r = 0.0;     ///< rolling inertia (see header); I_i + m_i R_i^2 for walls
+  double arm_i = 0.0;   ///< lever arm from centre i to the contact point (R_i - delta/2)
+  double arm_j = 0.0;   ///< lever arm from centre j (R_j - delta/2); 0 for walls
+};
+
+/// History carried with a contact for its lifetime (dropped when it ends).
+struct ContactState {
+  Vec3 shear = Vec3::Zero();        ///< tangential spring displacement delta_t [m]
+  Vec3 roll_torque = Vec3::Zero();  ///< rolling spring torque M_r^k [N m] (model C)
+};
+
+struct ContactForces {
+  Vec3 force_i = Vec3::Zero();   ///< total force on i (j gets -force_i)
+  Vec3 torque_i = Vec3::Zero();  ///< torque on i about its centre
+  Vec3 torque_j = Vec3::Zero();  ///< torque on j about its centre (unused for walls)
+  double fn = 0.0;               ///< normal force magnitude applied (after clamping)
+  double ft = 0.0;               ///< tangential force magnitude applied
+  bool sliding = false;
+};
+
+/// Hertz–Mindlin (no slip) with rolling resistance: eqs. 1–13. Pure function of its inputs
+/// except for `state`, the contact's own history, which it updates.
+/// v_rel: velocity of i relative to j at the contact point; omega_rel: omega_i - omega_j.
+inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& pc, const ContactGeometry& g,
+                                   const Vec3& v_rel, const Vec3& omega_rel, double dt, ContactState& state) {
+  constexpr double two_sqrt_5_6 = 1.8257418583505538;  // 2 sqrt(5/6)
+  ContactForces out;
+  const Vec3& n = g.n;
+  const double sqrt_Rd = std::sqrt(g.R_star * g.delta);
+
+  // Normal: eq. 2 (elastic), eq. 8 (tangent stiffness), eq. 3 (damping).
+  const double k_n = 2.0 * pc.E_star * sqrt_Rd;
+  const double fn_elastic = (4.0 / 3.0) * pc.E_star * sqrt_Rd * g.delta;
+  const double v_n = v_rel.dot(n);
+  double fn = fn_elastic - two_sqrt_5_6 * pc.beta * std::sqrt(k_n * g.m_star) * v_n;
+  if (!law.attractive_normal && fn < 0.0) fn = 0.0;
+  out.fn = fn;
+  const double fn_pos = fn > 0.0 ? fn : 0.0;
+
+  // Tangential: eq. 9 (stiffness), eq. 5 (spring with Coulomb cap), eq. 6 (damping).
+  const double k_t = 8.0 * pc.G_star * sqrt_Rd;
+  const Vec3 v_t = v_rel - v_n * n;
+  Vec3 shear = state.shear;
+  const double s_old2 = shear.squaredNorm();
+  if (s_old2 > 0.0) {
+    shear -= shear.dot(n) * n;  // keep the spring in the current tangent plane
+    if (law.history_keep_magnitude) {
+      const double s_new2 = shear.squaredNorm();
+      if (s_new2 > 0.0) shear *= std::sqrt(s_old2 / s_new2);
+    }
+  }
+  shear += v_t * dt;
+  Vec3 f_t = -k_t * shear;
+  const double f_cap = pc.mu_s * fn_pos;
+  const double f_spring = f_t.norm();
+  if (f_spring > f_cap) {
+    // Sliding: force on the cap, history truncated to the cap, no damping.
+    if (f_spring > 0.0) {
+      f_t *= f_cap / f_spring;
+      shear = -f_t / k_t;
+    }
+    out.sliding = true;
+  } else if (law.tangential_damping) {
+    f_t -= two_sqrt_5_6 * pc.beta * std::sqrt(k_t * g.m_star) * v_t;
+    const double f_tot = f_t.norm();
+    if (f_tot > f_cap && f_tot > 0.0) f_t *= f_cap / f_tot;
+  }
+  state.shear = shear;
+  out.ft = f_t.norm();
+  out.force_i = fn * n + f_t;
+  // Contact point from i is -arm_i n, from j +arm_j n; force on j is -f_t.
+  out.torque_i = (-g.arm_i * n).cross(f_t);
+  out.torque_j = (-g.arm_j * n).cross(f_t);
+
+  // Rolling resistance.
+  if (law.rolling != RollingModel::None && pc.mu_r > 0.0) {
+    Vec3 w_r = omega_rel - omega_rel.dot(n) * n;
+    const double m_max = pc.mu_r * g.R_star * fn_pos;
+    Vec3 m_r = Vec3::Zero();
+    if (law.rolling == RollingModel::A) {
+      const double w = w_r.norm();
+      if (w > 0.0) m_r = -(m_max / w) * w_r;
+    } else {
+      double k_r = 0.0;
+      switch (law.rolling_stiffness) {
+        case RollingStiffness::Paper: k_r = law.lambda_r * k_n * pc.mu_r * pc.mu_r * g.R_star * g.R_star; break;
+        case RollingStiffness::Secant:
+          k_r = law.lambda_r * (4.0 / 3.0) * pc.E_star * sqrt_Rd * pc.mu_r * pc.mu_r * g.R_star * g.R_star;
+          break;
+        case RollingStiffness::Epsd2: k_r = k_t * g.R_star * g.R_star; break;
+      }
+      Vec3 m_k = state.roll_torque;
+      m_k -= m_k.dot(n) * n;
+      m_k -= k_r * dt * w_r;  // eq. 11, incremental: dM = -k_r dtheta_r
+      const double mk = m_k.norm();
+      if (mk > m_max) {
+        if (mk > 0.0) m_k *= m_max / mk;
+        m_r = m_k;  // at the limit: no damping (f = 0)
+      } else {
+        m_r = m_k;
+        if (law.rolling_stiffness != RollingStiffness::Epsd2) {
+          m_r -= 2.0 * law.eta_r * std::sqrt(g.I_r * k_r) * w_r;  // eq. 12
+        }
+      }
+      state.roll_torque = m_k;
+    }
+    out.torque_i += m_r;
+    out.torque_j -= m_r;
+  }
+  return out;
+}
+
+}  // namespace fl::dem

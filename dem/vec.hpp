@@ -1,0 +1,8 @@
+// flowlayer DEM — small vector types. SI units everywhere inside dem/.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace fl::dem {
+using Vec3 = Eigen::Vector3d;
+}  // namespace fl::dem

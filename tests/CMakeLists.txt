@@ -1,0 +1,6 @@
+include(GoogleTest)
+# One test executable per module; each subdirectory lists its files.
+add_subdirectory(dem)
+add_subdirectory(io)
+add_subdirectory(analysis)
+add_subdirectory(tools)

@@ -1,0 +1,1 @@
+# tests/analysis: filled by the analysis work

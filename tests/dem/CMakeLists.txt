@@ -1,0 +1,1 @@
+# tests/dem: filled by the dem work

@@ -1,0 +1,1 @@
+# tests/io: filled by the io work

@@ -1,0 +1,11 @@
+// flowlayer CLI — each verb registers itself on the top-level app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace fl::tools {
+
+void register_simulate(CLI::App& app);          // cmd_simulate.cpp
+void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, quiver, sweep, regime
+
+}  // namespace fl::tools

@@ -1,0 +1,27 @@
+// flowlayer — command-line entry point. Verbs live in cmd_*.cpp; errors end here with a
+// message that says what and where, and a non-zero exit.
+#include "analysis/io/error.hpp"
+#include "tools/commands.hpp"
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"flowlayer: DEM of dense granular flow and flowing-layer analysis (Algorithm 1)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "flowlayer 0.1.0");
+  fl::tools::register_simulate(app);
+  fl::tools::register_analysis_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const fl::InputError& e) {
+    std::fprintf(stderr, "flowlayer: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flowlayer: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
