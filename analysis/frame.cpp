@@ -55,8 +55,8 @@ void Frame::validate(const std::string& where) const {
   check_rows(where, "mass", mass.size(), n);
   if (angular_velocity) check_rows(where, "angular_velocity", angular_velocity->rows(), n);
   if (!material.empty() && material.size() != n) {
-    throw InputError(where, 0, "material", "has " + std::to_string(material.size()) + " rows for " + std::to_string(n) +
-                                               " particles");
+    throw InputError(where, 0, "material",
+                     "has " + std::to_string(material.size()) + " rows for " + std::to_string(n) + " particles");
   }
   if (!std::isfinite(time)) throw InputError(where, 0, "time", "is not finite", num(time));
   check_finite(where, "position", position, id);

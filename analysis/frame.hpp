@@ -29,15 +29,15 @@ struct SetupMeta {
 };
 
 struct Frame {
-  double time = 0.0;               ///< [s]
-  std::int64_t step = -1;          ///< integration step, -1 when unknown
-  std::vector<std::int64_t> id;    ///< particle ids
-  RowMatX3 position;               ///< [m]
-  RowMatX3 velocity;               ///< [m/s]
+  double time = 0.0;                         ///< [s]
+  std::int64_t step = -1;                    ///< integration step, -1 when unknown
+  std::vector<std::int64_t> id;              ///< particle ids
+  RowMatX3 position;                         ///< [m]
+  RowMatX3 velocity;                         ///< [m/s]
   std::optional<RowMatX3> angular_velocity;  ///< [rad/s], when the source has it
-  Eigen::VectorXd diameter;        ///< [m]
-  Eigen::VectorXd mass;            ///< [kg]; readers fill it from diameter and density when absent
-  std::vector<std::int32_t> material;  ///< material / type index; may be empty
+  Eigen::VectorXd diameter;                  ///< [m]
+  Eigen::VectorXd mass;                      ///< [kg]; readers fill it from diameter and density when absent
+  std::vector<std::int32_t> material;        ///< material / type index; may be empty
   SetupMeta setup;
 
   [[nodiscard]] std::size_t size() const { return id.size(); }

@@ -53,8 +53,8 @@ inline double beta_from_restitution(double e, RestitutionMapping mapping = Resti
   // Thornton et al. (2013), as used in yade's Chung–Ooi scripts (shared/notes/physics-facts.md §3.4).
   // The fit gives the damping ratio for c_n = 2 beta sqrt(m* k_n) with the tangent stiffness;
   // our damping carries the extra sqrt(5/6), so divide it out.
-  static constexpr double h[10] = {-6.918798, -16.41105, 146.8049, -796.4559, 2928.711,
-                                   -7206.864, 11494.29,  -11342.18, 6276.757, -1489.915};
+  static constexpr double h[10] = {-6.918798, -16.41105, 146.8049,  -796.4559, 2928.711,
+                                   -7206.864, 11494.29,  -11342.18, 6276.757,  -1489.915};
   double poly = h[9];
   for (int k = 8; k >= 0; --k) poly = h[k] + e * poly;
   const double alpha = e * poly;
@@ -188,11 +188,15 @@ inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& p
     } else {
       double k_r = 0.0;
       switch (law.rolling_stiffness) {
-        case RollingStiffness::Paper: k_r = law.lambda_r * k_n * pc.mu_r * pc.mu_r * g.R_star * g.R_star; break;
+        case RollingStiffness::Paper:
+          k_r = law.lambda_r * k_n * pc.mu_r * pc.mu_r * g.R_star * g.R_star;
+          break;
         case RollingStiffness::Secant:
           k_r = law.lambda_r * (4.0 / 3.0) * pc.E_star * sqrt_Rd * pc.mu_r * pc.mu_r * g.R_star * g.R_star;
           break;
-        case RollingStiffness::Epsd2: k_r = k_t * g.R_star * g.R_star; break;
+        case RollingStiffness::Epsd2:
+          k_r = k_t * g.R_star * g.R_star;
+          break;
       }
       Vec3 m_k = state.roll_torque;
       m_k -= m_k.dot(n) * n;

@@ -14,7 +14,8 @@ namespace {
 void Material::validate() const {
   const std::string what = "material '" + name + "'";
   if (!(std::isfinite(density) && density > 0.0)) bad(what, "density", density, "need rho > 0 kg/m^3");
-  if (!(std::isfinite(shear_modulus) && shear_modulus > 0.0)) bad(what, "shear_modulus", shear_modulus, "need G > 0 Pa");
+  if (!(std::isfinite(shear_modulus) && shear_modulus > 0.0))
+    bad(what, "shear_modulus", shear_modulus, "need G > 0 Pa");
   if (!(std::isfinite(poisson) && poisson > -1.0 && poisson < 0.5)) bad(what, "poisson", poisson, "need -1 < nu < 0.5");
 }
 

@@ -5,7 +5,7 @@
 
 namespace fl::tools {
 
-void register_simulate(CLI::App& app);          // cmd_simulate.cpp
+void register_simulate(CLI::App& app);           // cmd_simulate.cpp
 void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, quiver, sweep, regime
 
 }  // namespace fl::tools
