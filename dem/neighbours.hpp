@@ -1,0 +1,83 @@
+// flowlayer DEM — neighbour search: linked cells plus a Verlet skin, periodic on any axis.
+//
+// The list is a half list (each unordered pair once, i < j) in CSR order (sorted by i, then
+// j), with a pair's periodic image chosen by the minimum-image convention at use. A pair is
+// listed when |x_i - x_j| < r_i + r_j + skin at build time; the list stays valid until some
+// particle has moved more than skin/2 since the build (needs_rebuild()).
+#pragma once
+
+#include "dem/vec.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace fl::dem {
+
+struct Domain {
+  Vec3 lo = Vec3::Constant(-1.0);
+  Vec3 hi = Vec3::Constant(1.0);
+  std::array<bool, 3> periodic{false, false, false};
+  [[nodiscard]] Vec3 length() const { return hi - lo; }
+  /// Minimum-image displacement a - b.
+  [[nodiscard]] Vec3 delta(const Vec3& a, const Vec3& b) const {
+    Vec3 d = a - b;
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) {
+        const double len = hi[k] - lo[k];
+        if (d[k] > 0.5 * len) {
+          d[k] -= len;
+        } else if (d[k] < -0.5 * len) {
+          d[k] += len;
+        }
+      }
+    }
+    return d;
+  }
+  /// Wrap a position into the box along periodic axes.
+  void wrap(Vec3& x) const {
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) {
+        const double len = hi[k] - lo[k];
+        while (x[k] >= hi[k]) x[k] -= len;
+        while (x[k] < lo[k]) x[k] += len;
+      }
+    }
+  }
+  void validate() const;
+};
+
+class NeighbourList {
+ public:
+  /// Build from positions and radii. cutoff for a pair is r_i + r_j + skin.
+  void build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin);
+  /// True when the list may have missed a pair: max displacement since build > skin/2,
+  /// or the particle count changed.
+  [[nodiscard]] bool needs_rebuild(const std::vector<Vec3>& x, const Domain& domain) const;
+
+  [[nodiscard]] std::size_t pair_count() const { return pair_j_.size(); }
+  [[nodiscard]] const std::vector<std::uint32_t>& pair_i() const { return pair_i_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& pair_j() const { return pair_j_; }
+  /// CSR offsets: pairs of i are [offsets()[i], offsets()[i+1]).
+  [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+  /// Linear cell index of each particle at the last build (for cell-ordered storage).
+  [[nodiscard]] const std::vector<std::uint32_t>& cell_of() const { return cell_of_; }
+  [[nodiscard]] double skin() const { return skin_; }
+  [[nodiscard]] std::size_t builds() const { return builds_; }
+
+ private:
+  std::vector<std::uint32_t> pair_i_, pair_j_, offsets_, cell_of_;
+  std::vector<Vec3> x_at_build_;
+  double skin_ = 0.0;
+  std::size_t builds_ = 0;
+  // Scratch reused across builds (no per-build allocation once warm).
+  std::vector<std::uint32_t> cell_start_, cell_particles_;
+};
+
+/// All pairs with |x_i - x_j| < r_i + r_j + skin by an N^2 search (minimum image): the
+/// reference the cell list is tested against.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const std::vector<Vec3>& x,
+                                                                       const std::vector<double>& r,
+                                                                       const Domain& domain, double skin);
+
+}  // namespace fl::dem

@@ -1,0 +1,117 @@
+// flowlayer DEM — the system: particles, materials, walls, contact law, and the integrator.
+//
+// Integration: velocity Verlet for translation and rotation of spheres (half kick, drift,
+// forces, half kick), forces evaluated with the half-step velocities, as LIGGGHTS' nve/sphere.
+// Forces are accumulated without atomics: each OpenMP thread owns a contiguous block of the
+// pair list and its own force buffer, reduced in a fixed order, so a run is bit-for-bit
+// reproducible for a fixed thread count.
+#pragma once
+
+#include "dem/contact.hpp"
+#include "dem/material.hpp"
+#include "dem/neighbours.hpp"
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fl::dem {
+
+struct SystemConfig {
+  Vec3 gravity{0.0, 0.0, -9.81};
+  Domain domain;
+  ContactLaw law;
+  double skin_fraction = 0.25;  ///< Verlet skin as a fraction of the smallest particle diameter
+  int sort_every_builds = 20;   ///< re-sort particles by cell every N neighbour builds (0 = never)
+  int threads = 0;              ///< OpenMP threads for the force loop (0 = OpenMP default)
+};
+
+struct StepStats {
+  std::size_t pair_contacts = 0;
+  std::size_t wall_contacts = 0;
+};
+
+class System {
+ public:
+  static constexpr int kWallSlots = 4;  ///< simultaneous wall contacts tracked per particle
+
+  explicit System(SystemConfig config);
+
+  // ---- set-up -------------------------------------------------------------------------
+  /// Add a material; returns its index. Walls and particles refer to materials by index.
+  int add_material(const Material& m);
+  /// Interaction between two materials (particle-particle or particle-wall).
+  void set_interaction(int a, int b, const Interaction& i);
+  int add_wall(Wall w);
+  /// Add a solid sphere. Returns its id.
+  std::int64_t add_particle(const Vec3& x, const Vec3& v, double radius, int material);
+  /// Set the step to `fraction` of the Rayleigh time of the smallest particle that can be
+  /// present (r_min given, material given). Throws if fraction is not in (0, 1].
+  void set_timestep_fraction(double fraction, double r_min, int material);
+  void set_timestep(double dt);
+
+  // ---- running ------------------------------------------------------------------------
+  void step();
+  /// Advance to time t (whole steps).
+  void run_until(double t);
+
+  // ---- access -------------------------------------------------------------------------
+  [[nodiscard]] const Particles& particles() const { return p_; }
+  Particles& particles_mutable() {
+    forces_valid_ = false;
+    return p_;
+  }
+  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
+  [[nodiscard]] Wall& wall(int k) { return walls_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] const std::vector<Material>& materials() const { return materials_; }
+  [[nodiscard]] const InteractionTable& interactions() const { return table_; }
+  [[nodiscard]] const SystemConfig& config() const { return cfg_; }
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::int64_t step_count() const { return step_; }
+  [[nodiscard]] double dt() const { return dt_; }
+  [[nodiscard]] const StepStats& last_stats() const { return stats_; }
+  [[nodiscard]] std::size_t neighbour_builds() const { return nlist_.builds(); }
+  [[nodiscard]] std::size_t neighbour_pairs() const { return nlist_.pair_count(); }
+  [[nodiscard]] double kinetic_energy() const;
+  /// Remove particles flagged true (e.g. those that left the domain). History is kept for
+  /// the rest.
+  void remove_particles(const std::vector<char>& remove);
+  /// Throws std::runtime_error naming the particle if a position/velocity is not finite or an
+  /// overlap exceeds the given fraction of the smaller radius (an unstable time step).
+  void check_stable(double max_overlap_fraction = 0.5) const;
+
+ private:
+  void prepare();
+  void rebuild_neighbours();
+  void compute_forces();
+  void transfer_history(const std::vector<std::uint32_t>& old_i, const std::vector<std::uint32_t>& old_j,
+                        const std::vector<ContactState>& old_state, const std::vector<std::size_t>* inverse);
+
+  SystemConfig cfg_;
+  Particles p_;
+  std::vector<Material> materials_;
+  InteractionTable table_;
+  std::vector<PairConstants> pair_constants_;  // [n_mat * n_mat]
+  std::vector<Wall> walls_;
+  NeighbourList nlist_;
+  std::vector<ContactState> pair_state_;  // parallel to the neighbour list
+  struct WallSlot {
+    std::int32_t wall = -1;
+    ContactState state;
+  };
+  std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
+  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  double time_ = 0.0;
+  double dt_ = 0.0;
+  std::int64_t step_ = 0;
+  std::int64_t next_id_ = 0;
+  bool prepared_ = false;
+  bool forces_valid_ = false;
+  bool force_rebuild_ = true;
+  StepStats stats_;
+  double min_diameter_ = 0.0;
+};
+
+}  // namespace fl::dem
