@@ -1,1 +1,0 @@
-// placeholder until Algorithm 1 lands
