@@ -7,4 +7,5 @@ add_executable(test_contact
   ${CMAKE_CURRENT_LIST_DIR}/test_contact_rolling.cpp
 )
 target_link_libraries(test_contact PRIVATE flowlayer_dem GTest::gtest_main flowlayer_warnings)
-gtest_discover_tests(test_contact)
+# Prefix so that `ctest -R contact` selects exactly these tests.
+gtest_discover_tests(test_contact TEST_PREFIX "contact.")

@@ -265,4 +265,19 @@ TEST(ChungOoiTest3, ElasticCaseMatchesHertz) {
   }
 }
 
+// Known limitation of the Thornton et al. (2013) fit (dem/contact.hpp, beta_from_restitution,
+// Thornton2013 branch): the polynomial does not reach beta = 0 as e -> 1 (alpha(1) = -12.18, so
+// beta(1-) = 0.0045/sqrt(5/6) = 0.0049) and the function jumps to 0 at e = 1 exactly. Rebound
+// obtained (no attraction, Al oxide): 0.95 -> 0.948, 0.97 -> 0.965, 0.98 -> 0.972,
+// 0.99 -> 0.979, 0.995 -> 0.982, 1.0 -> 1.0. Still inside the project's 2 % check, but the trend
+// is wrong and test 4 (e = 0.98) would lose 0.8 %. Expected: rebound within 0.5 % of e for e in
+// [0.95, 0.995]. Disabled until the mapping is fixed (see the report: e.g. use the log formula,
+// accurate to 0.25 % without attraction above e = 0.93, for e > 0.93).
+TEST(ChungOoiTest3, DISABLED_Thornton2013MappingStaysAccurateNearElastic) {
+  for (double e : {0.95, 0.97, 0.98, 0.99, 0.995}) {
+    const double out = rebound_restitution(kAlOxide, e, false, RestitutionMapping::Thornton2013);
+    EXPECT_NEAR(out, e, 0.005 * e) << "input e = " << e;
+  }
+}
+
 }  // namespace
