@@ -1,5 +1,12 @@
+# Readers and writers: HDF5 run files (+ XDMF sidecar), LIGGGHTS/LAMMPS dumps, EDEM CSV.
 add_library(flowlayer_io
-  reader_stub.cpp
+  reader.cpp
+  runfile.cpp
+  liggghts.cpp
+  edem.cpp
+  detail/text.cpp
+  detail/csv.cpp
 )
 target_include_directories(flowlayer_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(flowlayer_io PRIVATE ${HDF5_DEFINITIONS} H5_USE_110_API)
 target_link_libraries(flowlayer_io PUBLIC flowlayer_frame PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB flowlayer_warnings)

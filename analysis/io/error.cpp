@@ -1,17 +1,20 @@
 #include "analysis/io/error.hpp"
 
+#include <string_view>
 #include <utility>
 
 namespace fl {
 namespace {
 std::string compose(const std::string& file, long line, const std::string& field, const std::string& message,
                     const std::string& value) {
-  std::string s = file.empty() ? std::string("<input>") : file;
-  if (line > 0) s += ":" + std::to_string(line);
-  s += ": ";
-  if (!field.empty()) s += "field '" + field + "': ";
-  s += message;
-  if (!value.empty()) s += " (value '" + value + "')";
+  // Built with append() only: GCC 12 gives a false -Wrestrict warning for operator+ chains here.
+  std::string s;
+  s.append(file.empty() ? std::string_view("<input>") : std::string_view(file));
+  if (line > 0) s.append(":").append(std::to_string(line));
+  s.append(": ");
+  if (!field.empty()) s.append("field '").append(field).append("': ");
+  s.append(message);
+  if (!value.empty()) s.append(" (value '").append(value).append("')");
   return s;
 }
 }  // namespace
@@ -21,6 +24,7 @@ InputError::InputError(std::string file, long line, std::string field, std::stri
       file_(std::move(file)),
       line_(line),
       field_(std::move(field)),
-      value_(std::move(value)) {}
+      value_(std::move(value)),
+      message_(std::move(message)) {}
 
 }  // namespace fl

@@ -15,12 +15,15 @@ class InputError : public std::runtime_error {
   [[nodiscard]] long line() const { return line_; }
   [[nodiscard]] const std::string& field() const { return field_; }
   [[nodiscard]] const std::string& value() const { return value_; }
+  /// The message alone, without file/line/field/value (for re-throwing with more context).
+  [[nodiscard]] const std::string& message() const { return message_; }
 
  private:
   std::string file_;
   long line_;
   std::string field_;
   std::string value_;
+  std::string message_;
 };
 
 }  // namespace fl

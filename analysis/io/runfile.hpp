@@ -6,35 +6,65 @@
 //   /frames/NNNNNN        one group per frame (zero-padded index), attrs: time, step
 //       id [N] int64, position [N,3] f64, velocity [N,3] f64, angular_velocity [N,3] f64,
 //       diameter [N] f64, mass [N] f64, material [N] int32
+//       (angular_velocity and material only when the frame has them)
 //   FILE.xdmf             XDMF sidecar (temporal collection) so ParaView opens the run.
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "analysis/io/reader.hpp"
 
 #include <filesystem>
 #include <memory>
 
 namespace fl::io {
 
+struct RunFileOptions {
+  /// deflate level 0..9 (0: contiguous, uncompressed datasets). Chunked + shuffle + deflate is
+  /// read by h5py, HDF5 tools and ParaView's XDMF readers with the standard HDF5 build.
+  int compression = 4;
+};
+
 /// Writes a run file without ever leaving a corrupt file in place of a good one: data goes to
-/// "PATH.partial" and is renamed onto PATH by close() (or by finish on destruction after a
-/// successful close). If the writer is destroyed without close(), PATH is untouched and the
-/// partial file is kept for inspection.
+/// "PATH.partial" and is renamed onto PATH by close(). If the writer is destroyed without
+/// close(), PATH is untouched and the partial file is kept (flushed after every frame) for
+/// inspection or resume(). The XDMF sidecar "PATH.xdmf" is written by close(), atomically too.
 class RunFileWriter {
  public:
   RunFileWriter(const std::filesystem::path& path, const analysis::SetupMeta& setup);
+  RunFileWriter(const std::filesystem::path& path, const analysis::SetupMeta& setup, const RunFileOptions& options);
   ~RunFileWriter();
   RunFileWriter(const RunFileWriter&) = delete;
   RunFileWriter& operator=(const RunFileWriter&) = delete;
+  RunFileWriter(RunFileWriter&&) noexcept;
+  RunFileWriter& operator=(RunFileWriter&&) noexcept;
 
+  /// Reopen a run to continue it after a checkpoint: keeps the first `keep_frames` frames
+  /// (-1: all), deletes the later ones, and appends after them. `path` may be the final path
+  /// or "PATH.partial": the partial file is used when it exists (an interrupted run), else
+  /// PATH is copied to PATH.partial (PATH itself stays untouched until close()). The setup
+  /// stored in the file is kept. Throws fl::InputError if the file is not a readable run file,
+  /// has fewer than keep_frames frames, or a kept frame is incomplete.
+  static RunFileWriter resume(const std::filesystem::path& path, long keep_frames, const RunFileOptions& options = {});
+
+  /// Append one frame (validated first: fl::InputError; an empty frame: std::invalid_argument).
+  /// The file is flushed afterwards, so an interrupted run keeps every appended frame.
   void append(const analysis::Frame& frame);
   [[nodiscard]] long frames_written() const;
-  /// Flush, write the XDMF sidecar, and atomically move the file into place.
+  /// The final path (without ".partial").
+  [[nodiscard]] const std::filesystem::path& path() const;
+  /// Flush, write the XDMF sidecar, and atomically move the file into place. Idempotent.
   void close();
 
  private:
   struct Impl;
+  explicit RunFileWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// Streamed reader of a run file (one frame in memory; frame_count() known). Prefer open_frames().
+std::unique_ptr<FrameReader> open_run_file(const std::filesystem::path& path, const ReadOptions& options = {});
+
+/// The XDMF sidecar path of a run file: PATH + ".xdmf".
+std::filesystem::path xdmf_sidecar_path(const std::filesystem::path& run_file);
 
 }  // namespace fl::io

@@ -1,0 +1,664 @@
+#include "analysis/io/runfile.hpp"
+
+#include "analysis/io/detail/hdf5.hpp"
+#include "analysis/io/detail/text.hpp"
+#include "analysis/io/error.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+namespace fl::io {
+namespace fs = std::filesystem;
+using detail::H5Id;
+
+namespace detail {
+
+void silence_hdf5() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+namespace {
+herr_t collect_error(unsigned n, const H5E_error2_t* e, void* data) {
+  auto* out = static_cast<std::string*>(data);
+  if (e->desc != nullptr && e->desc[0] != '\0') {
+    // Walking downward, the last entry is the most specific one; keep the first and the last.
+    if (n == 0) {
+      *out = e->desc;
+    } else {
+      const std::string first = out->substr(0, out->find(" | "));
+      *out = first + " | " + e->desc;
+    }
+  }
+  return 0;
+}
+}  // namespace
+
+std::string hdf5_error_text() {
+  std::string s;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &s);
+  H5Eclear2(H5E_DEFAULT);
+  return s.empty() ? std::string("HDF5 call failed") : "HDF5: " + s;
+}
+
+}  // namespace detail
+
+namespace {
+
+constexpr const char* kFormatName = "flowlayer-run";
+constexpr int kVersion = 1;
+constexpr hsize_t kChunkRows = 32768;
+
+struct FrameInfo {
+  double time = 0.0;
+  std::int64_t step = -1;
+  hsize_t n = 0;
+  bool omega = false;
+  bool material = false;
+};
+
+std::string frame_name(long i) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%06ld", i);
+  return b;
+}
+
+fs::path with_suffix(const fs::path& p, const char* suffix) {
+  fs::path r = p;
+  r += suffix;
+  return r;
+}
+
+[[noreturn]] void write_fail(const std::string& file, const std::string& what) {
+  throw std::runtime_error(file + ": " + what + ": " + detail::hdf5_error_text());
+}
+
+H5Id vlen_string_type() {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return {t, H5Tclose};
+}
+
+// ---------------------------------------------------------------- writing helpers
+
+void write_attr_raw(hid_t loc, const std::string& where, const char* name, hid_t ftype, hid_t mtype, const void* v,
+                    const std::string& file) {
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
+  H5Id a(H5Acreate2(loc, name, ftype, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), mtype, v) < 0)
+    write_fail(file, "cannot write attribute '" + where + "@" + name + "'");
+}
+void write_attr(hid_t loc, const std::string& where, const char* name, double v, const std::string& file) {
+  write_attr_raw(loc, where, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, file);
+}
+void write_attr(hid_t loc, const std::string& where, const char* name, std::int64_t v, const std::string& file) {
+  write_attr_raw(loc, where, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &v, file);
+}
+void write_attr(hid_t loc, const std::string& where, const char* name, int v, const std::string& file) {
+  const std::int32_t w = v;
+  write_attr_raw(loc, where, name, H5T_STD_I32LE, H5T_NATIVE_INT32, &w, file);
+}
+void write_attr(hid_t loc, const std::string& where, const char* name, const std::string& v, const std::string& file) {
+  H5Id t = vlen_string_type();
+  const char* p = v.c_str();
+  write_attr_raw(loc, where, name, t.get(), t.get(), static_cast<const void*>(&p), file);
+}
+
+void write_string_dataset(hid_t loc, const std::string& where, const char* name, const std::string& v,
+                          const std::string& file) {
+  H5Id t = vlen_string_type();
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5Id d(H5Dcreate2(loc, name, t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  const char* p = v.c_str();
+  if (!d.valid() || H5Dwrite(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) {
+    write_fail(file, "cannot write dataset '" + where + "/" + name + "'");
+  }
+}
+
+void write_array(hid_t group, const std::string& gpath, const char* name, hid_t ftype, hid_t mtype, const void* data,
+                 hsize_t n, hsize_t cols, int level, const std::string& file) {
+  const int rank = cols > 1 ? 2 : 1;
+  const hsize_t dims[2] = {n, cols};
+  H5Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (level > 0) {
+    const hsize_t chunk[2] = {std::min(n, kChunkRows), cols};
+    H5Pset_chunk(dcpl.get(), rank, chunk);
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), static_cast<unsigned>(level));
+  }
+  H5Id d(H5Dcreate2(group, name, ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid() || H5Dwrite(d.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+    write_fail(file, "cannot write dataset '" + gpath + "/" + name + "'");
+  }
+}
+
+// ---------------------------------------------------------------- reading helpers
+
+bool is_numeric(hid_t type) {
+  const H5T_class_t c = H5Tget_class(type);
+  return c == H5T_INTEGER || c == H5T_FLOAT;
+}
+
+/// Open attribute `name` of `loc`; false if absent. Throws if it is not a single value.
+bool open_attr(hid_t loc, const std::string& where, const char* name, const std::string& file, H5Id& a) {
+  const htri_t ex = H5Aexists(loc, name);
+  if (ex < 0) throw InputError(file, 0, where + "@" + name, "cannot be read: " + detail::hdf5_error_text());
+  if (ex == 0) return false;
+  a = H5Id(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) throw InputError(file, 0, where + "@" + name, "cannot be opened: " + detail::hdf5_error_text());
+  H5Id space(H5Aget_space(a.get()), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) {
+    throw InputError(file, 0, where + "@" + name, "must hold a single value");
+  }
+  return true;
+}
+
+template <class T>
+bool read_attr_num(hid_t loc, const std::string& where, const char* name, hid_t mtype, T& out,
+                   const std::string& file) {
+  H5Id a;
+  if (!open_attr(loc, where, name, file, a)) return false;
+  H5Id t(H5Aget_type(a.get()), H5Tclose);
+  if (!is_numeric(t.get())) throw InputError(file, 0, where + "@" + name, "must be a number");
+  if (H5Aread(a.get(), mtype, &out) < 0) {
+    throw InputError(file, 0, where + "@" + name, "cannot be read: " + detail::hdf5_error_text());
+  }
+  return true;
+}
+
+std::string read_string_value(hid_t obj, bool is_attr, const std::string& field, const std::string& file) {
+  H5Id t(is_attr ? H5Aget_type(obj) : H5Dget_type(obj), H5Tclose);
+  if (H5Tget_class(t.get()) != H5T_STRING) throw InputError(file, 0, field, "must be a string");
+  if (H5Tis_variable_str(t.get()) > 0) {
+    H5Id mt = vlen_string_type();
+    char* p = nullptr;
+    const herr_t rc = is_attr ? H5Aread(obj, mt.get(), &p) : H5Dread(obj, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
+    if (rc < 0) throw InputError(file, 0, field, "cannot be read: " + detail::hdf5_error_text());
+    std::string s = p != nullptr ? std::string(p) : std::string();
+    H5free_memory(p);
+    return s;
+  }
+  const std::size_t size = H5Tget_size(t.get());
+  std::vector<char> buf(size + 1, '\0');
+  H5Id mt(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mt.get(), size + 1);
+  const herr_t rc =
+      is_attr ? H5Aread(obj, mt.get(), buf.data()) : H5Dread(obj, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+  if (rc < 0) throw InputError(file, 0, field, "cannot be read: " + detail::hdf5_error_text());
+  std::string s(buf.data());
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
+  return s;
+}
+
+bool read_attr_string(hid_t loc, const std::string& where, const char* name, std::string& out,
+                      const std::string& file) {
+  H5Id a;
+  if (!open_attr(loc, where, name, file, a)) return false;
+  out = read_string_value(a.get(), true, where + "@" + name, file);
+  return true;
+}
+
+/// Open dataset gpath/name and check its shape: [n] (cols == 1) or [n, 3]; n == 0 means "learn it".
+bool open_dataset(hid_t g, const std::string& gpath, const char* name, hsize_t cols, hsize_t& n, bool required,
+                  const std::string& file, H5Id& d) {
+  const std::string field = gpath + "/" + name;
+  const htri_t ex = H5Lexists(g, name, H5P_DEFAULT);
+  if (ex <= 0) {
+    if (ex < 0) throw InputError(file, 0, field, "cannot be looked up: " + detail::hdf5_error_text());
+    if (required) throw InputError(file, 0, field, "dataset is missing");
+    return false;
+  }
+  d = H5Id(H5Dopen2(g, name, H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) throw InputError(file, 0, field, "is not a readable dataset: " + detail::hdf5_error_text());
+  H5Id t(H5Dget_type(d.get()), H5Tclose);
+  if (!is_numeric(t.get())) throw InputError(file, 0, field, "must hold numbers");
+  H5Id space(H5Dget_space(d.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  const int want_rank = cols > 1 ? 2 : 1;
+  hsize_t dims[2] = {0, 0};
+  if (rank != want_rank || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
+      (want_rank == 2 && dims[1] != cols)) {
+    throw InputError(file, 0, field,
+                     want_rank == 2 ? "must have shape [N,3]" : "must have shape [N] (one value per particle)");
+  }
+  if (n == 0) {
+    n = dims[0];
+  } else if (dims[0] != n) {
+    throw InputError(file, 0, field,
+                     "has " + std::to_string(dims[0]) + " rows, 'id' has " + std::to_string(n) + " particles");
+  }
+  return true;
+}
+
+void read_dataset(const H5Id& d, hid_t mtype, void* buf, const std::string& field, const std::string& file) {
+  if (H5Dread(d.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
+    throw InputError(file, 0, field, "cannot be read (corrupt or truncated file?): " + detail::hdf5_error_text());
+  }
+}
+
+/// Check frame `index` of /frames and, when `out` is given, read it. Returns its description.
+FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis::Frame* out) {
+  const std::string name = frame_name(index);
+  const std::string gpath = "/frames/" + name;
+  const htri_t ex = H5Lexists(frames, name.c_str(), H5P_DEFAULT);
+  if (ex <= 0) throw InputError(file, 0, gpath, "frame group is missing (frames must be numbered 000000, 000001, ...)");
+  H5Id g(H5Gopen2(frames, name.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) throw InputError(file, 0, gpath, "is not a readable group: " + detail::hdf5_error_text());
+  FrameInfo info;
+  if (!read_attr_num(g.get(), gpath, "time", H5T_NATIVE_DOUBLE, info.time, file)) {
+    throw InputError(file, 0, gpath + "@time", "attribute is missing");
+  }
+  std::int64_t step = -1;
+  if (read_attr_num(g.get(), gpath, "step", H5T_NATIVE_INT64, step, file)) info.step = step;
+
+  hsize_t n = 0;
+  H5Id d_id, d_pos, d_vel, d_omega, d_diam, d_mass, d_mat;
+  open_dataset(g.get(), gpath, "id", 1, n, true, file, d_id);
+  if (n == 0) throw InputError(file, 0, gpath + "/id", "frame has no particles (run files never hold empty frames)");
+  open_dataset(g.get(), gpath, "position", 3, n, true, file, d_pos);
+  open_dataset(g.get(), gpath, "velocity", 3, n, true, file, d_vel);
+  open_dataset(g.get(), gpath, "diameter", 1, n, true, file, d_diam);
+  open_dataset(g.get(), gpath, "mass", 1, n, true, file, d_mass);
+  info.omega = open_dataset(g.get(), gpath, "angular_velocity", 3, n, false, file, d_omega);
+  info.material = open_dataset(g.get(), gpath, "material", 1, n, false, file, d_mat);
+  info.n = n;
+  if (out == nullptr) return info;
+
+  analysis::Frame& f = *out;
+  f.resize(static_cast<std::size_t>(n), info.omega);
+  read_dataset(d_id, H5T_NATIVE_INT64, f.id.data(), gpath + "/id", file);
+  read_dataset(d_pos, H5T_NATIVE_DOUBLE, f.position.data(), gpath + "/position", file);
+  read_dataset(d_vel, H5T_NATIVE_DOUBLE, f.velocity.data(), gpath + "/velocity", file);
+  read_dataset(d_diam, H5T_NATIVE_DOUBLE, f.diameter.data(), gpath + "/diameter", file);
+  read_dataset(d_mass, H5T_NATIVE_DOUBLE, f.mass.data(), gpath + "/mass", file);
+  if (info.omega)
+    read_dataset(d_omega, H5T_NATIVE_DOUBLE, f.angular_velocity->data(), gpath + "/angular_velocity", file);
+  if (info.material) {
+    read_dataset(d_mat, H5T_NATIVE_INT32, f.material.data(), gpath + "/material", file);
+  } else {
+    f.material.clear();
+  }
+  f.time = info.time;
+  f.step = info.step;
+  return info;
+}
+
+struct OpenedRun {
+  H5Id file;
+  H5Id frames;
+  long count = 0;
+};
+
+/// Open a run file, check its identity, open /frames and count the frames.
+OpenedRun open_run(const fs::path& path, bool writable) {
+  detail::silence_hdf5();
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(file, 0, "", "file does not exist");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError(file, 0, "", "cannot open file for reading");
+  }
+  const htri_t is = H5Fis_hdf5(file.c_str());
+  if (is <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw InputError(file, 0, "", "is not an HDF5 file (or its header is truncated or corrupt)");
+  }
+  OpenedRun r;
+  r.file = H5Id(H5Fopen(file.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!r.file.valid()) {
+    throw InputError(file, 0, "", "cannot open HDF5 file (truncated or corrupt?): " + detail::hdf5_error_text());
+  }
+  std::string fmt_name;
+  if (!read_attr_string(r.file.get(), "", "format", fmt_name, file)) {
+    throw InputError(file, 0, "/@format", "attribute is missing: not a flowlayer run file");
+  }
+  if (fmt_name != kFormatName) {
+    throw InputError(file, 0, "/@format", std::string("is not '") + kFormatName + "': not a flowlayer run file",
+                     fmt_name);
+  }
+  std::int64_t version = 0;
+  if (!read_attr_num(r.file.get(), "", "version", H5T_NATIVE_INT64, version, file)) {
+    throw InputError(file, 0, "/@version", "attribute is missing");
+  }
+  if (version < 1 || version > kVersion) {
+    throw InputError(file, 0, "/@version",
+                     "unsupported run-file version (this build reads version " + std::to_string(kVersion) + ")",
+                     std::to_string(version));
+  }
+  if (H5Lexists(r.file.get(), "frames", H5P_DEFAULT) <= 0) throw InputError(file, 0, "/frames", "group is missing");
+  r.frames = H5Id(H5Gopen2(r.file.get(), "frames", H5P_DEFAULT), H5Gclose);
+  if (!r.frames.valid()) throw InputError(file, 0, "/frames", "is not a readable group: " + detail::hdf5_error_text());
+  H5G_info_t gi{};
+  if (H5Gget_info(r.frames.get(), &gi) < 0) {
+    throw InputError(file, 0, "/frames", "cannot be listed: " + detail::hdf5_error_text());
+  }
+  r.count = static_cast<long>(gi.nlinks);
+  return r;
+}
+
+analysis::SetupMeta read_setup(hid_t file_id, const std::string& file) {
+  analysis::SetupMeta s;
+  if (H5Lexists(file_id, "setup", H5P_DEFAULT) <= 0) throw InputError(file, 0, "/setup", "group is missing");
+  H5Id g(H5Gopen2(file_id, "setup", H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) throw InputError(file, 0, "/setup", "is not a readable group: " + detail::hdf5_error_text());
+  const std::string w = "/setup";
+  std::int32_t i32 = 0;
+  read_attr_string(g.get(), w, "kind", s.kind, file);
+  read_attr_num(g.get(), w, "drum_radius", H5T_NATIVE_DOUBLE, s.drum_radius, file);
+  read_attr_num(g.get(), w, "drum_center_x", H5T_NATIVE_DOUBLE, s.drum_center_x, file);
+  read_attr_num(g.get(), w, "drum_center_z", H5T_NATIVE_DOUBLE, s.drum_center_z, file);
+  if (read_attr_num(g.get(), w, "ledge_axis", H5T_NATIVE_INT32, i32, file)) s.ledge_axis = i32;
+  read_attr_num(g.get(), w, "ledge_position", H5T_NATIVE_DOUBLE, s.ledge_position, file);
+  if (read_attr_num(g.get(), w, "ledge_sign", H5T_NATIVE_INT32, i32, file)) s.ledge_sign = i32;
+  read_attr_num(g.get(), w, "gravity", H5T_NATIVE_DOUBLE, s.gravity, file);
+  if (H5Lexists(g.get(), "setup_toml", H5P_DEFAULT) > 0) {
+    H5Id d(H5Dopen2(g.get(), "setup_toml", H5P_DEFAULT), H5Dclose);
+    if (!d.valid()) throw InputError(file, 0, "/setup/setup_toml", "cannot be opened: " + detail::hdf5_error_text());
+    s.setup_text = read_string_value(d.get(), false, "/setup/setup_toml", file);
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------- XDMF sidecar
+
+std::string xml_escape(const std::string& s) {
+  std::string r;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      default:
+        r += c;
+    }
+  }
+  return r;
+}
+
+void write_xdmf(const fs::path& target, const std::string& h5_name, const std::vector<FrameInfo>& frames) {
+  std::string x;
+  x += "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+  x += "    <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  const std::string h5 = xml_escape(h5_name);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const FrameInfo& f = frames[i];
+    const std::string name = frame_name(static_cast<long>(i));
+    const std::string n = std::to_string(f.n);
+    const auto item = [&](const char* ds, const char* dims, const char* type, int precision) {
+      return std::string("          <DataItem Dimensions=\"") + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
+             std::to_string(precision) + "\" Format=\"HDF\">" + h5 + ":/frames/" + name + "/" + ds + "</DataItem>\n";
+    };
+    const std::string n3 = n + " 3";
+    const auto attribute = [&](const char* ds, bool vector, const char* type, int precision) {
+      return std::string("        <Attribute Name=\"") + ds + "\" AttributeType=\"" + (vector ? "Vector" : "Scalar") +
+             "\" Center=\"Node\">\n" + item(ds, vector ? n3.c_str() : n.c_str(), type, precision) +
+             "        </Attribute>\n";
+    };
+    x += "      <Grid Name=\"" + name + "\" GridType=\"Uniform\">\n";
+    x += "        <Time Value=\"";
+    detail::append_number(x, f.time);
+    x += "\"/>\n";
+    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"" + n + "\"/>\n";
+    x += "        <Geometry GeometryType=\"XYZ\">\n" + item("position", n3.c_str(), "Float", 8) +
+         "        </Geometry>\n";
+    x += attribute("id", false, "Int", 8);
+    x += attribute("diameter", false, "Float", 8);
+    x += attribute("mass", false, "Float", 8);
+    x += attribute("velocity", true, "Float", 8);
+    if (f.omega) x += attribute("angular_velocity", true, "Float", 8);
+    if (f.material) x += attribute("material", false, "Int", 4);
+    x += "      </Grid>\n";
+  }
+  x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  std::ofstream out(target, std::ios::binary | std::ios::trunc);
+  out << x;
+  out.close();
+  if (!out) throw std::runtime_error(target.string() + ": cannot write the XDMF sidecar");
+}
+
+// ---------------------------------------------------------------- reader
+
+class RunFileReader final : public FrameReader {
+ public:
+  RunFileReader(const fs::path& path, const ReadOptions& options) : path_(path), file_(path.string()) {
+    OpenedRun r = open_run(path, false);
+    file_id_ = std::move(r.file);
+    frames_ = std::move(r.frames);
+    count_ = r.count;
+    setup_ = options.setup ? *options.setup : read_setup(file_id_.get(), file_);
+  }
+  bool next(analysis::Frame& out) override {
+    if (next_ >= count_) return false;
+    const long index = next_++;
+    read_frame(frames_.get(), index, file_, &out);
+    out.setup = setup_;
+    try {
+      out.validate(file_);
+    } catch (const InputError& e) {
+      throw InputError(file_, 0, "/frames/" + frame_name(index) + "/" + e.field(), e.message(), e.value());
+    }
+    return true;
+  }
+  [[nodiscard]] const fs::path& path() const override { return path_; }
+  [[nodiscard]] long frame_count() const override { return count_; }
+
+ private:
+  fs::path path_;
+  std::string file_;
+  H5Id file_id_;
+  H5Id frames_;
+  long count_ = 0;
+  long next_ = 0;
+  analysis::SetupMeta setup_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- writer
+
+struct RunFileWriter::Impl {
+  fs::path path;
+  fs::path partial;
+  std::string file;  // the partial file's name, for messages
+  RunFileOptions options;
+  H5Id file_id;
+  H5Id frames;
+  std::vector<FrameInfo> records;
+  bool closed = false;
+};
+
+RunFileWriter::RunFileWriter(const fs::path& path, const analysis::SetupMeta& setup)
+    : RunFileWriter(path, setup, RunFileOptions{}) {}
+
+RunFileWriter::RunFileWriter(const fs::path& path, const analysis::SetupMeta& setup, const RunFileOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  detail::silence_hdf5();
+  if (options.compression < 0 || options.compression > 9) {
+    throw std::invalid_argument("RunFileOptions::compression must be 0..9, got " + std::to_string(options.compression));
+  }
+  Impl& m = *impl_;
+  m.path = path;
+  m.partial = with_suffix(path, ".partial");
+  m.file = m.partial.string();
+  m.options = options;
+  m.file_id = H5Id(H5Fcreate(m.file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (!m.file_id.valid()) write_fail(m.file, "cannot create the run file");
+  const hid_t f = m.file_id.get();
+  write_attr(f, "", "format", std::string(kFormatName), m.file);
+  write_attr(f, "", "version", kVersion, m.file);
+  write_attr(f, "", "software", std::string("flowlayer"), m.file);
+  {
+    H5Id g(H5Gcreate2(f, "setup", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.valid()) write_fail(m.file, "cannot create group '/setup'");
+    const std::string w = "/setup";
+    write_attr(g.get(), w, "kind", setup.kind, m.file);
+    write_attr(g.get(), w, "drum_radius", setup.drum_radius, m.file);
+    write_attr(g.get(), w, "drum_center_x", setup.drum_center_x, m.file);
+    write_attr(g.get(), w, "drum_center_z", setup.drum_center_z, m.file);
+    write_attr(g.get(), w, "ledge_axis", setup.ledge_axis, m.file);
+    write_attr(g.get(), w, "ledge_position", setup.ledge_position, m.file);
+    write_attr(g.get(), w, "ledge_sign", setup.ledge_sign, m.file);
+    write_attr(g.get(), w, "gravity", setup.gravity, m.file);
+    write_string_dataset(g.get(), w, "setup_toml", setup.setup_text, m.file);
+  }
+  m.frames = H5Id(H5Gcreate2(f, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!m.frames.valid()) write_fail(m.file, "cannot create group '/frames'");
+  if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush");
+}
+
+RunFileWriter::RunFileWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+RunFileWriter::~RunFileWriter() {
+  if (impl_ && !impl_->closed) {
+    // Keep the partial file consistent on disk; the final path is left untouched.
+    impl_->frames.reset();
+    impl_->file_id.reset();
+  }
+}
+
+RunFileWriter::RunFileWriter(RunFileWriter&&) noexcept = default;
+RunFileWriter& RunFileWriter::operator=(RunFileWriter&&) noexcept = default;
+
+long RunFileWriter::frames_written() const { return static_cast<long>(impl_->records.size()); }
+const fs::path& RunFileWriter::path() const { return impl_->path; }
+
+void RunFileWriter::append(const analysis::Frame& frame) {
+  Impl& m = *impl_;
+  if (m.closed) throw std::logic_error(m.path.string() + ": append() after close()");
+  const std::size_t n = frame.size();
+  if (n == 0) {
+    throw std::invalid_argument(m.path.string() + ": frame at time " + std::to_string(frame.time) +
+                                " has no particles; run files hold no empty frames");
+  }
+  frame.validate(m.path.string());
+  const long index = static_cast<long>(m.records.size());
+  const std::string name = frame_name(index);
+  const std::string gpath = "/frames/" + name;
+  H5Id g(H5Gcreate2(m.frames.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) write_fail(m.file, "cannot create group '" + gpath + "'");
+  try {
+    const auto nn = static_cast<hsize_t>(n);
+    const int level = m.options.compression;
+    write_attr(g.get(), gpath, "time", frame.time, m.file);
+    write_attr(g.get(), gpath, "step", frame.step, m.file);
+    write_array(g.get(), gpath, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, frame.id.data(), nn, 1, level, m.file);
+    write_array(g.get(), gpath, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.position.data(), nn, 3, level,
+                m.file);
+    write_array(g.get(), gpath, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.velocity.data(), nn, 3, level,
+                m.file);
+    if (frame.angular_velocity) {
+      write_array(g.get(), gpath, "angular_velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.angular_velocity->data(),
+                  nn, 3, level, m.file);
+    }
+    write_array(g.get(), gpath, "diameter", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.diameter.data(), nn, 1, level,
+                m.file);
+    write_array(g.get(), gpath, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.mass.data(), nn, 1, level, m.file);
+    if (!frame.material.empty()) {
+      write_array(g.get(), gpath, "material", H5T_STD_I32LE, H5T_NATIVE_INT32, frame.material.data(), nn, 1, level,
+                  m.file);
+    }
+    g.reset();
+    if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush after " + gpath);
+  } catch (...) {
+    g.reset();
+    H5Ldelete(m.frames.get(), name.c_str(), H5P_DEFAULT);  // do not leave a half-written frame behind
+    H5Eclear2(H5E_DEFAULT);
+    throw;
+  }
+  m.records.push_back(FrameInfo{frame.time, frame.step, static_cast<hsize_t>(n), frame.angular_velocity.has_value(),
+                                !frame.material.empty()});
+}
+
+void RunFileWriter::close() {
+  Impl& m = *impl_;
+  if (m.closed) return;
+  m.frames.reset();
+  if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush");
+  if (!m.file_id.reset()) write_fail(m.file, "cannot close");
+  const fs::path xdmf = xdmf_sidecar_path(m.path);
+  const fs::path xdmf_partial = with_suffix(xdmf, ".partial");
+  write_xdmf(xdmf_partial, m.path.filename().string(), m.records);
+  std::error_code ec;
+  fs::rename(m.partial, m.path, ec);
+  if (ec) throw std::runtime_error(m.file + ": cannot rename onto " + m.path.string() + ": " + ec.message());
+  fs::rename(xdmf_partial, xdmf, ec);
+  if (ec)
+    throw std::runtime_error(xdmf_partial.string() + ": cannot rename onto " + xdmf.string() + ": " + ec.message());
+  m.closed = true;
+}
+
+RunFileWriter RunFileWriter::resume(const fs::path& path, long keep_frames, const RunFileOptions& options) {
+  detail::silence_hdf5();
+  auto m = std::make_unique<Impl>();
+  fs::path final_path = path;
+  if (final_path.extension() == ".partial") final_path.replace_extension();
+  m->path = final_path;
+  m->partial = with_suffix(final_path, ".partial");
+  m->file = m->partial.string();
+  m->options = options;
+  std::error_code ec;
+  if (!fs::exists(m->partial, ec)) {
+    if (!fs::exists(final_path, ec)) {
+      throw InputError(final_path.string(), 0, "", "no run file to resume (neither it nor its .partial exists)");
+    }
+    fs::copy_file(final_path, m->partial, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw std::runtime_error(final_path.string() + ": cannot copy to " + m->file + ": " + ec.message());
+  }
+  OpenedRun r = open_run(m->partial, true);
+  if (keep_frames < 0) keep_frames = r.count;
+  if (keep_frames > r.count) {
+    throw InputError(m->file, 0, "/frames",
+                     "has only " + std::to_string(r.count) + " frames, cannot keep " + std::to_string(keep_frames));
+  }
+  for (long i = 0; i < keep_frames; ++i) m->records.push_back(read_frame(r.frames.get(), i, m->file, nullptr));
+  // Delete every later frame group (and anything else that is not a kept frame).
+  std::vector<std::string> names;
+  H5Literate(
+      r.frames.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+        return 0;
+      },
+      &names);
+  for (const std::string& name : names) {
+    char* end = nullptr;
+    const long idx = std::strtol(name.c_str(), &end, 10);
+    if (end != nullptr && *end == '\0' && idx >= 0 && idx < keep_frames && name == frame_name(idx)) continue;
+    if (H5Ldelete(r.frames.get(), name.c_str(), H5P_DEFAULT) < 0) {
+      write_fail(m->file, "cannot delete '/frames/" + name + "'");
+    }
+  }
+  if (H5Fflush(r.file.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m->file, "cannot flush");
+  m->file_id = std::move(r.file);
+  m->frames = std::move(r.frames);
+  return RunFileWriter(std::move(m));
+}
+
+std::unique_ptr<FrameReader> open_run_file(const fs::path& path, const ReadOptions& options) {
+  return std::make_unique<RunFileReader>(path, options);
+}
+
+fs::path xdmf_sidecar_path(const fs::path& run_file) { return with_suffix(run_file, ".xdmf"); }
+
+}  // namespace fl::io

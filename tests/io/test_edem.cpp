@@ -1,0 +1,107 @@
+// EDEM CSV exports: frames grouped by time, header names with units, semicolons and decimal commas.
+#include "analysis/io/edem.hpp"
+
+#include "analysis/io/error.hpp"
+#include "analysis/io/reader.hpp"
+#include "io_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fl::io::test {
+namespace {
+
+using analysis::Frame;
+
+class Edem : public TempDir {};
+
+TEST_F(Edem, RowsAreGroupedIntoFramesByTime) {
+  auto r = open_frames(data("edem_two_frames.csv"));
+  Frame f;
+  ASSERT_TRUE(r->next(f));
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f.time, 0.1);
+  EXPECT_EQ(f.step, -1);
+  EXPECT_EQ(f.id, (std::vector<std::int64_t>{1, 2}));
+  EXPECT_EQ(f.material, (std::vector<std::int32_t>{1, 2}));
+  EXPECT_EQ(f.position(1, 0), -0.004);
+  EXPECT_EQ(f.velocity(1, 2), 0.05);
+  ASSERT_TRUE(f.angular_velocity.has_value());
+  EXPECT_EQ((*f.angular_velocity)(1, 2), -4.0);
+  EXPECT_EQ(f.diameter[1], 0.0015);
+  EXPECT_EQ(f.mass[1], 4.1e-6);
+  ASSERT_TRUE(r->next(f));
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f.time, 0.2);
+  EXPECT_EQ(f.id, (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_EQ(f.position(1, 0), -0.0041);
+  EXPECT_EQ(f.position(2, 2), 0.01);
+  EXPECT_FALSE(r->next(f));
+}
+
+TEST_F(Edem, SemicolonsDecimalCommasUnitsRadiusAndTypeNames) {
+  EXPECT_EQ(detect_format(data("edem_semicolon_mm.csv")), Format::EdemCsv);
+  auto r = open_frames(data("edem_semicolon_mm.csv"));
+  Frame f;
+  ASSERT_TRUE(r->next(f));  // no Time column: one frame at t = 0
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f.time, 0.0);
+  EXPECT_DOUBLE_EQ(f.position(0, 0), 0.0015);
+  EXPECT_DOUBLE_EQ(f.position(0, 2), -0.00325);
+  EXPECT_DOUBLE_EQ(f.position(1, 1), 0.0055);
+  EXPECT_DOUBLE_EQ(f.velocity(0, 0), 0.01);
+  EXPECT_DOUBLE_EQ(f.velocity(0, 2), -0.02);
+  EXPECT_DOUBLE_EQ(f.diameter[0], 0.001);   // radius 0.5 mm
+  EXPECT_DOUBLE_EQ(f.diameter[1], 0.0015);  // radius 0.75 mm
+  EXPECT_DOUBLE_EQ(f.mass[0], 1.2e-6);      // 0.0012 g
+  EXPECT_DOUBLE_EQ(f.mass[1], 4.1e-6);
+  EXPECT_FALSE(f.angular_velocity.has_value());
+  // text types are numbered 1, 2, ... in order of first appearance
+  EXPECT_EQ(f.material, (std::vector<std::int32_t>{1, 2, 1}));
+  EXPECT_FALSE(r->next(f));
+}
+
+TEST_F(Edem, ShortNamesWithSpacesAfterAPreambleAndLengthScale) {
+  EXPECT_EQ(detect_format(data("edem_short_names_preamble.csv")), Format::EdemCsv);
+  ReadOptions o;
+  o.length_scale = 1e-3;  // this export is in mm and says so nowhere
+  auto r = open_frames(data("edem_short_names_preamble.csv"), o);
+  Frame f;
+  ASSERT_TRUE(r->next(f));
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.position(1, 0), 0.004);
+  EXPECT_DOUBLE_EQ(f.position(1, 2), 0.006);
+  EXPECT_DOUBLE_EQ(f.diameter[0], 0.001);
+  EXPECT_EQ(f.mass[0], 1e-6);
+  EXPECT_TRUE(f.material.empty());
+  EXPECT_FALSE(r->next(f));
+}
+
+TEST_F(Edem, MassFromDensityWhenTheExportHasNone) {
+  const auto p = tmp("nomass.csv");
+  write_text(p, "Time (ms),ID,X,Y,Z,Vx,Vy,Vz,Diameter (mm)\n5,1,0,0,0,0,0,0,3\n");
+  ReadOptions o;
+  o.density = 1000.0;
+  auto r = open_frames(p, o);
+  Frame f;
+  ASSERT_TRUE(r->next(f));
+  EXPECT_DOUBLE_EQ(f.time, 0.005);
+  EXPECT_DOUBLE_EQ(f.diameter[0], 0.003);
+  EXPECT_NEAR(f.mass[0], 1.4137166941154069e-05, 1e-18);  // 1000 * pi * (3 mm)^3 / 6
+  EXPECT_THROW(open_frames(p), InputError);
+}
+
+TEST_F(Edem, TabsQuotesAndTrailingDelimiter) {
+  const auto p = tmp("tabs.txt");
+  write_text(p,
+             "\"Particle ID\"\t\"Position X\"\t\"Position Y\"\t\"Position Z\"\tVelocity X\tVelocity Y\tVelocity "
+             "Z\tRadius\tMass\t\r\n\"4\"\t1\t2\t3\t0\t0\t0\t0.1\t1\t\r\n");
+  auto r = open_frames(p, Format::EdemCsv);
+  Frame f;
+  ASSERT_TRUE(r->next(f));
+  EXPECT_EQ(f.id, (std::vector<std::int64_t>{4}));
+  EXPECT_EQ(f.position(0, 2), 3.0);
+  EXPECT_EQ(f.diameter[0], 0.2);
+}
+
+}  // namespace
+}  // namespace fl::io::test
