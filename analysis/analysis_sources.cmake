@@ -1,5 +1,9 @@
+# Algorithm 1 (flowing layer), regimes (inertial number, drum Froude numbers) and the seeded
+# synthetic frames used by tests and benchmarks.
 add_library(flowlayer_analysis
-  analysis_stub.cpp
+  layer.cpp
+  regimes.cpp
+  synthetic.cpp
 )
 target_include_directories(flowlayer_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_analysis PUBLIC flowlayer_frame PRIVATE flowlayer_warnings)
