@@ -90,6 +90,24 @@ TEST_F(Edem, MassFromDensityWhenTheExportHasNone) {
   EXPECT_THROW(open_frames(p), InputError);
 }
 
+TEST_F(Edem, MicrometresDegreesPerSecondAndGrams) {
+  const auto p = tmp("units.csv");
+  write_text(p,
+             "ID,X [\xc2\xb5m],Y [um],Z [cm],Vx [m s^-1],Vy,Vz,Omega X [deg/s],Omega Y [rpm],Omega Z [rad/s],"
+             "Diameter [mm],Mass [mg]\n1,250,-500,2,0.5,0,0,180,60,1,2,4\n");
+  auto r = open_frames(p);
+  analysis::Frame f;
+  ASSERT_TRUE(r->next(f));
+  EXPECT_DOUBLE_EQ(f.position(0, 0), 2.5e-4);
+  EXPECT_DOUBLE_EQ(f.position(0, 1), -5e-4);
+  EXPECT_DOUBLE_EQ(f.position(0, 2), 0.02);
+  EXPECT_DOUBLE_EQ(f.velocity(0, 0), 0.5);
+  EXPECT_DOUBLE_EQ((*f.angular_velocity)(0, 0), 3.141592653589793);  // 180 deg/s
+  EXPECT_DOUBLE_EQ((*f.angular_velocity)(0, 1), 6.283185307179586);  // 60 rpm
+  EXPECT_DOUBLE_EQ(f.diameter[0], 0.002);
+  EXPECT_DOUBLE_EQ(f.mass[0], 4e-6);
+}
+
 TEST_F(Edem, TabsQuotesAndTrailingDelimiter) {
   const auto p = tmp("tabs.txt");
   write_text(p,

@@ -69,17 +69,24 @@ std::string_view unquote(std::string_view s) {
 
 std::string normalize_unit(std::string_view u) {
   std::string r;
-  for (char c : u) {
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const char c = u[i];
     const auto uc = static_cast<unsigned char>(c);
+    // UTF-8: "\xc2\xb7" middle dot (dropped), "\xc2\xb5" / "\xce\xbc" micro (-> 'u').
+    if (i + 1 < u.size()) {
+      const std::string_view two = u.substr(i, 2);
+      if (two == "\xc2\xb7") {
+        ++i;
+        continue;
+      }
+      if (two == "\xc2\xb5" || two == "\xce\xbc") {
+        r.push_back('u');
+        ++i;
+        continue;
+      }
+    }
     if (std::isspace(uc) || c == '^' || c == '*' || c == '.') continue;
-    r += static_cast<char>(std::tolower(uc));
-  }
-  // "·" (UTF-8 middle dot) and "µ"/"μ" (micro) arrive as multi-byte sequences.
-  for (const char* dot : {"\xc2\xb7"}) {
-    for (std::size_t p; (p = r.find(dot)) != std::string::npos;) r.erase(p, 2);
-  }
-  for (const char* micro : {"\xc2\xb5", "\xce\xbc"}) {
-    for (std::size_t p; (p = r.find(micro)) != std::string::npos;) r.replace(p, 2, "u");
+    r.push_back(static_cast<char>(std::tolower(uc)));
   }
   return r;
 }
