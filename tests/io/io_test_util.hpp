@@ -18,8 +18,11 @@ class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("flowlayer_io_" + std::string(info->test_suite_name()) + "_" + info->name());
+    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';  // parameterised tests: "Suite/Name/0"
+    }
+    dir_ = std::filesystem::temp_directory_path() / ("flowlayer_io_" + name);
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
