@@ -11,9 +11,11 @@
 // (elastic + damping) -> tangential (spring + damping, Coulomb cap) -> rolling.
 //
 // Choices the paper leaves open are explicit options of ContactLaw (defaults in brackets):
-//  * attractive_normal [false]: the damped normal force F_n = F_n^k + F_n^d (eq. 1) may turn
-//    negative at the end of an impact. Off: F_n is clamped at 0 (no cohesion in a
-//    cohesionless model). LIGGGHTS' default allows it (limitForce off).
+//  * attractive_normal [true]: the damped normal force F_n = F_n^k + F_n^d (eq. 1) may turn
+//    negative at the end of an impact, as eq. 1 is written (and LIGGGHTS' default,
+//    limitForce off). Only then does eq. 7 give the rebound restitution e (within 0.2 %,
+//    tests/dem/test_contact_normal.cpp); clamping F_n at 0 raises it (e = 0.5 -> 0.55). With
+//    the clamp, use restitution_mapping = Thornton2013 to recover e.
 //  * tangential_damping [true]: eq. 6 is applied while sticking; never while sliding.
 //  * history_keep_magnitude [true]: the tangential spring is rotated into the current
 //    tangent plane keeping its length (LIGGGHTS only projects, which shrinks it).
@@ -33,6 +35,7 @@
 #include "dem/vec.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace fl::dem {
 
@@ -45,6 +48,7 @@ enum class RestitutionMapping {
 
 /// Critical damping ratio beta of eq. 7 (positive for e < 1, zero for e = 1).
 inline double beta_from_restitution(double e, RestitutionMapping mapping = RestitutionMapping::LogFormula) {
+  if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument("coefficient of restitution e must be in (0, 1]");
   if (e >= 1.0) return 0.0;
   if (mapping == RestitutionMapping::LogFormula) {
     const double l = std::log(e);
@@ -53,6 +57,9 @@ inline double beta_from_restitution(double e, RestitutionMapping mapping = Resti
   // Thornton et al. (2013), as used in yade's Chung–Ooi scripts (shared/notes/physics-facts.md §3.4).
   // The fit gives the damping ratio for c_n = 2 beta sqrt(m* k_n) with the tangent stiffness;
   // our damping carries the extra sqrt(5/6), so divide it out.
+  // The fit does not reach beta = 0 at e = 1; above e = 0.93 eq. 7 is within 0.25 % of the
+  // target without attraction, so use it there.
+  if (e > 0.93) return beta_from_restitution(e, RestitutionMapping::LogFormula);
   static constexpr double h[10] = {-6.918798, -16.41105, 146.8049,  -796.4559, 2928.711,
                                    -7206.864, 11494.29,  -11342.18, 6276.757,  -1489.915};
   double poly = h[9];
@@ -64,7 +71,7 @@ inline double beta_from_restitution(double e, RestitutionMapping mapping = Resti
 
 /// Options of the contact model: see the header comment for what each one decides.
 struct ContactLaw {
-  bool attractive_normal = false;
+  bool attractive_normal = true;
   bool tangential_damping = true;
   bool history_keep_magnitude = true;
   RollingModel rolling = RollingModel::C;

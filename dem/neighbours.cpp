@@ -23,8 +23,7 @@ int cell_coord(double x, double lo, double inv_size, int n) {
 }
 }  // namespace
 
-void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain,
-                          double skin) {
+void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin) {
   const std::size_t n = x.size();
   skin_ = skin;
   ++builds_;

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace fl::dem {
 
@@ -36,8 +37,8 @@ void System::set_interaction(int a, int b, const Interaction& i) {
   if (a < 0 || b < 0 || a >= n || b >= n)
     throw std::out_of_range("set_interaction: material index " + std::to_string(a) + "/" + std::to_string(b) +
                             " out of range (" + std::to_string(n) + " materials)");
-  i.validate("'" + materials_[static_cast<std::size_t>(a)].name + "'-'" +
-             materials_[static_cast<std::size_t>(b)].name + "'");
+  i.validate("'" + materials_[static_cast<std::size_t>(a)].name + "'-'" + materials_[static_cast<std::size_t>(b)].name +
+             "'");
   table_.set(static_cast<std::size_t>(a), static_cast<std::size_t>(b), i);
   prepared_ = false;
 }
@@ -135,7 +136,7 @@ void System::transfer_history(const std::vector<std::uint32_t>& old_i, const std
   }
 }
 
-void System::rebuild_neighbours() {
+void System::rebuild_neighbours(bool force_sort) {
   const double r_min = p_.size() ? *std::min_element(p_.radius.begin(), p_.radius.end()) : 0.0;
   const double skin = cfg_.skin_fraction * 2.0 * r_min;
   // Keep the old list's live contacts for the transfer.
@@ -144,8 +145,8 @@ void System::rebuild_neighbours() {
   if (old_state.size() != old_i.size()) old_state.assign(old_i.size(), ContactState{});
 
   nlist_.build(p_.position, p_.radius, cfg_.domain, skin);
-  const bool sort_now = cfg_.sort_every_builds > 0 && (nlist_.builds() % static_cast<std::size_t>(
-                                                                             cfg_.sort_every_builds)) == 1;
+  const bool sort_now = force_sort || (cfg_.sort_every_builds > 0 &&
+                                       (nlist_.builds() % static_cast<std::size_t>(cfg_.sort_every_builds)) == 1);
   if (sort_now && p_.size() > 1) {
     // Cell-ordered storage: particles of one cell are contiguous (stable within a cell).
     std::vector<std::size_t> order(p_.size());
@@ -195,7 +196,7 @@ void System::remove_particles(const std::vector<char>& remove) {
 void System::compute_forces() {
   const std::size_t n = p_.size();
   const std::size_t nm = materials_.size();
-  const auto nthreads = static_cast<int>(thread_force_.size());
+  const int nthreads = active_threads();
   const std::size_t npairs = nlist_.pair_count();
   const auto& pi = nlist_.pair_i();
   const auto& pj = nlist_.pair_j();
@@ -246,7 +247,8 @@ void System::compute_forces() {
       g.arm_j = rad[j] - 0.5 * g.delta;
       const Vec3 v_rel = v[i] - v[j] - (g.arm_i * w[i] + g.arm_j * w[j]).cross(g.n);
       const Vec3 w_rel = w[i] - w[j];
-      const PairConstants& pc = pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(mat[j])];
+      const PairConstants& pc =
+          pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(mat[j])];
       const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, state[k]);
       F[i] += out.force_i;
       F[j] -= out.force_i;
@@ -310,9 +312,17 @@ void System::compute_forces() {
   stats_.wall_contacts = wall_contacts;
 }
 
+int System::active_threads() const {
+  // Small systems run serially: a parallel region costs more than it saves below ~1000
+  // particles per thread (and oversubscribed barriers are very slow).
+  const auto max_threads = static_cast<int>(thread_force_.size());
+  const auto by_size = static_cast<int>(p_.size() / 1000);
+  return std::clamp(by_size, 1, std::max(1, max_threads));
+}
+
 void System::step() {
   if (!prepared_) prepare();
-  const auto nthreads = static_cast<int>(thread_force_.size());
+  const int nthreads = active_threads();
   if (!forces_valid_) {
     if (force_rebuild_ || nlist_.needs_rebuild(p_.position, cfg_.domain)) rebuild_neighbours();
     if (pair_state_.size() != nlist_.pair_count()) pair_state_.assign(nlist_.pair_count(), ContactState{});
@@ -347,6 +357,33 @@ void System::run_until(double t) {
   if (dt_ <= 0.0) throw std::logic_error("system: set a time step before running");
   const auto steps = static_cast<std::int64_t>(std::llround((t - time_) / dt_));
   for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+void System::rebuild_neighbours_now(bool sort) {
+  if (!prepared_) prepare();
+  rebuild_neighbours(sort);
+  forces_valid_ = false;
+}
+
+std::vector<System::ContactRecord> System::pair_history() const {
+  std::vector<ContactRecord> out;
+  const auto& pi = nlist_.pair_i();
+  const auto& pj = nlist_.pair_j();
+  for (std::size_t k = 0; k < pair_state_.size() && k < pi.size(); ++k) {
+    const ContactState& s = pair_state_[k];
+    if (s.shear.isZero(0.0) && s.roll_torque.isZero(0.0)) continue;
+    ContactRecord r{p_.id[pi[k]], p_.id[pj[k]], s};
+    if (r.id_a > r.id_b) {
+      std::swap(r.id_a, r.id_b);
+      r.state.shear = -r.state.shear;
+      r.state.roll_torque = -r.state.roll_torque;
+    }
+    out.push_back(r);
+  }
+  std::sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {
+    return std::tie(a.id_a, a.id_b) < std::tie(b.id_a, b.id_b);
+  });
+  return out;
 }
 
 double System::kinetic_energy() const {

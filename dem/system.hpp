@@ -82,9 +82,20 @@ class System {
   /// overlap exceeds the given fraction of the smaller radius (an unstable time step).
   void check_stable(double max_overlap_fraction = 0.5) const;
 
+  /// A live pair contact's history keyed by particle ids (id_a < id_b; the state is "a
+  /// relative to b"). Used to check history transfer and to write checkpoints.
+  struct ContactRecord {
+    std::int64_t id_a = 0, id_b = 0;
+    ContactState state;
+  };
+  [[nodiscard]] std::vector<ContactRecord> pair_history() const;
+  /// Rebuild the neighbour list now (optionally re-sorting particles by cell).
+  void rebuild_neighbours_now(bool sort);
+
  private:
   void prepare();
-  void rebuild_neighbours();
+  [[nodiscard]] int active_threads() const;
+  void rebuild_neighbours(bool force_sort = false);
   void compute_forces();
   void transfer_history(const std::vector<std::uint32_t>& old_i, const std::vector<std::uint32_t>& old_j,
                         const std::vector<ContactState>& old_state, const std::vector<std::size_t>* inverse);

@@ -89,7 +89,8 @@ Wall Wall::rectangle(std::string name, const Vec3& center, const Vec3& normal, c
   w.point_ = center;
   w.normal_ = normal.normalized();
   w.u_ = (u - u.dot(w.normal_) * w.normal_).normalized();
-  if (!(half_u > 0.0 && half_v > 0.0)) throw std::invalid_argument("rectangle wall '" + w.name_ + "': half extents must be > 0");
+  if (!(half_u > 0.0 && half_v > 0.0))
+    throw std::invalid_argument("rectangle wall '" + w.name_ + "': half extents must be > 0");
   w.half_u_ = half_u;
   w.half_v_ = half_v;
   w.material_ = material;
@@ -151,9 +152,7 @@ void Wall::update(double t) {
   }
 }
 
-Vec3 Wall::velocity_at(const Vec3& p) const {
-  return cur_translation_velocity_ + cur_omega_.cross(p - cur_pivot_);
-}
+Vec3 Wall::velocity_at(const Vec3& p) const { return cur_translation_velocity_ + cur_omega_.cross(p - cur_pivot_); }
 
 Vec3 Wall::angular_velocity() const { return cur_omega_; }
 

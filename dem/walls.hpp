@@ -39,11 +39,11 @@ class Schedule {
 struct Kinematics {
   enum class Type { Fixed, Rotation, Translation };
   Type type = Type::Fixed;
-  Vec3 axis_point = Vec3::Zero();   ///< rotation: a point on the axis
-  Vec3 axis = Vec3::UnitY();        ///< rotation: axis direction (normalised on use)
-  Schedule omega;                   ///< rotation: angular speed [rad/s] about `axis` (right hand)
-  Vec3 direction = Vec3::UnitZ();   ///< translation: direction (normalised on use)
-  Schedule speed;                   ///< translation: speed [m/s] along `direction`
+  Vec3 axis_point = Vec3::Zero();  ///< rotation: a point on the axis
+  Vec3 axis = Vec3::UnitY();       ///< rotation: axis direction (normalised on use)
+  Schedule omega;                  ///< rotation: angular speed [rad/s] about `axis` (right hand)
+  Vec3 direction = Vec3::UnitZ();  ///< translation: direction (normalised on use)
+  Schedule speed;                  ///< translation: speed [m/s] along `direction`
 
   static Kinematics fixed() { return {}; }
   static Kinematics rotation(const Vec3& point, const Vec3& axis, Schedule omega);
@@ -51,9 +51,9 @@ struct Kinematics {
 };
 
 struct WallContact {
-  Vec3 n;                ///< unit normal from the wall to the particle centre
-  double delta = 0.0;    ///< overlap > 0
-  Vec3 point;            ///< contact point (on the wall surface)
+  Vec3 n;              ///< unit normal from the wall to the particle centre
+  double delta = 0.0;  ///< overlap > 0
+  Vec3 point;          ///< contact point (on the wall surface)
 };
 
 class Wall {

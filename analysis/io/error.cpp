@@ -1,21 +1,21 @@
 #include "analysis/io/error.hpp"
 
-#include <string_view>
+#include <sstream>
 #include <utility>
 
 namespace fl {
 namespace {
 std::string compose(const std::string& file, long line, const std::string& field, const std::string& message,
                     const std::string& value) {
-  // Built with append() only: GCC 12 gives a false -Wrestrict warning for operator+ chains here.
-  std::string s;
-  s.append(file.empty() ? std::string_view("<input>") : std::string_view(file));
-  if (line > 0) s.append(":").append(std::to_string(line));
-  s.append(": ");
-  if (!field.empty()) s.append("field '").append(field).append("': ");
-  s.append(message);
-  if (!value.empty()) s.append(" (value '").append(value).append("')");
-  return s;
+  // A stream, not string concatenation: GCC 12 gives a false -Wrestrict warning for the latter.
+  std::ostringstream os;
+  os << (file.empty() ? std::string("<input>") : file);
+  if (line > 0) os << ':' << line;
+  os << ": ";
+  if (!field.empty()) os << "field '" << field << "': ";
+  os << message;
+  if (!value.empty()) os << " (value '" << value << "')";
+  return os.str();
 }
 }  // namespace
 

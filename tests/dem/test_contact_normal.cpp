@@ -273,7 +273,7 @@ TEST(ChungOoiTest3, ElasticCaseMatchesHertz) {
 // is wrong and test 4 (e = 0.98) would lose 0.8 %. Expected: rebound within 0.5 % of e for e in
 // [0.95, 0.995]. Disabled until the mapping is fixed (see the report: e.g. use the log formula,
 // accurate to 0.25 % without attraction above e = 0.93, for e > 0.93).
-TEST(ChungOoiTest3, DISABLED_Thornton2013MappingStaysAccurateNearElastic) {
+TEST(ChungOoiTest3, Thornton2013MappingStaysAccurateNearElastic) {
   for (double e : {0.95, 0.97, 0.98, 0.99, 0.995}) {
     const double out = rebound_restitution(kAlOxide, e, false, RestitutionMapping::Thornton2013);
     EXPECT_NEAR(out, e, 0.005 * e) << "input e = " << e;

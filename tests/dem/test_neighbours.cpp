@@ -1,0 +1,89 @@
+// Every neighbour structure equals a brute-force N^2 search, periodic images included.
+#include "dem/neighbours.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+using namespace fl::dem;
+
+namespace {
+struct Cloud {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+};
+Cloud random_cloud(std::size_t n, const Domain& d, std::uint64_t seed, double rmin, double rmax) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Cloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = d.lo[k] + (d.hi[k] - d.lo[k]) * u(rng);
+    c.x.push_back(p);
+    c.r.push_back(rmin + (rmax - rmin) * u(rng));
+  }
+  return c;
+}
+std::set<std::pair<std::uint32_t, std::uint32_t>> as_set(const NeighbourList& nl) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  for (std::size_t k = 0; k < nl.pair_count(); ++k) s.emplace(nl.pair_i()[k], nl.pair_j()[k]);
+  return s;
+}
+}  // namespace
+
+class NeighbourPeriodicity : public ::testing::TestWithParam<std::array<bool, 3>> {};
+
+TEST_P(NeighbourPeriodicity, CellListEqualsBruteForce) {
+  Domain d;
+  d.lo = Vec3(0.0, -0.01, 0.0);
+  d.hi = Vec3(0.03, 0.01, 0.025);
+  d.periodic = GetParam();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Cloud c = random_cloud(1500, d, seed, 0.0004, 0.0018);
+    const double skin = 0.0003;
+    NeighbourList nl;
+    nl.build(c.x, c.r, d, skin);
+    const auto bf = brute_force_pairs(c.x, c.r, d, skin);
+    const std::set<std::pair<std::uint32_t, std::uint32_t>> expected(bf.begin(), bf.end());
+    EXPECT_EQ(bf.size(), expected.size());
+    EXPECT_EQ(nl.pair_count(), expected.size()) << "duplicates or misses";
+    EXPECT_EQ(as_set(nl), expected);
+    for (std::size_t k = 0; k < nl.pair_count(); ++k) EXPECT_LT(nl.pair_i()[k], nl.pair_j()[k]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllAxes, NeighbourPeriodicity,
+                         ::testing::Values(std::array<bool, 3>{false, false, false},
+                                           std::array<bool, 3>{true, false, false},
+                                           std::array<bool, 3>{false, true, false},
+                                           std::array<bool, 3>{false, false, true},
+                                           std::array<bool, 3>{true, true, true}));
+
+TEST(Neighbours, PeriodicImagePairAcrossTheBoundaryIsFound) {
+  Domain d;
+  d.lo = Vec3::Zero();
+  d.hi = Vec3(0.02, 0.02, 0.02);
+  d.periodic = {false, true, false};
+  const std::vector<Vec3> x{Vec3(0.01, 0.0005, 0.01), Vec3(0.01, 0.0195, 0.01)};  // 1 mm apart through y
+  const std::vector<double> r{0.0006, 0.0006};
+  NeighbourList nl;
+  nl.build(x, r, d, 0.0001);
+  ASSERT_EQ(nl.pair_count(), 1u);
+  EXPECT_NEAR(d.delta(x[0], x[1]).y(), 0.001, 1e-12);
+}
+
+TEST(Neighbours, NeedsRebuildAfterHalfSkinDisplacement) {
+  Domain d;
+  d.lo = Vec3::Zero();
+  d.hi = Vec3::Constant(0.01);
+  std::vector<Vec3> x{Vec3::Constant(0.005)};
+  const std::vector<double> r{0.001};
+  NeighbourList nl;
+  nl.build(x, r, d, 0.0002);
+  x[0].x() += 0.000099;
+  EXPECT_FALSE(nl.needs_rebuild(x, d));
+  x[0].x() += 0.000002;
+  EXPECT_TRUE(nl.needs_rebuild(x, d));
+}

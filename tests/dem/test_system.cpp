@@ -1,0 +1,174 @@
+// The integrator and system: Rayleigh step, energy, moving walls carrying particles,
+// deterministic runs, contact history surviving neighbour rebuilds and re-sorting.
+#include "dem/setups/drum.hpp"
+#include "dem/system.hpp"
+#include "dem/timestep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+using namespace fl::dem;
+
+namespace {
+Material nabh4() { return Material{"NaBH4", 1047.0, 33e6, 0.227}; }
+}  // namespace
+
+TEST(TimeStep, PaperPsdGivesTable5And7Steps) {
+  // Tables 5 and 7: 40 % -> 3.31e-6 s, 60 % -> 4.97e-6 s for the smallest particle of Table 4
+  // (scale 0.459 x 1.862 mm) with rho = 1047, G = 33 MPa, nu = 0.227.
+  SystemConfig cfg;
+  System s(cfg);
+  const int m = s.add_material(nabh4());
+  const double r_min = 0.5 * Psd::paper_nabh4().min_diameter();
+  EXPECT_NEAR(r_min, 0.5 * 0.459 * 1.862e-3, 1e-15);
+  s.set_timestep_fraction(0.4, r_min, m);
+  EXPECT_NEAR(s.dt(), 3.31e-6, 0.005e-6);
+  s.set_timestep_fraction(0.6, r_min, m);
+  EXPECT_NEAR(s.dt(), 4.97e-6, 0.005e-6);
+}
+
+TEST(TimeStep, UnstableFractionIsRefusedWithTheValue) {
+  System s{SystemConfig{}};
+  const int m = s.add_material(nabh4());
+  try {
+    s.set_timestep_fraction(1.5, 4e-4, m);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1.5"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Materials, ImpossibleValuesAreNamed) {
+  System s{SystemConfig{}};
+  try {
+    s.add_material(Material{"sand", 2600.0, -1.0, 0.3});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("shear_modulus"), std::string::npos) << e.what();
+  }
+  const int m = s.add_material(nabh4());
+  EXPECT_THROW(s.set_interaction(m, m, Interaction{1.5, 0.5, 0.1}), std::invalid_argument);
+}
+
+TEST(System, ElasticBouncesConserveEnergy) {
+  SystemConfig cfg;
+  cfg.domain.lo = Vec3(-0.05, -0.05, -0.01);
+  cfg.domain.hi = Vec3(0.05, 0.05, 0.1);
+  cfg.law.rolling = RollingModel::None;
+  System s(cfg);
+  const int m = s.add_material(nabh4());
+  const int wm = s.add_material(Material{"steel", 7900.0, 77e9, 0.29});
+  s.set_interaction(m, wm, Interaction{1.0, 0.0, 0.0});
+  s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3::UnitZ(), wm));
+  s.add_particle(Vec3(0.0, 0.0, 0.02), Vec3::Zero(), 0.001, m);
+  s.set_timestep_fraction(0.05, 0.001, m);  // Verlet's energy error is O(dt^2)
+  const auto energy = [&]() {
+    const auto& p = s.particles();
+    return s.kinetic_energy() + p.mass[0] * 9.81 * p.position[0].z();
+  };
+  const double e0 = energy();
+  s.run_until(0.3);  // several bounces (first impact at ~0.06 s)
+  // Compare away from a contact: elastic energy is zero then.
+  while (s.last_stats().wall_contacts > 0) s.step();
+  EXPECT_NEAR(energy() / e0, 1.0, 1e-4);
+  EXPECT_GT(s.particles().position[0].z(), 0.001);
+}
+
+TEST(System, ParticleRestingOnTheRotatingDrumWallIsCarriedWithIt) {
+  // One sphere at the bottom of a drum turning at 1 rpm: with enough wall friction and
+  // rolling resistance it turns with the wall (no slip) for angles below its sliding limit.
+  SystemConfig cfg;
+  cfg.domain.lo = Vec3(-0.05, -0.02, -0.05);
+  cfg.domain.hi = Vec3(0.05, 0.02, 0.05);
+  System s(cfg);
+  const int m = s.add_material(nabh4());
+  const int wm = s.add_material(Material{"steel", 7900.0, 77e9, 0.29});
+  s.set_interaction(m, wm, Interaction{0.5, 0.9, 0.6});
+  const double omega = 2.0 * M_PI / 60.0;
+  const double R = 0.042, r = 0.001;
+  s.add_wall(Wall::cylinder("drum", Vec3::Zero(), Vec3::UnitY(), R, 0.0, wm)
+                 .with_motion(Kinematics::rotation(Vec3::Zero(), Vec3::UnitY(), Schedule::step(0.2, omega))));
+  s.add_particle(Vec3(0.0, 0.0, -(R - r)), Vec3::Zero(), r, m);
+  s.set_timestep_fraction(0.6, r, m);
+  s.run_until(0.2);  // settle on the wall
+  s.run_until(2.2);
+  const Vec3 x = s.particles().position[0];
+  const double phi = std::atan2(x.x(), -x.z());  // angle from the bottom, positive toward +x
+  // The wall turned by omega * 2 s = 0.2094 rad; the bottom moves toward -x.
+  EXPECT_NEAR(phi, -omega * 2.0, 0.02 * omega * 2.0);
+}
+
+namespace {
+std::vector<double> run_small_drum(int threads) {
+  DrumParams p;
+  p.fill_mass = 0.005;  // ~2300 particles: enough for the force loop to use two threads
+  p.fill_rate = 0.1;
+  p.fill_time = p.fill_mass / p.fill_rate;
+  p.settle_time = 0.01;
+  p.rotation_time = 0.01;
+  p.particle.shear_modulus = 3.3e6;
+  p.threads = threads;
+  p.seed = 42;
+  DrumSim sim = build_drum(p);
+  while (sim.system->time() < p.end_time()) {
+    sim.factory->insert_due(*sim.system);
+    sim.system->step();
+  }
+  std::vector<double> out;
+  const auto& pp = sim.system->particles();
+  for (std::size_t i = 0; i < pp.size(); ++i) {
+    out.push_back(static_cast<double>(pp.id[i]));
+    for (int k = 0; k < 3; ++k) out.push_back(pp.position[i][k]);
+    for (int k = 0; k < 3; ++k) out.push_back(pp.velocity[i][k]);
+    for (int k = 0; k < 3; ++k) out.push_back(pp.angular_velocity[i][k]);
+  }
+  return out;
+}
+bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+}  // namespace
+
+TEST(System, SameSeedGivesBitIdenticalFrames) {
+  const auto a = run_small_drum(1), b = run_small_drum(1);
+  ASSERT_GT(a.size(), 2000u * 10u);
+  EXPECT_TRUE(bit_identical(a, b));
+  const auto c = run_small_drum(2), d = run_small_drum(2);
+  EXPECT_TRUE(bit_identical(c, d)) << "two threads must be deterministic too";
+}
+
+TEST(System, ContactHistorySurvivesRebuildAndCellResort) {
+  // A frictional heap: after settling, many contacts carry tangential and rolling history.
+  SystemConfig cfg;
+  cfg.domain.lo = Vec3(-0.01, -0.01, -0.001);
+  cfg.domain.hi = Vec3(0.01, 0.01, 0.03);
+  cfg.domain.periodic = {true, true, false};
+  cfg.sort_every_builds = 0;
+  System s(cfg);
+  const int m = s.add_material(nabh4());
+  s.set_interaction(m, m, Interaction{0.5, 0.6, 0.3});
+  s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3::UnitZ(), m));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.0001, 0.0001);
+  for (int a = 0; a < 10; ++a)  // a jittered lattice: no initial overlaps
+    for (int b = 0; b < 10; ++b)
+      for (int c = 0; c < 3; ++c)
+        s.add_particle(Vec3(-0.009 + 0.002 * a + jitter(rng), -0.009 + 0.002 * b + jitter(rng), 0.002 + 0.002 * c),
+                       Vec3::Zero(), 0.0008, m);
+  s.set_timestep_fraction(0.5, 0.0008, m);
+  s.run_until(0.1);
+  const auto before = s.pair_history();
+  ASSERT_GT(before.size(), 100u);
+  s.rebuild_neighbours_now(true);
+  const auto after = s.pair_history();
+  ASSERT_EQ(before.size(), after.size());
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    EXPECT_EQ(before[k].id_a, after[k].id_a);
+    EXPECT_EQ(before[k].id_b, after[k].id_b);
+    EXPECT_EQ(before[k].state.shear, after[k].state.shear);
+    EXPECT_EQ(before[k].state.roll_torque, after[k].state.roll_torque);
+  }
+}

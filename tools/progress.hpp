@@ -1,0 +1,29 @@
+// flowlayer CLI — progress on long work: a bar on a terminal, periodic lines otherwise.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace fl::tools {
+
+class Progress {
+ public:
+  /// total: the amount of work (e.g. simulated seconds); unit: how it is printed ("s").
+  Progress(std::string label, double total, std::string unit, std::FILE* out = stderr);
+  /// Report that `done` of `total` is complete after `steps` integration steps (or items).
+  void update(double done, long long steps);
+  /// Print the final line.
+  void finish(double done, long long steps);
+
+ private:
+  void print(double done, long long steps, bool final);
+  std::string label_, unit_;
+  double total_;
+  std::FILE* out_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_, last_;
+  double interval_s_;
+};
+
+}  // namespace fl::tools

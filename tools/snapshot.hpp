@@ -1,0 +1,21 @@
+// flowlayer CLI — turning a DEM system into an analysis Frame (the run file's unit).
+#pragma once
+
+#include "analysis/frame.hpp"
+#include "dem/setups/drum.hpp"
+#include "dem/system.hpp"
+
+#include <string>
+
+namespace fl::tools {
+
+/// Copy the system's particles into a Frame (time, step, ids, x, v, omega, d, m, material).
+analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup);
+
+/// Setup metadata of the drum for Algorithm 1's drum filter.
+analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml);
+
+/// The drum parameters as TOML (stored in run files; readable by drum_from_toml).
+std::string drum_to_toml(const dem::DrumParams& p);
+
+}  // namespace fl::tools
