@@ -9,5 +9,10 @@ target_link_libraries(flowlayer_frame PUBLIC Eigen3::Eigen PRIVATE flowlayer_war
 # Readers and writers (run file, LIGGGHTS/LAMMPS dumps, EDEM CSV): see io/CMakeLists.txt.
 add_subdirectory(io)
 
-# Algorithm 1, regimes, KPIs.
+# Algorithm 1, regimes.
 include(analysis_sources.cmake)
+
+# KPIs (drum instrument, statistics, measured data): analysis/kpi/.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpi/CMakeLists.txt)
+  add_subdirectory(kpi)
+endif()

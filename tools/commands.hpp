@@ -7,5 +7,6 @@ namespace fl::tools {
 
 void register_simulate(CLI::App& app);           // cmd_simulate.cpp
 void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, quiver, sweep, regime
+void register_kpi_commands(CLI::App& app);       // cmd_kpi.cpp: kpi, plot
 
 }  // namespace fl::tools

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "flowlayer 0.1.0");
   fl::tools::register_simulate(app);
   fl::tools::register_analysis_commands(app);
+  fl::tools::register_kpi_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
