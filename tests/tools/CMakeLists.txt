@@ -1,1 +1,10 @@
-# tests/tools: filled by the tools work
+# tests/tools: the built `flowlayer` executable on hand-written snapshots and bad files.
+add_executable(test_tools
+  test_cli.cpp
+)
+target_link_libraries(test_tools PRIVATE GTest::gtest_main flowlayer_warnings)
+target_compile_definitions(test_tools PRIVATE
+  FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
+  FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(test_tools flowlayer)
+gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30)

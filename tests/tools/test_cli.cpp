@@ -1,0 +1,343 @@
+// The built `flowlayer` executable on small hand-written snapshots (tests/tools/data) and on bad
+// files. Expected numbers: hand calculation of Algorithm 1 on the 5 particles of the data files
+// (4 moving, 1 at rest; d = 2 mm, so bins of 1..5 d hold all of x' in one or two bins), see the
+// comments at each test.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string exe() {
+  if (const char* e = std::getenv("FLOWLAYER_EXE")) return e;
+  return FLOWLAYER_EXE;
+}
+std::string data(const std::string& name) { return std::string(FLOWLAYER_TEST_DATA) + "/" + name; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Result {
+  int rc = -1;
+  std::string out;
+  std::string err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("flowlayer_cli_") + info->name() + "_" + std::to_string(static_cast<long>(::getpid())));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  Result run(const std::string& args) {
+    const fs::path o = dir_ / "stdout.txt";
+    const fs::path e = dir_ / "stderr.txt";
+    const std::string cmd = "'" + exe() + "' " + args + " >'" + o.string() + "' 2>'" + e.string() + "'";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(o);
+    r.err = slurp(e);
+    return r;
+  }
+  fs::path dir_;
+};
+
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.emplace_back();
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+double num(const std::string& s) { return std::stod(s); }
+
+constexpr const char* kLayerHeader = "time,vmin,vmax,n_flowing,d_mean,v_mean,theta_deg,h,I,regime";
+
+}  // namespace
+
+TEST_F(Cli, EveryVerbHasHelp) {
+  for (const char* verb : {"layer", "quiver", "sweep", "regime"}) {
+    const Result r = run(std::string(verb) + " --help");
+    EXPECT_EQ(r.rc, 0) << verb;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << verb;
+  }
+}
+
+TEST_F(Cli, LayerOnAHandWrittenLiggghtsDump) {
+  // frame 1 (step 1000, dt 1e-5 -> t = 0.01 s): 4 particles at vx = 0.5, one at rest; theta = 0.
+  //  0.1-1.0: n = 4, V = 0.5, z from 0 to 3 mm in one bin: h = 3 mm,
+  //           I = 2.5 * 0.5 * 0.002 / (0.003 sqrt(9.81 * 0.003)) = 4.8576209
+  //  0-1.0:   n = 5, V = 0.4, h = 7 mm, I = 2.5 * 0.4 * 0.002 / (0.007 sqrt(9.81 * 0.007)) = 1.0903061
+  // frame 2 (t = 0.02 s): speeds halved, I halved.
+  const fs::path out = dir_ / "layer.csv";
+  const Result r =
+      run("layer '" + data("layer.liggghts") + "' --dt 1e-5 --intervals 0.1-1.0,0-1.0 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = parse_csv(slurp(out));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(slurp(out).substr(0, slurp(out).find('\n')), kLayerHeader);
+  const double expect_t[] = {0.01, 0.01, 0.02, 0.02};
+  const double expect_n[] = {4, 5, 4, 5};
+  const double expect_v[] = {0.5, 0.4, 0.25, 0.2};
+  const double expect_h[] = {0.003, 0.007, 0.003, 0.007};
+  const double expect_i[] = {4.857620949879645, 1.0903060751131475, 2.4288104749398225, 0.5451530375565737};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& f = rows[k + 1];
+    ASSERT_EQ(f.size(), 10u);
+    EXPECT_NEAR(num(f[0]), expect_t[k], 1e-12);
+    EXPECT_EQ(num(f[3]), expect_n[k]);
+    EXPECT_NEAR(num(f[4]), 0.002, 1e-12);
+    EXPECT_NEAR(num(f[5]), expect_v[k], 1e-9);
+    EXPECT_NEAR(num(f[6]), 0.0, 1e-9);
+    EXPECT_NEAR(num(f[7]), expect_h[k], 1e-9);
+    EXPECT_NEAR(num(f[8]), expect_i[k], 1e-7 * expect_i[k]);
+    EXPECT_EQ(f[9], "gaseous");
+  }
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+}
+
+TEST_F(Cli, LayerOnAHandWrittenEdemCsv) {
+  // velocities (0.3, -0.4) (speed 0.5, theta = atan2(-0.4, 0.3) = -53.130102 deg), one at rest.
+  // x' = 0.6 x - 0.8 z, z' = 0.8 x + 0.6 z. 0.1-1.0: one bin, z' in {0, 1, 2.6, 2.4} mm: h = 2.6 mm,
+  //   I = 2.5 * 0.5 * 0.002 / (0.0026 sqrt(9.81 * 0.0026 * 0.6)) = 7.7726633
+  // 0-1.0: the resting particle lies 6.08 mm downstream: for widths 2, 4, 6 mm it has a bin of its
+  //   own (t = 0), so h_b = 1.3 mm; for 8 and 10 mm one bin (3.56 mm): median 1.3 mm; V = 0.4,
+  //   I = 2.5 * 0.4 * 0.002 / (0.0013 sqrt(9.81 * 0.0013 * 0.6)) = 17.587529
+  const Result r = run("layer '" + data("layer_edem.csv") + "' --intervals 0.1-1.0,0-1.0");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')), kLayerHeader);
+  EXPECT_NEAR(num(rows[1][0]), 0.5, 1e-12);
+  EXPECT_NEAR(num(rows[3][0]), 1.0, 1e-12);
+  EXPECT_NEAR(num(rows[1][6]), -53.13010235415599, 1e-6);
+  EXPECT_NEAR(num(rows[1][7]), 0.0026, 1e-9);
+  EXPECT_NEAR(num(rows[1][8]), 7.772663348325068, 1e-6);
+  EXPECT_NEAR(num(rows[2][7]), 0.0013, 1e-9);
+  EXPECT_NEAR(num(rows[2][8]), 17.58752947673853, 1e-5);
+  EXPECT_NEAR(num(rows[3][8]), 3.886331674162534, 1e-6);
+  EXPECT_NEAR(num(rows[4][8]), 8.793764738369266, 1e-5);
+}
+
+TEST_F(Cli, DensityForDumpsWithoutMassAndUndefinedRowsWithReason) {
+  Result r = run("layer '" + data("nomass.liggghts") + "' --intervals 0.1-1.0");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("mass"), std::string::npos) << r.err;
+  // with a density it reads; the narrow interval 0.9-0.95 holds nobody: undefined with a reason
+  r = run("layer '" + data("nomass.liggghts") + "' --density 1500 --intervals 0.1-1.0,0.9-0.95 --reason");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0].back(), "reason");
+  EXPECT_EQ(rows[1][9], "gaseous");
+  EXPECT_EQ(rows[2][3], "0");
+  EXPECT_EQ(rows[2][9], "undefined");
+  EXPECT_EQ(rows[2][10], "fewer than 2 flowing particles");
+  EXPECT_EQ(rows[2][7], "");  // no h: an empty field, never NaN
+  EXPECT_EQ(r.out.find("nan"), std::string::npos);
+  EXPECT_NE(r.err.find("undefined"), std::string::npos);
+}
+
+TEST_F(Cli, ProfileOptionWritesThicknessAlongTheFlow) {
+  const fs::path prof = dir_ / "profile.csv";
+  const Result r = run("layer '" + data("layer_edem.csv") + "' --intervals 0-1.0 --profile '" + prof.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = parse_csv(slurp(prof));
+  ASSERT_EQ(rows[0].size(), 7u);
+  EXPECT_EQ(slurp(prof).substr(0, slurp(prof).find('\n')), "time,vmin,vmax,bin_width,x_center,n,thickness");
+  // per frame: widths 1 d, 2 d, 3 d (2, 4, 6 mm) all give h_b = 1.3 mm, 4 d and 5 d 3.56 mm; the
+  // median is the third, 3 d = 6 mm: bins {4 particles, t = 2.6 mm} and {1 particle, t = 0}
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_NEAR(num(rows[1][3]), 0.006, 1e-12);
+  EXPECT_EQ(rows[1][5], "4");
+  EXPECT_NEAR(num(rows[1][6]), 0.0026, 1e-9);
+  EXPECT_EQ(rows[2][5], "1");
+  EXPECT_NEAR(num(rows[2][6]), 0.0, 1e-15);
+}
+
+TEST_F(Cli, SweepSummarisesEveryIntervalWithRegimeFractions) {
+  const Result r = run("sweep '" + data("layer.liggghts") + "' --intervals all");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 56u);
+  EXPECT_EQ(rows[0][0], "vmin");
+  EXPECT_EQ(rows[0][10], "quasi_static");
+  EXPECT_EQ(rows[0][11], "dense");
+  EXPECT_EQ(rows[0][12], "gaseous");
+  EXPECT_EQ(rows[0][13], "undefined");
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    double sum = 0;
+    for (int c = 10; c <= 13; ++c) sum += num(rows[k][static_cast<std::size_t>(c)]);
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    EXPECT_EQ(rows[k][2], "2");  // frames
+  }
+  // 0-1.0 (row of a = 0, b = 1.0: the 10th): I = 1.0903 and 0.5452 -> mean 0.8177, all gaseous
+  const auto& r01 = rows[10];
+  EXPECT_EQ(num(r01[0]), 0.0);
+  EXPECT_EQ(num(r01[1]), 1.0);
+  EXPECT_NEAR(num(r01[7]), 0.5 * (1.0903060751131475 + 0.5451530375565737), 1e-6);
+  EXPECT_NEAR(num(r01[8]), 0.5451530375565737, 1e-6);
+  EXPECT_NEAR(num(r01[12]), 1.0, 1e-12);
+  // 0.1-0.2 holds no particle in either frame: fully undefined, statistics empty
+  const auto& r12 = rows[11];
+  EXPECT_EQ(num(r12[0]), 0.1);
+  EXPECT_EQ(num(r12[1]), 0.2);
+  EXPECT_EQ(r12[4], "");
+  EXPECT_NEAR(num(r12[13]), 1.0, 1e-12);
+}
+
+TEST_F(Cli, QuiverGivesPerParticleFlags) {
+  Result r = run("quiver '" + data("layer.liggghts") + "' --interval 0.1-1.0 --frame 1");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "id,x,z,vx,vz,v_norm,flowing");
+  EXPECT_NEAR(num(rows[1][3]), 0.25, 1e-12);  // frame 1 is the second frame: speeds 0.25
+  EXPECT_EQ(rows[1][6], "1");
+  EXPECT_EQ(rows[5][6], "0");  // the particle at rest
+  EXPECT_EQ(num(rows[5][5]), 0.0);
+  r = run("quiver '" + data("layer.liggghts") + "' --interval 0.1-1.0 --frame 5");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--frame"), std::string::npos) << r.err;
+  r = run("quiver '" + data("layer_edem.csv") + "' --time 0.9");  // nearest: t = 1.0
+  ASSERT_EQ(r.rc, 0) << r.err;
+  rows = parse_csv(r.out);
+  EXPECT_NEAR(num(rows[1][3]), 0.15, 1e-12);
+}
+
+TEST_F(Cli, RegimeForThePaperDrum) {
+  // D = 84 mm, d_v = 1.8 mm: omega_c = sqrt(8 g / D^3) d_v phi; 1 rpm rolling, 10 transitional,
+  // 60 cascading; Fr (eq. 15) 6.9e-3 .. 4.1e-1 and Mellmann's Fr^2 next to it
+  for (const char* phi : {"0.85", "1.0"}) {
+    const Result r = run(std::string("regime --drum-diameter 0.084 --rpm 1,10,60 --dv 0.0018 --sphericity ") + phi);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto rows = parse_csv(r.out);
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[0][2], "Fr");
+    EXPECT_EQ(rows[0][3], "Fr_mellmann");
+    EXPECT_EQ(rows[0][10], "regime");
+    EXPECT_EQ(rows[1][10], "rolling");
+    EXPECT_EQ(rows[2][10], "transitional");
+    EXPECT_EQ(rows[3][10], "cascading");
+    EXPECT_NEAR(num(rows[1][2]), 6.9e-3, 0.05e-3);
+    EXPECT_NEAR(num(rows[3][2]), 4.1e-1, 0.05e-1);
+    EXPECT_NEAR(num(rows[3][3]), num(rows[3][2]) * num(rows[3][2]), 1e-8);
+    const double rpm_c = num(rows[1][7]);
+    if (std::string(phi) == "1.0") {
+      EXPECT_NEAR(rpm_c, 6.25, 0.01);
+    } else {
+      EXPECT_NEAR(num(rows[1][6]), 0.56, 0.005);
+      EXPECT_NEAR(rpm_c, 5.3, 0.35);
+    }
+  }
+  const Result bad = run("regime --drum-diameter 0.084 --rpm 1,x --dv 0.0018");
+  EXPECT_NE(bad.rc, 0);
+  EXPECT_NE(bad.err.find("--rpm"), std::string::npos) << bad.err;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad inputs: non-zero exit, a message naming file, line and field; no partial output
+
+namespace {
+struct BadCase {
+  const char* file;
+  int line;
+  const char* field;
+};
+}  // namespace
+
+TEST_F(Cli, BadFilesNameFileLineAndFieldAndExitNonZero) {
+  // line numbers counted in the data files: frame 1's header is lines 1-9, its atoms lines 10-14
+  const BadCase cases[] = {
+      {"bad/truncated.liggghts", 12, "ATOMS"},          // 12 lines: 3 of 5 atoms, then EOF
+      {"bad/missing_column.liggghts", 9, "vz"},         // the ITEM: ATOMS header lacks vz
+      {"bad/nan.liggghts", 12, "x"},                    // 'nan' as x of atom 3
+      {"bad/text_in_number.liggghts", 13, "vx"},        // 'fast' as vx of atom 4
+      {"bad/text_in_number.csv", 3, "Position Y [m]"},  // 'abc'
+      {"bad/nan.csv", 4, "Diameter [m]"},               // 'NaN'
+  };
+  for (const auto& c : cases) {
+    const Result r = run("layer '" + data(c.file) + "' --intervals 0.1-1.0");
+    EXPECT_EQ(r.rc, 2) << c.file;
+    EXPECT_NE(r.err.find(c.file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(":" + std::to_string(c.line) + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string("field '") + c.field + "'"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("gaseous"), std::string::npos) << c.file;  // no rows from the bad frame
+  }
+}
+
+TEST_F(Cli, ZeroParticlesAndMissingFileFail) {
+  Result r = run("layer '" + data("bad/zero_particles.liggghts") + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("zero_particles.liggghts"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no particles"), std::string::npos) << r.err;
+  r = run("sweep '" + (dir_ / "no_such_file.dump").string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("no_such_file.dump"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, FailedRunLeavesAnExistingOutputUnchanged) {
+  const fs::path out = dir_ / "result.csv";
+  { std::ofstream(out) << "previous good result\n"; }
+  // the good file first, then a bad one: the run fails after rows were produced
+  Result r = run("layer '" + data("layer.liggghts") + "' '" + data("bad/nan.liggghts") + "' --out '" + out.string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(slurp(out), "previous good result\n");
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  r = run("sweep '" + data("bad/truncated.liggghts") + "' --out '" + out.string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(slurp(out), "previous good result\n");
+  // a good run replaces it
+  r = run("sweep '" + data("layer.liggghts") + "' --intervals 0.1-1.0 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(slurp(out).rfind("vmin,vmax", 0), 0u);
+}
+
+TEST_F(Cli, DrumSetupNeedsARadiusAndBadOptionsAreNamed) {
+  Result r = run("layer '" + data("layer.liggghts") + "' --setup drum");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--drum-radius"), std::string::npos) << r.err;
+  r = run("layer '" + data("layer.liggghts") + "' --intervals 0.7-0.2");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--intervals"), std::string::npos) << r.err;
+  r = run("layer '" + data("layer.liggghts") + "' --bins 1,2 --bins-m 0.002");
+  EXPECT_NE(r.rc, 0);
+  // a drum filter with the particles inside the drum: Vx >= 0 and Vz <= 0 hold, all kept
+  r = run("layer '" + data("layer.liggghts") + "' --drum-radius 0.05 --intervals 0-1.0");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(parse_csv(r.out)[1][3], "5");
+  // a drum of 4 mm radius: the particle at 4.4 mm from the axis is beyond 0.95 R
+  r = run("layer '" + data("layer.liggghts") + "' --drum-radius 0.004 --intervals 0-1.0");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(parse_csv(r.out)[1][3], "4");
+}
