@@ -314,8 +314,6 @@ const std::vector<LayerResult>& LayerAnalysis::compute(const Frame& frame, std::
   const std::size_t n_kept = class_offset_[n_class];
   p1_.resize(n_kept);
   p2_.resize(n_kept);
-  xs_.resize(n_kept);
-  zs_.resize(n_kept);
   {
     // scatter the in-plane positions into class order (cursor per class, reusing a copy)
     std::vector<std::size_t>& cursor = scatter_cursor_;
@@ -377,17 +375,15 @@ void LayerAnalysis::compute_one(LayerResult& r, std::size_t begin, std::size_t e
   const double c = r1 / rip;
   const double s = r2 / rip;
 
-  // rotate into the flow-aligned frame: x' along the flow, z' normal to it (in-plane)
+  // rotate into the flow-aligned frame: x' = c p1 + s p2 along the flow, z' = -s p1 + c p2 normal
+  // to it (in-plane). This pass finds the span of x'; the bin passes recompute x' and z' (the
+  // same expressions, so the same values) instead of storing them.
   double xmin = kInf;
   double xmax = -kInf;
   const double* p1 = p1_.data() + begin;
   const double* p2 = p2_.data() + begin;
-  double* xs = xs_.data();
-  double* zs = zs_.data();
   for (std::size_t i = 0; i < n; ++i) {
     const double x = c * p1[i] + s * p2[i];
-    zs[i] = -s * p1[i] + c * p2[i];
-    xs[i] = x;
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
   }
@@ -404,7 +400,7 @@ void LayerAnalysis::compute_one(LayerResult& r, std::size_t begin, std::size_t e
   };
   if (widths_are_multiples_) {
     const double base = base_width_ * scale;
-    bin_pass(n, xmin, xmax, base, base_bins_);
+    bin_pass(p1, p2, n, c, s, xmin, xmax, base, base_bins_);
     for (std::size_t k = 0; k < nb; ++k) {
       r.bin_width_m[k] = static_cast<double>(width_factors_[k]) * base;
       if (width_factors_[k] == 1) {
@@ -417,7 +413,7 @@ void LayerAnalysis::compute_one(LayerResult& r, std::size_t begin, std::size_t e
   } else {
     for (std::size_t k = 0; k < nb; ++k) {
       r.bin_width_m[k] = options_.bin_widths[k] * scale;
-      bin_pass(n, xmin, xmax, r.bin_width_m[k], per_width_bins_[k]);
+      bin_pass(p1, p2, n, c, s, xmin, xmax, r.bin_width_m[k], per_width_bins_[k]);
       r.h_per_width[k] = mean_thickness(per_width_bins_[k]);
     }
   }
@@ -462,31 +458,32 @@ void LayerAnalysis::compute_one(LayerResult& r, std::size_t begin, std::size_t e
   r.regime = classify_inertial(inertial, options_.bounds);
 }
 
-void LayerAnalysis::bin_pass(std::size_t n, double xmin, double xmax, double width, std::vector<Bin>& out) {
+void LayerAnalysis::bin_pass(const double* p1, const double* p2, std::size_t n, double c, double s, double xmin,
+                             double xmax, double width, std::vector<Bin>& out) {
   out.clear();
-  const double* xs = xs_.data();
-  const double* zs = zs_.data();
   const double kd = std::max(1.0, std::ceil((xmax - xmin) / width));
   const double cap = std::max(1024.0, 4.0 * static_cast<double>(n));
   if (kd <= cap) {
     const auto K = static_cast<std::size_t>(kd);
-    dense_min_.assign(K, kInf);
-    dense_max_.assign(K, -kInf);
-    dense_count_.assign(K, 0);
+    cells_.assign(K, Cell{kInf, -kInf, 0});
+    Cell* cell = cells_.data();
     const double inv = 1.0 / width;
-    double* mn = dense_min_.data();
-    double* mx = dense_max_.data();
-    std::uint32_t* cnt = dense_count_.data();
     for (std::size_t i = 0; i < n; ++i) {
-      auto j = static_cast<std::size_t>((xs[i] - xmin) * inv);
+      const double x = c * p1[i] + s * p2[i];
+      const double z = -s * p1[i] + c * p2[i];
+      const double u = (x - xmin) * inv;
+      std::size_t j = u > 0.0 ? static_cast<std::size_t>(u) : 0;
       if (j >= K) j = K - 1;
-      const double z = zs[i];
-      mn[j] = std::min(mn[j], z);
-      mx[j] = std::max(mx[j], z);
-      ++cnt[j];
+      Cell& b = cell[j];
+      b.zmin = std::min(b.zmin, z);
+      b.zmax = std::max(b.zmax, z);
+      ++b.count;
     }
     for (std::size_t j = 0; j < K; ++j) {
-      if (cnt[j] != 0) out.push_back({static_cast<std::int64_t>(j), cnt[j], mn[j], mx[j]});
+      if (cell[j].count != 0) {
+        out.push_back(
+            {static_cast<std::int64_t>(j), static_cast<std::uint32_t>(cell[j].count), cell[j].zmin, cell[j].zmax});
+      }
     }
     return;
   }
@@ -495,8 +492,9 @@ void LayerAnalysis::bin_pass(std::size_t n, double xmin, double xmax, double wid
   const double last = std::min(kd, kMaxIndex) - 1.0;
   sparse_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double u = std::min(std::floor((xs[i] - xmin) / width), last);
-    sparse_[i] = {static_cast<std::int64_t>(u), zs[i]};
+    const double x = c * p1[i] + s * p2[i];
+    const double u = std::min(std::max(0.0, std::floor((x - xmin) / width)), last);
+    sparse_[i] = {static_cast<std::int64_t>(u), -s * p1[i] + c * p2[i]};
   }
   std::sort(sparse_.begin(), sparse_.end());
   for (const auto& [j, z] : sparse_) {

@@ -141,7 +141,13 @@ class LayerAnalysis {
   };
   void compute_one(LayerResult& r, std::size_t begin, std::size_t end, const double* sums, double gravity, int a1,
                    int a2);
-  void bin_pass(std::size_t n, double xmin, double xmax, double width, std::vector<Bin>& out);
+  struct Cell {
+    double zmin;
+    double zmax;
+    std::uint64_t count;
+  };
+  void bin_pass(const double* p1, const double* p2, std::size_t n, double c, double s, double xmin, double xmax,
+                double width, std::vector<Bin>& out);
   static void merge_bins(const std::vector<Bin>& base, std::int64_t factor, std::vector<Bin>& out);
   void finish_profile(LayerResult& r, const std::vector<Bin>& bins, double xmin, double width);
 
@@ -156,9 +162,7 @@ class LayerAnalysis {
   std::vector<std::size_t> class_offset_;
   std::vector<double> class_sums_;
   std::vector<double> p1_, p2_;
-  std::vector<double> xs_, zs_;
-  std::vector<double> dense_min_, dense_max_;
-  std::vector<std::uint32_t> dense_count_;
+  std::vector<Cell> cells_;
   std::vector<std::pair<std::int64_t, double>> sparse_;
   std::vector<Bin> base_bins_, bins_, chosen_bins_;
   std::vector<std::vector<Bin>> per_width_bins_;

@@ -310,7 +310,8 @@ TEST_F(Cli, FailedRunLeavesAnExistingOutputUnchanged) {
   const fs::path out = dir_ / "result.csv";
   { std::ofstream(out) << "previous good result\n"; }
   // the good file first, then a bad one: the run fails after rows were produced
-  Result r = run("layer '" + data("layer.liggghts") + "' '" + data("bad/nan.liggghts") + "' --out '" + out.string() + "'");
+  Result r =
+      run("layer '" + data("layer.liggghts") + "' '" + data("bad/nan.liggghts") + "' --out '" + out.string() + "'");
   EXPECT_EQ(r.rc, 2);
   EXPECT_EQ(slurp(out), "previous good result\n");
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
