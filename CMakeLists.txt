@@ -46,6 +46,12 @@ flowlayer_require(OpenMP_CXX_FOUND libgomp1 "OpenMP (ships with g++)")
 
 add_library(flowlayer_warnings INTERFACE)
 target_compile_options(flowlayer_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 14)
+  # GCC 12/13 report false -Wrestrict positives inside libstdc++ for "literal" + std::string
+  # at -O2/-O3 (GCC bug 105329); the code is fine.
+  target_compile_options(flowlayer_warnings INTERFACE -Wno-restrict)
+endif()
 if(FLOWLAYER_WERROR)
   target_compile_options(flowlayer_warnings INTERFACE -Werror)
 endif()
