@@ -1,13 +1,21 @@
+# Glue between the DEM core and the analysis side (snapshots, setup files, progress):
+# a library so tests can use it without the executable.
+add_library(flowlayer_sim
+  snapshot.cpp
+  progress.cpp
+)
+target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io
+  PRIVATE tomlplusplus::tomlplusplus flowlayer_warnings)
+
 add_executable(flowlayer
   main.cpp
   cmd_simulate.cpp
   cmd_analysis.cpp
   cmd_kpi.cpp
-  progress.cpp
-  snapshot.cpp
 )
-target_link_libraries(flowlayer PRIVATE flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11 fmt::fmt
-  tomlplusplus::tomlplusplus flowlayer_warnings)
+target_link_libraries(flowlayer PRIVATE flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
+  fmt::fmt tomlplusplus::tomlplusplus flowlayer_warnings)
 # KPI library (drum CoI/dAoR, statistics, measured data) when present.
 if(TARGET flowlayer_kpi)
   target_link_libraries(flowlayer PRIVATE flowlayer_kpi)

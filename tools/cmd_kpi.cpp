@@ -1,5 +1,405 @@
+// flowlayer CLI — `kpi drum` (GranuDrum-style cohesive index, dynamic angle and free surface of
+// drum runs, mean +- 95 % CI over repetitions, comparison with measured data) and `plot`
+// (gnuplot: layer, quiver, surface). Conventions: doc/kpi.md; plot forms: doc/plots.md.
+#include "analysis/io/error.hpp"
+#include "analysis/io/reader.hpp"
+#include "analysis/kpi/drum.hpp"
+#include "analysis/kpi/measured.hpp"
+#include "analysis/kpi/plot.hpp"
+#include "analysis/kpi/stats.hpp"
 #include "tools/commands.hpp"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
 namespace fl::tools {
-void register_kpi_commands(CLI::App& /*app*/) {}
+
+namespace {
+
+namespace fs = std::filesystem;
+using fl::InputError;
+
+constexpr const char* kCmdLine = "command line";
+
+double parse_number(const std::string& text, const std::string& option) {
+  double v = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto r = std::from_chars(first, last, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != last || !std::isfinite(v)) {
+    throw InputError(kCmdLine, 0, option, "is not a finite number", text);
+  }
+  return v;
+}
+
+/// Write `text` to PATH.partial and rename it onto PATH.
+void write_atomic(const std::string& path, const std::string& text, const std::string& option) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(partial, 0, option, "cannot open for writing");
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(partial, ec);
+      throw std::runtime_error("cannot write " + partial);
+    }
+  }
+  fs::rename(partial, path);
+}
+
+std::string fmt_num(double v, int prec = 4) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, prec) : "undefined"; }
+std::string fmt_ci(double mean, std::optional<double> half, int prec = 4) {
+  if (!half) return fmt_num(mean, prec);
+  return fmt::format("{} ± {}", fmt_num(mean, prec), fmt_num(*half, 2));
+}
+
+// ---------------------------------------------------------------------------------------------
+// kpi drum
+
+struct KpiArgs {
+  std::vector<std::string> files;
+  int image_px = 800;
+  double crop = 0.10;
+  long frames = 0;
+  std::optional<double> from, to;
+  std::string profile_out;
+  std::string compare;
+  std::optional<double> rpm;
+  std::string out;
+  int segments = 4;
+  std::string format = "auto";
+  std::optional<double> density, dt;
+  double length_scale = 1.0;
+  std::optional<double> drum_radius;
+  std::string drum_center;
+};
+
+/// rpm from the run file's setup TOML ([protocol] rpm, or a top-level rpm).
+std::optional<double> rpm_from_setup(const std::string& text, const std::string& file) {
+  if (text.empty()) return std::nullopt;
+  toml::table t;
+  try {
+    t = toml::parse(text, file + " (setup_toml)");
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, static_cast<long>(e.source().begin.line), "setup_toml",
+                     std::string("cannot parse the setup TOML: ") + std::string(e.description()));
+  }
+  for (const toml::node* n : {t.at_path("protocol.rpm").node(), t.at_path("rpm").node()}) {
+    if (n == nullptr) continue;
+    if (auto v = n->value<double>()) return *v;
+    throw InputError(file, static_cast<long>(n->source().begin.line), "setup_toml: rpm", "is not a number");
+  }
+  return std::nullopt;
+}
+
+struct RunResult {
+  std::string file;
+  kpi::DrumKpiResult r;
+  std::optional<double> rpm;
+};
+
+RunResult run_one(const KpiArgs& a, const std::string& file) {
+  io::ReadOptions ro;
+  ro.format = io::parse_format(a.format);
+  ro.density = a.density;
+  ro.timestep = a.dt;
+  ro.length_scale = a.length_scale;
+  if (a.drum_radius) {
+    analysis::SetupMeta m;
+    m.kind = "drum";
+    m.drum_radius = *a.drum_radius;
+    if (!a.drum_center.empty()) {
+      const auto c = a.drum_center.find(',');
+      if (c == std::string::npos) throw InputError(kCmdLine, 0, "--drum-center", "expected X,Z", a.drum_center);
+      m.drum_center_x = parse_number(a.drum_center.substr(0, c), "--drum-center");
+      m.drum_center_z = parse_number(a.drum_center.substr(c + 1), "--drum-center");
+    }
+    ro.setup = m;
+  }
+  kpi::DrumKpiOptions ko;
+  ko.image_px = a.image_px;
+  ko.crop = a.crop;
+  ko.frames = a.frames;
+  ko.piecewise_segments = a.segments;
+  try {
+    ko.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(kCmdLine, 0, "--image-px/--crop/--frames/--segments", e.what());
+  }
+  kpi::DrumKpiAnalysis an(ko);
+  auto reader = io::open_frames(file, ro);
+  analysis::Frame f;
+  RunResult rr;
+  rr.file = file;
+  bool first = true;
+  long seen = 0;
+  while (reader->next(f)) {
+    ++seen;
+    if (first) {
+      rr.rpm = rpm_from_setup(f.setup.setup_text, file);
+      first = false;
+    }
+    if (a.from && f.time < *a.from - 1e-12) continue;
+    if (a.to && f.time > *a.to + 1e-12) continue;
+    an.add(f, file);
+  }
+  if (seen == 0) throw InputError(file, 0, "", "holds no frames");
+  if (an.frames() == 0) {
+    throw InputError(file, 0, "--from/--to", fmt::format("none of the {} frames lies in the time window", seen));
+  }
+  rr.r = an.finish(file);
+  return rr;
+}
+
+std::string profile_csv(const std::vector<RunResult>& runs) {
+  std::string s = "run,x_m,z_m,sigma_m,n_frames,z_cubic_m,z_piecewise_m\n";
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& r = runs[k].r;
+    for (std::size_t i = 0; i < r.x.size(); ++i) {
+      const double xr = r.x[i] - r.geometry.center_x;
+      s += fmt::format("{},{:.9g},{:.9g},", k, r.x[i], r.z[i]);
+      if (std::isfinite(r.sigma[i])) s += fmt::format("{:.9g}", r.sigma[i]);
+      s += fmt::format(",{},", r.n_frames[i]);
+      if (!r.cubic.empty()) s += fmt::format("{:.9g}", kpi::eval_polynomial(r.cubic, xr));
+      s += ',';
+      if (r.piecewise) s += fmt::format("{:.9g}", (*r.piecewise)(xr));
+      s += '\n';
+    }
+  }
+  return s;
+}
+
+void compare_line(const std::string& label, const std::vector<double>& sim, const kpi::MeasuredKpi& m) {
+  const auto ci = kpi::mean_ci(sim);
+  const auto ag = kpi::agreement(ci.mean, ci.half_width, m.mean, m.ci95.value_or(0.0));
+  std::string verdict = m.ci95 ? (ag.agrees ? (ag.used_overlap ? "CI overlap" : "within CI")
+                                            : (ag.used_overlap ? "no CI overlap" : "outside CI"))
+                               : "no measured CI";
+  fmt::print("  {:<16} {:>18}   {:>18}   {:>9}   {}{}\n", label, fmt_ci(ci.mean, ci.half_width), fmt_ci(m.mean, m.ci95),
+             fmt::format("{:.1f} %", 100.0 * ag.relative_error), verdict,
+             ag.relative_error < kpi::kValidationTolerance ? "; < 5 %" : "");
+  if (m.uncertain)
+    fmt::print("  {:<16} (the measured entry is marked uncertain: {})\n", "",
+               m.attributes.count("note") ? m.attributes.at("note") : "see the file");
+}
+
+void run_kpi_drum(const KpiArgs& a) {
+  std::vector<RunResult> runs;
+  for (const auto& file : a.files) runs.push_back(run_one(a, file));
+  // rpm: --rpm, else the run files' setup.
+  std::optional<double> rpm = a.rpm;
+  if (!rpm) {
+    for (const auto& r : runs) {
+      if (!r.rpm) continue;
+      if (rpm && std::abs(*rpm - *r.rpm) > 1e-9) {
+        throw InputError(r.file, 0, "setup_toml: rpm", fmt::format("differs from the first file's {} rpm", *rpm),
+                         fmt::format("{}", *r.rpm));
+      }
+      rpm = r.rpm;
+    }
+  }
+  const auto& r0 = runs.front().r;
+  fmt::print("flowlayer kpi drum: D = {:.2f} mm, image {} px across D ({:.4g} mm/px), crop {:.3g} %, rpm {}\n",
+             2e3 * r0.geometry.radius, r0.image_px, 2e3 * r0.geometry.radius / r0.image_px, 100.0 * r0.crop,
+             rpm ? fmt_num(*rpm) : "unknown");
+  fmt::print(
+      "  convention: Jenkins granudrum_analysis (find-first interface, CoI in 800-px units, dAoR over D/5 "
+      "about the axis); doc/kpi.md\n");
+  fmt::print("  {:<40} {:>7} {:>16} {:>9} {:>11} {:>12}\n", "file", "frames", "t [s]", "CoI", "dAoR [deg]",
+             "line [deg]");
+  std::vector<double> coi, daor;
+  for (const auto& rr : runs) {
+    const auto& r = rr.r;
+    fmt::print("  {:<40} {:>7} {:>16} {:>9} {:>11} {:>12}\n", rr.file,
+               fmt::format("{}/{}", r.frames_used, r.frames_seen),
+               fmt::format("{:.4g}..{:.4g}", r.frame_times.front(), r.frame_times.back()), fmt_num(r.coi),
+               fmt_num(r.daor_deg), fmt_num(r.line_angle_deg));
+    coi.push_back(r.coi);
+    if (std::isfinite(r.daor_deg)) daor.push_back(r.daor_deg);
+    if (r.piecewise) {
+      std::string seg;
+      for (std::size_t k = 0; k + 1 < r.piecewise->knot_x.size(); ++k) {
+        seg += fmt::format("{}{:.1f}", k ? ", " : "", -std::atan(r.piecewise->slope(k)) * 180.0 / std::numbers::pi);
+      }
+      fmt::print("  {:<40} free surface: piecewise-linear segment angles [deg] (left to right): {}\n", "", seg);
+    }
+  }
+  if (runs.size() > 1) {
+    const auto c = kpi::mean_ci(coi);
+    fmt::print("  mean ± 95 % CI over {} repetitions (Student t, n-1 = {}): CoI {}", runs.size(), runs.size() - 1,
+               fmt_ci(c.mean, c.half_width));
+    if (daor.size() > 1) {
+      const auto d = kpi::mean_ci(daor);
+      fmt::print(", dAoR {} deg", fmt_ci(d.mean, d.half_width));
+    }
+    fmt::print("\n");
+  }
+  if (!a.compare.empty()) {
+    const auto m = kpi::load_measured(a.compare);
+    if (!rpm) throw InputError(kCmdLine, 0, "--rpm", "needed for --compare: the run files give no rpm");
+    fmt::print("compared with {} ({})\n", a.compare, m.provenance());
+    fmt::print("  {:<16} {:>18}   {:>18}   {:>9}   {}\n", "KPI", "simulated", "measured", "rel. err.", "agreement");
+    const auto mc = m.find("CoI", {{"rpm", *rpm}});
+    if (mc.empty()) throw InputError(a.compare, 0, "CoI", fmt::format("no entry for rpm = {}", *rpm));
+    if (mc.size() > 1)
+      throw InputError(a.compare, mc[1]->line, "CoI", fmt::format("several entries for rpm = {}", *rpm));
+    compare_line(fmt::format("CoI @ {} rpm", fmt_num(*rpm)), coi, *mc.front());
+    const auto md = m.find("dAoR", {{"rpm", *rpm}});
+    if (md.size() == 1 && !daor.empty()) {
+      compare_line(fmt::format("dAoR @ {} rpm", fmt_num(*rpm)), daor, *md.front());
+    } else {
+      fmt::print("  {:<16} no measured value in this file (the paper does not use the dAoR as a KPI, §2.2)\n", "dAoR");
+    }
+  }
+  if (!a.profile_out.empty()) write_atomic(a.profile_out, profile_csv(runs), "--profile-out");
+  if (!a.out.empty()) {
+    std::string s = "file,rpm,frames_used,frames_seen,t_first,t_last,image_px,crop,coi,daor_deg,line_angle_deg\n";
+    for (const auto& rr : runs) {
+      const auto& r = rr.r;
+      s += fmt::format("{},{},{},{},{:.9g},{:.9g},{},{:.9g},{:.9g},{},{:.9g}\n", rr.file,
+                       rpm ? fmt::format("{:.9g}", *rpm) : "", r.frames_used, r.frames_seen, r.frame_times.front(),
+                       r.frame_times.back(), r.image_px, r.crop, r.coi,
+                       std::isfinite(r.daor_deg) ? fmt::format("{:.9g}", r.daor_deg) : "", r.line_angle_deg);
+    }
+    write_atomic(a.out, s, "--out");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// plot
+
+struct PlotArgs {
+  std::string csv, out, title, intervals, size;
+  std::optional<double> arrow_scale;
+};
+
+std::vector<std::pair<double, double>> parse_intervals(const std::string& text) {
+  std::vector<std::pair<double, double>> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto end = text.find(',', start);
+    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    // The separating '-' is one not preceded by an exponent marker.
+    std::size_t dash = std::string::npos;
+    for (std::size_t i = 1; i < item.size(); ++i) {
+      if (item[i] == '-' && item[i - 1] != 'e' && item[i - 1] != 'E') {
+        dash = i;
+        break;
+      }
+    }
+    if (dash == std::string::npos) throw InputError(kCmdLine, 0, "--intervals", "expected a-b[,c-d...]", item);
+    out.emplace_back(parse_number(item.substr(0, dash), "--intervals"),
+                     parse_number(item.substr(dash + 1), "--intervals"));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+kpi::PlotOptions plot_options(const PlotArgs& a) {
+  kpi::PlotOptions o;
+  o.title = a.title;
+  if (!a.intervals.empty()) o.intervals = parse_intervals(a.intervals);
+  o.arrow_scale = a.arrow_scale;
+  if (!a.size.empty()) {
+    const auto x = a.size.find('x');
+    if (x == std::string::npos) throw InputError(kCmdLine, 0, "--size", "expected WxH in pixels", a.size);
+    o.width = static_cast<int>(parse_number(a.size.substr(0, x), "--size"));
+    o.height = static_cast<int>(parse_number(a.size.substr(x + 1), "--size"));
+    if (o.width < 100 || o.height < 100 || o.width > 10000 || o.height > 10000) {
+      throw InputError(kCmdLine, 0, "--size", "must be 100..10000 px each", a.size);
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+void register_kpi_commands(CLI::App& app) {
+  // kpi ---------------------------------------------------------------------------------------
+  auto* kpi_cmd = app.add_subcommand("kpi", "KPIs of runs as the instruments measure them (drum: CoI, dAoR)");
+  kpi_cmd->require_subcommand(1);
+  {
+    auto a = std::make_shared<KpiArgs>();
+    auto* c = kpi_cmd->add_subcommand("drum",
+                                      "GranuDrum-style cohesive index and dynamic angle of repose of drum runs (one "
+                                      "file per repetition: mean ± 95 % CI)");
+    c->add_option("FILE", a->files, "Drum run files (.h5), LIGGGHTS/LAMMPS dumps or EDEM CSV; one per repetition")
+        ->required();
+    c->add_option("--image-px", a->image_px, "Image size: pixels across the drum diameter (default 800)");
+    c->add_option("--crop", a->crop, "Fraction of the diameter cropped at the drum edge (default 0.10)");
+    c->add_option("--frames", a->frames, "Use N evenly spaced frames (default 0 = all)");
+    c->add_option("--from", a->from, "[s] first frame time used");
+    c->add_option("--to", a->to, "[s] last frame time used");
+    c->add_option("--profile-out", a->profile_out,
+                  "Write the averaged free surface (m) with cubic and piecewise-linear fits to this CSV");
+    c->add_option("--segments", a->segments, "Segments of the piecewise-linear surface fit (default 4)");
+    c->add_option("--compare", a->compare, "Measured-data TOML, e.g. datasets/measured/table1_ledge_drum.toml");
+    c->add_option("--rpm", a->rpm, "Drum speed [rpm] for --compare (default: the run file's setup)");
+    c->add_option("--out", a->out, "Also write the per-file results to this CSV");
+    c->add_option("--format", a->format, "Input format: auto, run, liggghts, edem");
+    c->add_option("--density", a->density, "[kg/m^3] particle density for dumps/CSV without a mass column");
+    c->add_option("--dt", a->dt, "[s] LIGGGHTS/LAMMPS time step");
+    c->add_option("--length-scale", a->length_scale, "[m per file unit] for dumps/CSV in other units");
+    c->add_option("--drum-radius", a->drum_radius, "[m] drum inner radius, for files without drum setup metadata");
+    c->add_option("--drum-center", a->drum_center, "[m] drum axis X,Z (default 0,0; with --drum-radius)");
+    c->callback([a] { run_kpi_drum(*a); });
+  }
+
+  // plot --------------------------------------------------------------------------------------
+  auto* plot_cmd = app.add_subcommand("plot", "Plots through gnuplot (PNG + editable PNG.gp script)");
+  plot_cmd->require_subcommand(1);
+  const auto add_common = [](CLI::App* c, const std::shared_ptr<PlotArgs>& a) {
+    c->add_option("CSV", a->csv, "Input CSV")->required();
+    c->add_option("--out,-o", a->out, "Output PNG (the gnuplot script goes to PNG.gp)")->required();
+    c->add_option("--title", a->title, "Plot title");
+    c->add_option("--size", a->size, "Image size WxH in pixels (default 1000x800)");
+  };
+  {
+    auto a = std::make_shared<PlotArgs>();
+    auto* c =
+        plot_cmd->add_subcommand("layer", "h(t) and I(t) per velocity interval from `flowlayer layer` CSV (Fig. 13)");
+    add_common(c, a);
+    c->add_option("--intervals", a->intervals, "Only these intervals, e.g. 0.1-1.0,0.2-0.3 (default: all)");
+    c->callback([a] {
+      const auto f = kpi::plot_layer(a->csv, a->out, plot_options(*a));
+      std::fprintf(stderr, "flowlayer plot layer: wrote %s and %s\n", f.png.c_str(), f.script.c_str());
+    });
+  }
+  {
+    auto a = std::make_shared<PlotArgs>();
+    auto* c = plot_cmd->add_subcommand("quiver", "Velocity arrows from `flowlayer quiver` CSV (Fig. 12)");
+    add_common(c, a);
+    c->add_option("--arrow-scale", a->arrow_scale,
+                  "[s] arrow length = speed x scale (default: longest arrow 6 % of the view)");
+    c->callback([a] {
+      const auto f = kpi::plot_quiver(a->csv, a->out, plot_options(*a));
+      std::fprintf(stderr, "flowlayer plot quiver: wrote %s and %s\n", f.png.c_str(), f.script.c_str());
+    });
+  }
+  {
+    auto a = std::make_shared<PlotArgs>();
+    auto* c = plot_cmd->add_subcommand("surface", "Averaged free surface from `flowlayer kpi drum --profile-out` CSV");
+    add_common(c, a);
+    c->callback([a] {
+      const auto f = kpi::plot_surface(a->csv, a->out, plot_options(*a));
+      std::fprintf(stderr, "flowlayer plot surface: wrote %s and %s\n", f.png.c_str(), f.script.c_str());
+    });
+  }
+}
+
 }  // namespace fl::tools

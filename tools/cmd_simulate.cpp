@@ -13,8 +13,10 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 namespace fl::tools {
@@ -28,6 +30,7 @@ struct SimulateOptions {
   std::string setup = "drum";
   std::string protocol = "paper";
   std::string out = "drum.h5";
+  std::string setup_file;
   std::optional<double> rpm, fill_rate, settle, rotate, shear_modulus, timestep_fraction, mu_s, mu_r;
   double frame_interval = 0.05;
   std::optional<double> frames_from;
@@ -54,6 +57,13 @@ dem::DrumParams drum_protocol(const std::string& name) {
 
 int run_drum(const SimulateOptions& o) {
   dem::DrumParams p = drum_protocol(o.protocol);
+  if (!o.setup_file.empty()) {
+    std::ifstream in(o.setup_file);
+    if (!in) throw InputError(o.setup_file, 0, "", "cannot open the setup file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    p = drum_from_toml(text.str(), o.setup_file, p);
+  }
   if (o.rpm) p.rpm = *o.rpm;
   if (o.fill_rate) {
     p.fill_rate = *o.fill_rate;
@@ -138,7 +148,8 @@ int run_drum(const SimulateOptions& o) {
   fmt::print("summary:\n");
   fmt::print("  particles        {} ({:.4g} g inserted of {:.4g} g)\n", part.size(), mass * 1e3, p.fill_mass * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s\n", sys.time(), sys.step_count(), sys.dt());
-  fmt::print("  wall time        {:.1f} s ({:.3g} M particle-steps/s)\n", wall, static_cast<double>(particle_steps) / wall * 1e-6);
+  fmt::print("  wall time        {:.1f} s ({:.3g} M particle-steps/s)\n", wall,
+             static_cast<double>(particle_steps) / wall * 1e-6);
   fmt::print("  contacts at end  {} particle-particle, {} particle-wall\n", sys.last_stats().pair_contacts,
              sys.last_stats().wall_contacts);
   fmt::print("  kinetic energy   {:.4g} J at end\n", sys.kinetic_energy());
@@ -156,6 +167,9 @@ void register_simulate(CLI::App& app) {
                   "paper (Table 7: 1 s fill, 1 s settle, 20 s rotation, G = 33 MPa) or "
                   "quick (G = 3.3 MPa, 0.25 s fill, 0.25 s settle, 1 s rotation)")
       ->capture_default_str();
+  cmd->add_option("--setup-file", o->setup_file,
+                  "Setup file (TOML, e.g. datasets/setups/drum.toml) applied over the protocol; the options below "
+                  "override it");
   cmd->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
   cmd->add_option("--rpm", o->rpm, "Drum speed [rpm]");
   cmd->add_option("--fill-rate", o->fill_rate, "Filling rate [kg/s]");

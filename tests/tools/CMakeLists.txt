@@ -1,9 +1,11 @@
 # tests/tools: the built `flowlayer` executable on hand-written snapshots and bad files.
 add_executable(test_tools
   test_cli.cpp
+  test_setup_file.cpp
 )
-target_link_libraries(test_tools PRIVATE GTest::gtest_main flowlayer_warnings)
+target_link_libraries(test_tools PRIVATE flowlayer_sim GTest::gtest_main flowlayer_warnings)
 target_compile_definitions(test_tools PRIVATE
+  FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
