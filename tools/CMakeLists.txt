@@ -13,6 +13,7 @@ add_executable(flowlayer
   cmd_simulate.cpp
   cmd_analysis.cpp
   cmd_kpi.cpp
+  cmd_heap.cpp
 )
 target_link_libraries(flowlayer PRIVATE flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
   fmt::fmt tomlplusplus::tomlplusplus flowlayer_warnings)

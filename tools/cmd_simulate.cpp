@@ -27,7 +27,6 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int /*sig*/) { g_interrupted = true; }
 
 struct SimulateOptions {
-  std::string setup = "drum";
   std::string protocol = "paper";
   std::string out = "drum.h5";
   std::string setup_file;
@@ -161,8 +160,9 @@ int run_drum(const SimulateOptions& o) {
 
 void register_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "Run a DEM setup and write an HDF5 run file (+ XDMF for ParaView)");
-  cmd->add_option("setup", o->setup, "Setup to run")->check(CLI::IsMember({"drum"}))->capture_default_str();
+  CLI::App* sim = app.add_subcommand("simulate", "Run a DEM setup and write an HDF5 run file (+ XDMF for ParaView)");
+  sim->require_subcommand(1);
+  CLI::App* cmd = sim->add_subcommand("drum", "The paper's rotating drum (Fig. 6, Table 7)");
   cmd->add_option("--protocol", o->protocol,
                   "paper (Table 7: 1 s fill, 1 s settle, 20 s rotation, G = 33 MPa) or "
                   "quick (G = 3.3 MPa, 0.25 s fill, 0.25 s settle, 1 s rotation)")

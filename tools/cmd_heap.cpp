@@ -1,0 +1,5 @@
+#include "tools/commands.hpp"
+
+namespace fl::tools {
+void register_heap_commands(CLI::App& /*app*/) {}
+}  // namespace fl::tools
