@@ -1,0 +1,141 @@
+// flowlayer — Google Benchmark kernels of the DEM core: the contact law per pair, the
+// neighbour build, and one full step of a dense bed, so that a regression in any of them is
+// visible. Run: build/bench/bench_dem [--benchmark_filter=...]. items_per_second is pairs/s
+// (contact law), particles/s (neighbour build) or particle-steps/s (step).
+//
+// The bed: spheres on a simple-cubic lattice of spacing s, radii 0.5 s x (1.0005 .. 1.005)
+// (six overlapping neighbours each, about the coordination of a settled random bed), in a box
+// closed by walls, under gravity, with the drum's NaBH4 material at G = 33 MPa and the drum
+// time step.
+#include "dem/contact.hpp"
+#include "dem/neighbours.hpp"
+#include "dem/system.hpp"
+#include "dem/timestep.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace {
+
+using fl::dem::Vec3;
+
+constexpr double kSpacing = 1.7e-3;  // about the mean diameter of the Table 4 PSD
+const fl::dem::Material kNaBH4{"NaBH4", 1047.0, 33e6, 0.227};
+
+fl::dem::ContactLaw parity_law() {
+  fl::dem::ContactLaw law;
+  law.history_keep_magnitude = false;
+  law.rolling_stiffness = fl::dem::RollingStiffness::Epsd2;
+  return law;
+}
+
+struct Lattice {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  Vec3 lo, hi;
+};
+
+Lattice lattice(std::size_t n_target) {
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n_target))));
+  Lattice l;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(1.0005, 1.005), jit(-1e-6, 1e-6);
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side && l.x.size() < n_target; ++i) {
+        l.x.emplace_back((i + 0.5) * kSpacing + jit(rng), (j + 0.5) * kSpacing + jit(rng), (k + 0.5) * kSpacing + jit(rng));
+        l.r.push_back(0.5 * kSpacing * u(rng));
+      }
+  l.lo = Vec3::Zero();
+  l.hi = Vec3::Constant(side * kSpacing);
+  return l;
+}
+
+void BM_ContactLaw(benchmark::State& state) {
+  const fl::dem::ContactLaw law = state.range(0) == 0 ? fl::dem::ContactLaw{} : parity_law();
+  const fl::dem::PairConstants pc = fl::dem::make_pair_constants(kNaBH4.youngs_modulus(), kNaBH4.poisson,
+                                                                 kNaBH4.youngs_modulus(), kNaBH4.poisson, 0.5, 0.643, 0.284);
+  constexpr int kPairs = 1024;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<fl::dem::ContactGeometry> geo(kPairs);
+  std::vector<Vec3> vrel(kPairs), wrel(kPairs);
+  std::vector<fl::dem::ContactState> st(kPairs);
+  for (int k = 0; k < kPairs; ++k) {
+    auto& g = geo[k];
+    g.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    g.delta = 1e-6 * (1.5 + u(rng));
+    g.R_star = 4e-4;
+    g.m_star = 2e-6;
+    g.I_r = 1e-12;
+    g.arm_i = g.arm_j = 8e-4;
+    vrel[k] = 0.05 * Vec3(u(rng), u(rng), u(rng));
+    wrel[k] = 20.0 * Vec3(u(rng), u(rng), u(rng));
+  }
+  const double dt = 5e-6;
+  for (auto _ : state) {
+    Vec3 sum = Vec3::Zero();
+    for (int k = 0; k < kPairs; ++k) {
+      const auto out = fl::dem::hertz_mindlin(law, pc, geo[k], vrel[k], wrel[k], dt, st[k]);
+      sum += out.force_i + out.torque_i;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * kPairs);
+  state.SetLabel(state.range(0) == 0 ? "paper law" : "LIGGGHTS-parity law");
+}
+BENCHMARK(BM_ContactLaw)->Arg(0)->Arg(1);
+
+void BM_NeighbourBuild(benchmark::State& state) {
+  const Lattice l = lattice(static_cast<std::size_t>(state.range(0)));
+  fl::dem::Domain dom;
+  dom.lo = l.lo - Vec3::Constant(kSpacing);
+  dom.hi = l.hi + Vec3::Constant(kSpacing);
+  fl::dem::NeighbourList nl;
+  const double skin = 0.25 * 0.459 * 1.862e-3;
+  for (auto _ : state) {
+    nl.build(l.x, l.r, dom, skin);
+    benchmark::DoNotOptimize(nl.pair_count());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs_per_particle"] = static_cast<double>(nl.pair_count()) / static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_NeighbourBuild)->Arg(12677)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_Step(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const Lattice l = lattice(n);
+  fl::dem::SystemConfig cfg;
+  cfg.domain.lo = l.lo - Vec3::Constant(2 * kSpacing);
+  cfg.domain.hi = l.hi + Vec3::Constant(2 * kSpacing);
+  cfg.law = parity_law();
+  cfg.threads = threads;
+  fl::dem::System sys(cfg);
+  const int mp = sys.add_material(kNaBH4);
+  const int mw = sys.add_material({"steel", 7900.0, 77e9, 0.29});
+  sys.set_interaction(mp, mp, {0.5, 0.643, 0.284});
+  sys.set_interaction(mp, mw, {0.5, 0.5, 0.01});
+  // Closed box: six planes, the floor turning slowly (a moving wall, like the drum's).
+  for (int k = 0; k < 3; ++k) {
+    Vec3 nrm = Vec3::Zero();
+    nrm[k] = 1.0;
+    sys.add_wall(fl::dem::Wall::plane("lo" + std::to_string(k), l.lo, nrm, mw));
+    sys.add_wall(fl::dem::Wall::plane("hi" + std::to_string(k), l.hi, -nrm, mw));
+  }
+  for (std::size_t i = 0; i < l.x.size(); ++i) sys.add_particle(l.x[i], Vec3::Zero(), l.r[i], mp);
+  sys.set_timestep_fraction(0.6, 0.5 * 0.459 * 1.862e-3, mp);
+  for (int k = 0; k < 20; ++k) sys.step();  // warm: neighbour list, history, buffers
+  for (auto _ : state) sys.step();
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+  state.counters["contacts_per_particle"] =
+      static_cast<double>(sys.last_stats().pair_contacts) / static_cast<double>(n);
+}
+BENCHMARK(BM_Step)->Args({12677, 1})->Args({12677, 2})->Args({100000, 1})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
