@@ -95,8 +95,8 @@ void System::prepare() {
     }
   }
   const int threads = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
-  thread_force_.assign(static_cast<std::size_t>(threads), {});
-  thread_torque_.assign(static_cast<std::size_t>(threads), {});
+  thread_ft_.assign(static_cast<std::size_t>(threads), {});
+  walls_dirty_ = true;
   for (Wall& w : walls_) w.update(time_);
   prepared_ = true;
 }
@@ -126,13 +126,19 @@ void System::transfer_history(const std::vector<std::uint32_t>& old_i, const std
     live.push_back(e);
   }
   pair_state_.assign(nlist_.pair_count(), ContactState{});
+  pair_touch_.assign(nlist_.pair_count(), 0);
+  walls_dirty_ = true;  // new reference positions for the wall reach test
+  pair_geom_dirty_ = true;
   const auto& off = nlist_.offsets();
   const auto& pj = nlist_.pair_j();
   for (const Entry& e : live) {
     if (e.a + 1 >= off.size()) continue;
     auto first = pj.begin() + off[e.a], last = pj.begin() + off[e.a + 1];
     auto it = std::lower_bound(first, last, e.b);
-    if (it != last && *it == e.b) pair_state_[static_cast<std::size_t>(it - pj.begin())] = e.s;
+    if (it != last && *it == e.b) {
+      pair_state_[static_cast<std::size_t>(it - pj.begin())] = e.s;
+      pair_touch_[static_cast<std::size_t>(it - pj.begin())] = 1;
+    }
   }
 }
 
@@ -189,8 +195,216 @@ void System::remove_particles(const std::vector<char>& remove) {
     transfer_history(old_i, old_j, old_state, &inverse);
   } else {
     pair_state_.assign(nlist_.pair_count(), ContactState{});
+    pair_touch_.assign(nlist_.pair_count(), 0);
   }
+  walls_dirty_ = true;
+  pair_geom_dirty_ = true;
   forces_valid_ = false;
+}
+
+namespace {
+/// A lower bound on how far a sphere (centre x, radius r) must move before it can touch the
+/// wall in its current pose (<= 0: it may touch now). Each is a distance to a set, so it
+/// changes by at most the distance the centre moves.
+double wall_gap(const Wall& w, const Vec3& x, double r) {
+  switch (w.shape()) {
+    case Wall::Shape::Plane: {
+      const double d = (x - w.point()).dot(w.normal());
+      return std::abs(d) - r;
+    }
+    case Wall::Shape::Rectangle: {
+      const Vec3 rel = x - w.point();
+      const Vec3 v_axis = w.normal().cross(w.u_axis());
+      const double su = std::clamp(rel.dot(w.u_axis()), -w.half_u(), w.half_u());
+      const double sv = std::clamp(rel.dot(v_axis), -w.half_v(), w.half_v());
+      return (x - (w.point() + su * w.u_axis() + sv * v_axis)).norm() - r;
+    }
+    case Wall::Shape::Cylinder: {
+      const Vec3 rel = x - w.point();
+      const double s = rel.dot(w.axis());
+      const double radial = w.radius() - r - (rel - s * w.axis()).norm();
+      return w.half_length() > 0.0 ? std::max(radial, std::abs(s) - w.half_length()) : radial;
+    }
+  }
+  return 0.0;
+}
+
+/// True when the wall's surface does not move through space (fixed, or turning about an axis
+/// that maps the surface onto itself: a cylinder about its own axis, a plane about its normal),
+/// so a particle far from it stays out of reach until it has moved that far.
+bool wall_surface_is_static(const Wall& w) {
+  const Kinematics& k = w.motion();
+  if (k.type == Kinematics::Type::Fixed) return true;
+  if (k.type != Kinematics::Type::Rotation) return false;
+  const Vec3 a = k.axis.normalized();
+  const double tol = 1e-12;
+  if (w.shape() == Wall::Shape::Plane) return w.normal().cross(a).norm() < tol;
+  if (w.shape() == Wall::Shape::Cylinder) {
+    const Vec3 off = w.point() - k.axis_point;
+    return w.axis().cross(a).norm() < tol && off.cross(a).norm() <= tol * std::max(1.0, off.norm());
+  }
+  return false;
+}
+/// Everything the pair loop reads (and the history it updates).
+struct PairRows {
+  std::size_t n;
+  const std::uint32_t* pj;
+  const std::uint32_t* off;
+  Domain dom;
+  double dt;
+  const Vec3 *x, *v, *w;
+  const double* rad;
+  const std::int32_t* mat;
+  const PairConstants* pc;
+  std::size_t nm;
+  const detail::PairGeometry* geo;
+  ContactState* state;
+  std::uint8_t* touch;
+};
+
+/// Rows [r0, r1) of the half list into buffer B (zeroed from r0 on). The contact law is
+/// inlined (flatten) and, for the configurations named in select_pair_kernel, its options
+/// are compile-time constants, so the option branches fold away; the arithmetic is the same.
+template <bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll, RollingStiffness kStiff>
+[[gnu::flatten]] std::size_t pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0,
+                                       std::size_t r1, detail::ForceTorque* B) {
+  ContactLaw law = runtime_law;
+  if constexpr (kFixed) {
+    law.attractive_normal = kAttractive;
+    law.tangential_damping = kDamping;
+    law.history_keep_magnitude = kKeep;
+    law.rolling = kRoll;
+    law.rolling_stiffness = kStiff;
+  }
+  const std::uint32_t* pj = a.pj;
+  const std::uint32_t* off = a.off;
+  const Vec3* x = a.x;
+  const Vec3* v = a.v;
+  const Vec3* w = a.w;
+  const double* rad = a.rad;
+  ContactState* state = a.state;
+  std::uint8_t* touch = a.touch;
+  const Domain& dom = a.dom;
+  std::size_t contacts = 0;
+  for (std::size_t i = r0; i < a.n; ++i) {
+    B[i].f.setZero();
+    B[i].t.setZero();
+  }
+  for (std::size_t i = r0; i < r1; ++i) {
+    const std::uint32_t k0 = off[i], k1 = off[i + 1];
+    if (k0 == k1) continue;
+    // Row i: its force and torque accumulate in registers, starting from what earlier rows
+    // of this thread added as "j" (the same summation order as adding pair by pair).
+    Vec3 fi = B[i].f, ti = B[i].t;
+    const Vec3 xi = x[i], vi = v[i], wi = w[i];
+    const double ri = rad[i];
+    const PairConstants* pc_row = a.pc + static_cast<std::size_t>(a.mat[i]) * a.nm;
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t j = pj[k];
+      const Vec3 d = dom.delta(xi, x[j]);
+      const double rj = rad[j];
+      const double rsum = ri + rj;
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= rsum * rsum) {
+        if (touch[k]) {  // the contact ended: drop its history
+          state[k] = ContactState{};
+          touch[k] = 0;
+        }
+        continue;
+      }
+      touch[k] = 1;
+      ++contacts;
+      const double dist = std::sqrt(dist2);
+      ContactGeometry g;
+      g.n = d / dist;
+      g.delta = rsum - dist;
+      g.R_star = a.geo[k].R_star;
+      g.m_star = a.geo[k].m_star;
+      g.I_r = a.geo[k].I_r;
+      g.arm_i = ri - 0.5 * g.delta;
+      g.arm_j = rj - 0.5 * g.delta;
+      const Vec3 v_rel = vi - v[j] - (g.arm_i * wi + g.arm_j * w[j]).cross(g.n);
+      const Vec3 w_rel = wi - w[j];
+      const ContactForces out = hertz_mindlin(law, pc_row[a.mat[j]], g, v_rel, w_rel, a.dt, state[k]);
+      fi += out.force_i;
+      B[j].f -= out.force_i;
+      ti += out.torque_i;
+      B[j].t += out.torque_j;
+    }
+    B[i].f = fi;
+    B[i].t = ti;
+  }
+  return contacts;
+}
+
+using PairKernel = std::size_t (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, detail::ForceTorque*);
+
+/// The paper's law and the LIGGGHTS-parity law get specialised kernels; any other option set
+/// runs the generic one (same results, option branches at run time).
+PairKernel select_pair_kernel(const ContactLaw& l) {
+  using RM = RollingModel;
+  using RS = RollingStiffness;
+  if (l.attractive_normal && l.tangential_damping && l.rolling == RM::C) {
+    if (l.history_keep_magnitude && l.rolling_stiffness == RS::Paper) return &pair_rows<true, true, true, true, RM::C, RS::Paper>;
+    if (!l.history_keep_magnitude && l.rolling_stiffness == RS::Epsd2) return &pair_rows<true, true, true, false, RM::C, RS::Epsd2>;
+  }
+  return &pair_rows<false, true, true, true, RM::C, RS::Paper>;
+}
+}  // namespace
+
+void System::update_wall_candidates() {
+  // Walls tested only against particles in reach: a particle whose gap to a static-surface
+  // wall exceeds 1.25 skin cannot touch it before the next rebuild (each particle moves less
+  // than skin/2 from its build position, and this pass may run up to skin/2 after the build).
+  // Its slot for that wall is freed here, as the full test would have done at the next step.
+  const std::size_t n = p_.size();
+  const auto nwalls = walls_.size();
+  wall_always_ = 0;
+  wall_mask_.assign(n, 0u);
+  const double reach = 1.25 * nlist_.skin();
+  for (std::size_t wi = 0; wi < nwalls; ++wi) {
+    const Wall& w = walls_[wi];
+    if (wi >= 32) continue;  // always tested (no mask bit)
+    const auto bit = static_cast<std::uint32_t>(1u) << wi;
+    if (!wall_surface_is_static(w) || !(reach > 0.0)) {
+      wall_always_ |= bit;
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (wall_gap(w, p_.position[i], p_.radius[i]) < reach) {
+        wall_mask_[i] |= bit;
+      } else {
+        WallSlot* my = wall_slots_.data() + i * kWallSlots;
+        for (int s = 0; s < kWallSlots; ++s)
+          if (my[s].wall == static_cast<std::int32_t>(wi)) my[s] = WallSlot{};
+      }
+    }
+  }
+  walls_dirty_ = false;
+}
+
+void System::update_pair_geometry() {
+  // Effective radius, mass and rolling inertia of each listed pair: fixed while the list
+  // lives, so they are computed once per build (the same expressions as per step before).
+  const std::size_t npairs = nlist_.pair_count();
+  pair_geom_.resize(npairs);
+  const auto& pi = nlist_.pair_i();
+  const auto& pj = nlist_.pair_j();
+  const double* rad = p_.radius.data();
+  const double* mass = p_.mass.data();
+  const double* inert = p_.inertia.data();
+  const auto np = static_cast<std::int64_t>(npairs);
+#pragma omp parallel for num_threads(active_threads()) schedule(static)
+  for (std::int64_t kk = 0; kk < np; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
+    const std::uint32_t i = pi[k], j = pj[k];
+    const double rsum = rad[i] + rad[j];
+    pair_geom_[k].R_star = rad[i] * rad[j] / rsum;
+    pair_geom_[k].m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
+    pair_geom_[k].I_r =
+        1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
+  }
+  pair_geom_dirty_ = false;
 }
 
 void System::compute_forces() {
@@ -198,8 +412,8 @@ void System::compute_forces() {
   const std::size_t nm = materials_.size();
   const int nthreads = active_threads();
   const std::size_t npairs = nlist_.pair_count();
-  const auto& pi = nlist_.pair_i();
-  const auto& pj = nlist_.pair_j();
+  const std::uint32_t* pj = nlist_.pair_j().data();
+  const std::uint32_t* off = nlist_.offsets().data();
   const ContactLaw law = cfg_.law;
   const Domain dom = cfg_.domain;
   const double dt = dt_;
@@ -210,100 +424,94 @@ void System::compute_forces() {
   const double* mass = p_.mass.data();
   const double* inert = p_.inertia.data();
   const std::int32_t* mat = p_.material.data();
+  if (pair_touch_.size() != npairs) pair_touch_.assign(npairs, 1);
   ContactState* state = pair_state_.data();
+  std::uint8_t* touch = pair_touch_.data();
   std::size_t pair_contacts = 0;
+  if (walls_dirty_) update_wall_candidates();
+  if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
+  const PairGeometry* pgeo = pair_geom_.data();
 
-  for (int t = 0; t < nthreads; ++t) {
-    thread_force_[static_cast<std::size_t>(t)].assign(n, Vec3::Zero());
-    thread_torque_[static_cast<std::size_t>(t)].assign(n, Vec3::Zero());
+  // Rows (particles i with their pairs j > i) are split into contiguous blocks of about equal
+  // pair counts, one per thread. A thread's buffer only sees indices >= its first row.
+  row_split_.assign(static_cast<std::size_t>(nthreads) + 1, n);
+  row_split_[0] = 0;
+  for (int t = 1; t < nthreads; ++t) {
+    const std::size_t target = npairs * static_cast<std::size_t>(t) / static_cast<std::size_t>(nthreads);
+    row_split_[static_cast<std::size_t>(t)] =
+        static_cast<std::size_t>(std::lower_bound(off, off + n + (n ? 0 : 1), target) - off);
+    row_split_[static_cast<std::size_t>(t)] = std::max(row_split_[static_cast<std::size_t>(t)], row_split_[t - 1u]);
   }
+  for (int t = 0; t < nthreads; ++t) {
+    auto& buf = thread_ft_[static_cast<std::size_t>(t)];
+    if (buf.size() < n) buf.resize(n);
+  }
+
+  PairRows rows{n, pj, off, dom, dt, x, v, w, rad, mat, pair_constants_.data(), nm, pgeo, state, touch};
+  const auto kernel = select_pair_kernel(law);
 
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
   {
-    const int tid = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const std::size_t k0 = npairs * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nt);
-    const std::size_t k1 = npairs * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nt);
-    Vec3* F = thread_force_[static_cast<std::size_t>(tid)].data();
-    Vec3* T = thread_torque_[static_cast<std::size_t>(tid)].data();
-    for (std::size_t k = k0; k < k1; ++k) {
-      const std::uint32_t i = pi[k], j = pj[k];
-      const Vec3 d = dom.delta(x[i], x[j]);
-      const double rsum = rad[i] + rad[j];
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= rsum * rsum) {
-        state[k] = ContactState{};
-        continue;
-      }
-      ++pair_contacts;
-      const double dist = std::sqrt(dist2);
-      ContactGeometry g;
-      g.n = d / dist;
-      g.delta = rsum - dist;
-      g.R_star = rad[i] * rad[j] / rsum;
-      g.m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
-      g.I_r = 1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
-      g.arm_i = rad[i] - 0.5 * g.delta;
-      g.arm_j = rad[j] - 0.5 * g.delta;
-      const Vec3 v_rel = v[i] - v[j] - (g.arm_i * w[i] + g.arm_j * w[j]).cross(g.n);
-      const Vec3 w_rel = w[i] - w[j];
-      const PairConstants& pc =
-          pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(mat[j])];
-      const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, state[k]);
-      F[i] += out.force_i;
-      F[j] -= out.force_i;
-      T[i] += out.torque_i;
-      T[j] += out.torque_j;
-    }
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    pair_contacts += kernel(rows, law, row_split_[tid], row_split_[tid + 1], thread_ft_[tid].data());
   }
 
-  // Reduce the per-thread buffers in a fixed order, then add wall contacts per particle.
+  // Reduce the per-thread buffers in a fixed order, then add wall contacts per particle (each
+  // wall tested only against the particles in its reach, see update_wall_candidates).
   std::size_t wall_contacts = 0;
   const auto nwalls = static_cast<int>(walls_.size());
   WallSlot* slots = wall_slots_.data();
+  const std::uint32_t* wmask = wall_mask_.data();
+  const std::uint32_t always = wall_always_;
   const auto ni = static_cast<std::int64_t>(n);
+  const std::size_t* split = row_split_.data();
 #pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    Vec3 f = thread_force_[0][i], tq = thread_torque_[0][i];
+    Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
     for (int t = 1; t < nthreads; ++t) {
-      f += thread_force_[static_cast<std::size_t>(t)][i];
-      tq += thread_torque_[static_cast<std::size_t>(t)][i];
+      if (i < split[t]) continue;  // thread t never wrote below its first row
+      f += thread_ft_[static_cast<std::size_t>(t)][i].f;
+      tq += thread_ft_[static_cast<std::size_t>(t)][i].t;
     }
-    WallSlot* my = slots + i * kWallSlots;
-    for (int wi = 0; wi < nwalls; ++wi) {
-      const Wall& wall = walls_[static_cast<std::size_t>(wi)];
-      const auto c = wall.contact(x[i], rad[i]);
-      int slot = -1;
-      for (int s = 0; s < kWallSlots; ++s)
-        if (my[s].wall == wi) slot = s;
-      if (!c) {
-        if (slot >= 0) my[slot] = WallSlot{};
-        continue;
+    const std::uint32_t mask = wmask[i] | always;
+    if (mask != 0u || nwalls > 32) {
+      WallSlot* my = slots + i * kWallSlots;
+      for (int wi = 0; wi < nwalls; ++wi) {
+        if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
+        const Wall& wall = walls_[static_cast<std::size_t>(wi)];
+        const auto c = wall.contact(x[i], rad[i]);
+        int slot = -1;
+        for (int s = 0; s < kWallSlots; ++s)
+          if (my[s].wall == wi) slot = s;
+        if (!c) {
+          if (slot >= 0) my[slot] = WallSlot{};
+          continue;
+        }
+        if (slot < 0) {
+          for (int s = 0; s < kWallSlots && slot < 0; ++s)
+            if (my[s].wall < 0) slot = s;
+          if (slot >= 0) my[slot].wall = wi;
+        }
+        ContactState scratch;
+        ContactState& st = slot >= 0 ? my[slot].state : scratch;
+        ++wall_contacts;
+        ContactGeometry g;
+        g.n = c->n;
+        g.delta = c->delta;
+        g.R_star = rad[i];
+        g.m_star = mass[i];
+        g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
+        g.arm_i = rad[i] - 0.5 * c->delta;
+        g.arm_j = 0.0;
+        const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
+        const Vec3 w_rel = w[i] - wall.angular_velocity();
+        const PairConstants& pc =
+            pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
+        const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
+        f += out.force_i;
+        tq += out.torque_i;
       }
-      if (slot < 0) {
-        for (int s = 0; s < kWallSlots && slot < 0; ++s)
-          if (my[s].wall < 0) slot = s;
-        if (slot >= 0) my[slot].wall = wi;
-      }
-      ContactState scratch;
-      ContactState& st = slot >= 0 ? my[slot].state : scratch;
-      ++wall_contacts;
-      ContactGeometry g;
-      g.n = c->n;
-      g.delta = c->delta;
-      g.R_star = rad[i];
-      g.m_star = mass[i];
-      g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
-      g.arm_i = rad[i] - 0.5 * c->delta;
-      g.arm_j = 0.0;
-      const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
-      const Vec3 w_rel = w[i] - wall.angular_velocity();
-      const PairConstants& pc =
-          pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
-      const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
-      f += out.force_i;
-      tq += out.torque_i;
     }
     p_.force[i] = f;
     p_.torque[i] = tq;
@@ -315,7 +523,7 @@ void System::compute_forces() {
 int System::active_threads() const {
   // Small systems run serially: a parallel region costs more than it saves below ~1000
   // particles per thread (and oversubscribed barriers are very slow).
-  const auto max_threads = static_cast<int>(thread_force_.size());
+  const auto max_threads = static_cast<int>(thread_ft_.size());
   const auto by_size = static_cast<int>(p_.size() / 1000);
   return std::clamp(by_size, 1, std::max(1, max_threads));
 }
@@ -325,7 +533,10 @@ void System::step() {
   const int nthreads = active_threads();
   if (!forces_valid_) {
     if (force_rebuild_ || nlist_.needs_rebuild(p_.position, cfg_.domain)) rebuild_neighbours();
-    if (pair_state_.size() != nlist_.pair_count()) pair_state_.assign(nlist_.pair_count(), ContactState{});
+    if (pair_state_.size() != nlist_.pair_count()) {
+      pair_state_.assign(nlist_.pair_count(), ContactState{});
+      pair_touch_.assign(nlist_.pair_count(), 0);
+    }
     compute_forces();
     forces_valid_ = true;
   }

@@ -28,6 +28,15 @@ struct SystemConfig {
   int threads = 0;              ///< OpenMP threads for the force loop (0 = OpenMP default)
 };
 
+namespace detail {
+struct ForceTorque {  ///< a per-thread accumulator entry
+  Vec3 f, t;
+};
+struct PairGeometry {  ///< per listed pair, fixed while the list lives
+  double R_star, m_star, I_r;
+};
+}  // namespace detail
+
 struct StepStats {
   std::size_t pair_contacts = 0;
   std::size_t wall_contacts = 0;
@@ -61,10 +70,15 @@ class System {
   [[nodiscard]] const Particles& particles() const { return p_; }
   Particles& particles_mutable() {
     forces_valid_ = false;
+    walls_dirty_ = true;
+    pair_geom_dirty_ = true;
     return p_;
   }
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
-  [[nodiscard]] Wall& wall(int k) { return walls_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] Wall& wall(int k) {
+    walls_dirty_ = true;
+    return walls_[static_cast<std::size_t>(k)];
+  }
   [[nodiscard]] const std::vector<Material>& materials() const { return materials_; }
   [[nodiscard]] const InteractionTable& interactions() const { return table_; }
   [[nodiscard]] const SystemConfig& config() const { return cfg_; }
@@ -97,6 +111,8 @@ class System {
   [[nodiscard]] int active_threads() const;
   void rebuild_neighbours(bool force_sort = false);
   void compute_forces();
+  /// Which particles each wall can touch before the next neighbour rebuild (see system.cpp).
+  void update_wall_candidates();
   void transfer_history(const std::vector<std::uint32_t>& old_i, const std::vector<std::uint32_t>& old_j,
                         const std::vector<ContactState>& old_state, const std::vector<std::size_t>* inverse);
 
@@ -108,12 +124,22 @@ class System {
   std::vector<Wall> walls_;
   NeighbourList nlist_;
   std::vector<ContactState> pair_state_;  // parallel to the neighbour list
+  std::vector<std::uint8_t> pair_touch_;  // parallel: 1 while the pair's history may be non-zero
+  using PairGeometry = detail::PairGeometry;
+  std::vector<PairGeometry> pair_geom_;  // parallel to the neighbour list
+  bool pair_geom_dirty_ = true;
+  void update_pair_geometry();
   struct WallSlot {
     std::int32_t wall = -1;
     ContactState state;
   };
   std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
-  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  using ForceTorque = detail::ForceTorque;
+  std::vector<std::vector<ForceTorque>> thread_ft_;  // per-thread force + torque buffers
+  std::vector<std::size_t> row_split_;              // thread t owns rows [row_split_[t], row_split_[t+1])
+  std::vector<std::uint32_t> wall_mask_;            // per particle: bit w = test wall w (w < 32)
+  std::uint32_t wall_always_ = 0;                   // walls tested against every particle
+  bool walls_dirty_ = true;
   double time_ = 0.0;
   double dt_ = 0.0;
   std::int64_t step_ = 0;
