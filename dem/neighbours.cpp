@@ -81,8 +81,10 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
     return m;
   };
 
+  const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
   std::vector<std::uint32_t> js;
   for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = x[i];
     const std::uint32_t ci = cell_of_[i];
     const int cx = static_cast<int>(ci % nc[0]);
     const int cy = static_cast<int>((ci / nc[0]) % nc[1]);
@@ -98,7 +100,8 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
             const std::uint32_t j = cell_particles_[s];
             if (j <= i) continue;
             const double cut = r[i] + r[j] + skin;
-            if (domain.delta(x[i], x[j]).squaredNorm() < cut * cut) js.push_back(j);
+            const Vec3 d = periodic ? domain.delta(xi, x[j]) : Vec3(xi - x[j]);
+            if (d.squaredNorm() < cut * cut) js.push_back(j);
           }
         }
       }
@@ -115,6 +118,12 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
 bool NeighbourList::needs_rebuild(const std::vector<Vec3>& x, const Domain& domain) const {
   if (x.size() != x_at_build_.size() || builds_ == 0) return true;
   const double lim2 = 0.25 * skin_ * skin_;
+  if (!(domain.periodic[0] || domain.periodic[1] || domain.periodic[2])) {
+    // No periodic axis: plain differences, and no early exit, so the loop vectorises.
+    bool moved = false;
+    for (std::size_t i = 0; i < x.size(); ++i) moved |= (x[i] - x_at_build_[i]).squaredNorm() > lim2;
+    return moved;
+  }
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (domain.delta(x[i], x_at_build_[i]).squaredNorm() > lim2) return true;
   }

@@ -265,7 +265,8 @@ struct PairRows {
 /// Rows [r0, r1) of the half list into buffer B (zeroed from r0 on). The contact law is
 /// inlined (flatten) and, for the configurations named in select_pair_kernel, its options
 /// are compile-time constants, so the option branches fold away; the arithmetic is the same.
-template <bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll, RollingStiffness kStiff>
+template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll,
+          RollingStiffness kStiff>
 [[gnu::flatten]] std::size_t pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0,
                                        std::size_t r1, detail::ForceTorque* B) {
   ContactLaw law = runtime_law;
@@ -301,7 +302,12 @@ template <bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel
     const PairConstants* pc_row = a.pc + static_cast<std::size_t>(a.mat[i]) * a.nm;
     for (std::uint32_t k = k0; k < k1; ++k) {
       const std::uint32_t j = pj[k];
-      const Vec3 d = dom.delta(xi, x[j]);
+      Vec3 d;
+      if constexpr (kPeriodic) {
+        d = dom.delta(xi, x[j]);
+      } else {
+        d = xi - x[j];  // what delta() returns without periodic axes
+      }
       const double rj = rad[j];
       const double rsum = ri + rj;
       const double dist2 = d.squaredNorm();
@@ -341,14 +347,17 @@ using PairKernel = std::size_t (*)(const PairRows&, const ContactLaw&, std::size
 
 /// The paper's law and the LIGGGHTS-parity law get specialised kernels; any other option set
 /// runs the generic one (same results, option branches at run time).
+template <bool kPeriodic>
 PairKernel select_pair_kernel(const ContactLaw& l) {
   using RM = RollingModel;
   using RS = RollingStiffness;
   if (l.attractive_normal && l.tangential_damping && l.rolling == RM::C) {
-    if (l.history_keep_magnitude && l.rolling_stiffness == RS::Paper) return &pair_rows<true, true, true, true, RM::C, RS::Paper>;
-    if (!l.history_keep_magnitude && l.rolling_stiffness == RS::Epsd2) return &pair_rows<true, true, true, false, RM::C, RS::Epsd2>;
+    if (l.history_keep_magnitude && l.rolling_stiffness == RS::Paper)
+      return &pair_rows<kPeriodic, true, true, true, true, RM::C, RS::Paper>;
+    if (!l.history_keep_magnitude && l.rolling_stiffness == RS::Epsd2)
+      return &pair_rows<kPeriodic, true, true, true, false, RM::C, RS::Epsd2>;
   }
-  return &pair_rows<false, true, true, true, RM::C, RS::Paper>;
+  return &pair_rows<kPeriodic, false, true, true, true, RM::C, RS::Paper>;
 }
 }  // namespace
 
@@ -448,7 +457,8 @@ void System::compute_forces() {
   }
 
   PairRows rows{n, pj, off, dom, dt, x, v, w, rad, mat, pair_constants_.data(), nm, pgeo, state, touch};
-  const auto kernel = select_pair_kernel(law);
+  const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
+  const auto kernel = periodic ? select_pair_kernel<true>(law) : select_pair_kernel<false>(law);
 
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
   {

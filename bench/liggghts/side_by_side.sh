@@ -7,7 +7,7 @@
 #
 # Environment: STEPS (timed block, default 2000), WARMUP (200), PHYS_TIME (simulated seconds of
 # the physics check, default 0.6; 0 skips it), AVG_FROM (average the free surface from this
-# time on, default 0.3), FRAME_EVERY (0.01 s), WORK (scratch folder, default BUILD_DIR/side_by_side).
+# time on, default 0.3), FRAME_EVERY (0.01 s), PHYS_NP (threads/ranks of the physics check, 2), WORK (scratch folder, default BUILD_DIR/side_by_side).
 #
 # What is the same in both: the settled bed (bench_drum_side bed writes one state as a
 # LIGGGHTS dump, read by flowlayer, and as a read_data file, read by LIGGGHTS), the drum
@@ -27,6 +27,7 @@ WARMUP=${WARMUP:-200}
 PHYS_TIME=${PHYS_TIME:-0.6}
 AVG_FROM=${AVG_FROM:-0.3}
 FRAME_EVERY=${FRAME_EVERY:-0.01}
+PHYS_NP=${PHYS_NP:-2}  # threads / ranks of the physics check (1 on a loaded machine)
 work=${WORK:-$(cd "$build" && pwd)/side_by_side}
 mkdir -p "$work"
 cd "$work"
@@ -83,14 +84,14 @@ read -r lig2 lig2_wall < <(lig_time 2)
 echo "LIGGGHTS 2 ranks: ${lig2_wall} s, $lig2 particle-steps/s" >&2
 
 if awk -v t="$PHYS_TIME" 'BEGIN { exit !(t > 0) }'; then
-  echo "== physics check: ${PHYS_TIME} s at 60 rpm from rest, free surface averaged from t = $AVG_FROM s every $FRAME_EVERY s (2 threads / 2 ranks)"
-  fl_angle=$("$bin" run --bed bed.dump --steps 0 --warmup 0 --threads 2 --physics-time "$PHYS_TIME" \
+  echo "== physics check: ${PHYS_TIME} s at 60 rpm from rest, free surface averaged from t = $AVG_FROM s every $FRAME_EVERY s ($PHYS_NP threads / ranks)"
+  fl_angle=$("$bin" run --bed bed.dump --steps 0 --warmup 0 --threads "$PHYS_NP" --physics-time "$PHYS_TIME" \
                --average-from "$AVG_FROM" --frame-every "$FRAME_EVERY" | tee fl_phys.log | sed -n 's/.*dynamic angle \([0-9.]*\) deg.*/\1/p')
   cat fl_phys.log | grep physics >&2
   read -r avgsteps dumpevery dumpsteps < <(awk -v a="$AVG_FROM" -v e="$FRAME_EVERY" -v t="$PHYS_TIME" -v dt="$dt" \
     'BEGIN { s = int(a / dt + 0.5); d = int(e / dt + 0.5); n = int(t / dt + 0.5) - s; print s, d, n }')
   rm -f lig_phys.dump
-  mpirun -np 2 liggghts -echo none -screen lig_phys.screen -log lig_phys.log -in "$here/in.drum_side" -var bed bed.data \
+  mpirun -np "$PHYS_NP" liggghts -echo none -screen lig_phys.screen -log lig_phys.log -in "$here/in.drum_side" -var bed bed.data \
     -var dt "$dt" -var skin "$skin" -var warmup 0 -var steps 0 -var mode 1 -var avgsteps "$avgsteps" \
     -var dumpevery "$dumpevery" -var dumpsteps "$dumpsteps" -var dumpfile lig_phys.dump >/dev/null
   lig_angle=$("$bin" angle --dump lig_phys.dump --timestep "$dt" --average-from "$AVG_FROM" | tee lig_angle.log |
