@@ -1,0 +1,49 @@
+// flowlayer — plots through gnuplot (Debian package gnuplot-nox), for `flowlayer plot`:
+//   layer   : h(t) and I(t) per normalised-velocity interval from `flowlayer layer` CSV, like the
+//             paper's Fig. 13 (log-scale I, regime bands at 1e-3 and 0.3);
+//   quiver  : velocity arrows of the flowing particles and the non-flowing ones in black from
+//             `flowlayer quiver` CSV, like Fig. 12;
+//   surface : the averaged free surface (+- sigma band, cubic and piecewise-linear fits) from the
+//             profile CSV of `flowlayer kpi drum --profile-out`.
+// Each plot writes a self-contained gnuplot script (data in datablocks) next to the PNG as
+// PNG.gp, so it can be edited and re-run (`gnuplot PNG.gp`). PNG and script are written to
+// *.partial and renamed only when gnuplot succeeds. Forms and examples: doc/plots.md.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fl::kpi {
+
+/// The gnuplot executable: $FLOWLAYER_GNUPLOT when set, else `gnuplot` on PATH. nullopt if none.
+std::optional<std::filesystem::path> find_gnuplot();
+
+struct PlotOptions {
+  std::string title;                                      ///< empty: a default title
+  int width = 1000, height = 800;                         ///< [px]
+  std::vector<std::pair<double, double>> intervals;       ///< layer: intervals to draw (empty: all)
+  double quasi_static_below = 1e-3, gaseous_above = 0.3;  ///< layer: regime bands
+  std::optional<double> arrow_scale;                      ///< quiver: [s] arrow length = v * scale; default auto
+};
+
+struct PlotFiles {
+  std::filesystem::path png;
+  std::filesystem::path script;
+};
+
+/// Each reads and checks the CSV (fl::InputError with file, line, column, value), writes the
+/// script and runs gnuplot. Throws std::runtime_error naming the Debian package when gnuplot is
+/// missing, and std::runtime_error with gnuplot's message when it fails.
+PlotFiles plot_layer(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
+PlotFiles plot_quiver(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
+PlotFiles plot_surface(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
+
+/// The script alone (no gnuplot run), for tests and for --script-only.
+std::string layer_script(const std::filesystem::path& csv, const PlotOptions& o = {});
+std::string quiver_script(const std::filesystem::path& csv, const PlotOptions& o = {});
+std::string surface_script(const std::filesystem::path& csv, const PlotOptions& o = {});
+
+}  // namespace fl::kpi

@@ -1,0 +1,161 @@
+// Plot driver (analysis/kpi/plot.hpp): PNGs from hand-written layer/quiver/profile CSVs when
+// gnuplot is present (skipped otherwise), clean errors on malformed CSV, no partial output.
+#include "analysis/kpi/plot.hpp"
+
+#include "analysis/io/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fl::kpi {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Plot : public ::testing::Test {
+ protected:
+  fs::path dir;
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          (std::string("flowlayer_kpi_plot_") + info->name() + "_" + std::to_string(static_cast<long>(::getpid())));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path write(const std::string& name, const std::string& text) const {
+    const auto p = dir / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  static void expect_png(const fs::path& p) {
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 1000u);
+    EXPECT_EQ(slurp(p).substr(1, 3), "PNG");
+    EXPECT_FALSE(fs::exists(p.string() + ".partial"));
+    EXPECT_TRUE(fs::exists(p.string() + ".gp"));
+  }
+};
+
+// The format `flowlayer layer` writes (tools/cmd_analysis.cpp): undefined rows have empty h, I.
+const char* kLayerCsv =
+    "time,vmin,vmax,n_flowing,d_mean,v_mean,theta_deg,h,I,regime\n"
+    "10,0.1,1,120,0.0017,0.05,-30,0.004,0.02,dense\n"
+    "10,0.5,0.9,20,0.0017,0.12,-31,0.0015,0.4,gaseous\n"
+    "10.5,0.1,1,118,0.0017,0.06,-29,0.0042,0.025,dense\n"
+    "10.5,0.5,0.9,3,0.0017,0.1,,,,undefined\n"
+    "11,0.1,1,121,0.0017,0.055,-30,0.0041,0.0008,quasi-static\n"
+    "11,0.5,0.9,22,0.0017,0.13,-30,0.0016,0.35,gaseous\n";
+
+TEST_F(Plot, LayerScriptHasOneCurvePerIntervalAndRegimeBands) {
+  const auto s = layer_script(write("layer.csv", kLayerCsv));
+  EXPECT_NE(s.find("$d0 << EOD"), std::string::npos);
+  EXPECT_NE(s.find("$d1 << EOD"), std::string::npos);
+  EXPECT_EQ(s.find("$d2 << EOD"), std::string::npos);
+  EXPECT_NE(s.find("set logscale y"), std::string::npos);
+  EXPECT_NE(s.find("first 0.001"), std::string::npos);
+  EXPECT_NE(s.find("first 0.3"), std::string::npos);
+  EXPECT_NE(s.find("10.5 NaN NaN"), std::string::npos);  // the undefined row is a gap
+  PlotOptions o;
+  o.intervals = {{0.5, 0.9}};
+  const auto one = layer_script(dir / "layer.csv", o);
+  EXPECT_EQ(one.find("$d1 << EOD"), std::string::npos);
+  EXPECT_NE(one.find("title '0.5-0.9'"), std::string::npos);
+}
+
+TEST_F(Plot, LayerPng) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  const auto f = plot_layer(write("layer.csv", kLayerCsv), dir / "layer.png");
+  expect_png(dir / "layer.png");
+  EXPECT_EQ(f.script, dir / "layer.png.gp");
+}
+
+TEST_F(Plot, QuiverPng) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  std::string csv = "id,x,z,vx,vz,v_norm,flowing\n";
+  for (int i = 0; i < 200; ++i) {
+    const double x = -0.04 + 0.0004 * i, z = -0.5 * x - 0.005 * (i % 5);
+    const bool fl = i % 5 < 2;
+    csv += std::to_string(i) + "," + std::to_string(x) + "," + std::to_string(z) + "," + (fl ? "0.2,-0.1," : "0,0,") +
+           (fl ? "0.8,1\n" : "0.01,0\n");
+  }
+  plot_quiver(write("quiver.csv", csv), dir / "quiver.png");
+  expect_png(dir / "quiver.png");
+  const auto gp = slurp(dir / "quiver.png.gp");
+  EXPECT_NE(gp.find("lc rgb 'black'"), std::string::npos);  // non-flowing particles in black
+  EXPECT_NE(gp.find("with vectors"), std::string::npos);
+}
+
+TEST_F(Plot, SurfacePng) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  std::string csv = "run,x_m,z_m,sigma_m,n_frames,z_cubic_m,z_piecewise_m\n";
+  for (int i = 0; i < 100; ++i) {
+    const double x = -0.035 + 0.0007 * i;
+    csv += "0," + std::to_string(x) + "," + std::to_string(-0.7 * x) + ",0.0005,40," + std::to_string(-0.69 * x) + "," +
+           std::to_string(-0.7 * x) + "\n";
+  }
+  plot_surface(write("profile.csv", csv), dir / "surface.png");
+  expect_png(dir / "surface.png");
+}
+
+TEST_F(Plot, MalformedCsvFailsCleanlyAndLeavesTheOldPngAlone) {
+  const auto png = dir / "layer.png";
+  std::ofstream(png) << "old";
+  const auto bad = write("bad.csv",
+                         "time,vmin,vmax,n_flowing,d_mean,v_mean,theta_deg,h,I,regime\n"
+                         "10,0.1,1,120,0.0017,0.05,-30,0.004,0.02,dense\n"
+                         "10.5,0.1,1,118,0.0017,0.06,-29,abc,0.025,dense\n");
+  try {
+    plot_layer(bad, png);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), bad.string());
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "h");
+    EXPECT_EQ(e.value(), "abc");
+  }
+  EXPECT_EQ(slurp(png), "old");
+  EXPECT_FALSE(fs::exists(png.string() + ".gp"));
+  EXPECT_FALSE(fs::exists(png.string() + ".partial"));
+  // A missing column and a ragged row.
+  EXPECT_THROW(plot_layer(write("nocol.csv", "time,vmin,vmax,I,regime\n1,0.1,1,0.1,dense\n"), png), InputError);
+  EXPECT_THROW(plot_quiver(write("ragged.csv", "id,x,z,vx,vz,v_norm,flowing\n1,0,0,0,0\n"), png), InputError);
+  EXPECT_THROW(plot_surface(write("empty.csv", ""), png), InputError);
+  EXPECT_EQ(slurp(png), "old");
+}
+
+TEST_F(Plot, MissingGnuplotNamesTheDebianPackage) {
+  const char* old = std::getenv("FLOWLAYER_GNUPLOT");
+  const std::string saved = old ? old : "";
+  ::setenv("FLOWLAYER_GNUPLOT", "/nonexistent/gnuplot", 1);
+  try {
+    plot_layer(write("layer.csv", kLayerCsv), dir / "x.png");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
+  }
+  if (old) {
+    ::setenv("FLOWLAYER_GNUPLOT", saved.c_str(), 1);
+  } else {
+    ::unsetenv("FLOWLAYER_GNUPLOT");
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace fl::kpi
