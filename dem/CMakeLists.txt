@@ -7,6 +7,8 @@ add_library(flowlayer_dem
   system.cpp
   factory.cpp
   setups/drum.cpp
+  setups/ledge.cpp
+  setups/incline.cpp
 )
 target_include_directories(flowlayer_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE flowlayer_warnings)

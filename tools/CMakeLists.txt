@@ -3,6 +3,7 @@
 add_library(flowlayer_sim
   snapshot.cpp
   progress.cpp
+  heap_setup.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io

@@ -1,5 +1,601 @@
+// flowlayer CLI — `simulate ledge`, `simulate incline`, `kpi ledge`, `kpi incline`: the ledge
+// test and the inclined surface test of the paper (§2.2, §3.2, §3.4), their heap KPIs (sAoR;
+// Psi_1, Psi_3, Psi_2, Psi_max) with mean +- 95 % CI over repetitions. doc/heap.md.
+#include "analysis/heap.hpp"
+#include "analysis/io/error.hpp"
+#include "analysis/io/reader.hpp"
+#include "analysis/io/runfile.hpp"
+#include "dem/setups/incline.hpp"
+#include "dem/setups/ledge.hpp"
 #include "tools/commands.hpp"
+#include "tools/heap_setup.hpp"
+#include "tools/progress.hpp"
+#include "tools/snapshot.hpp"
+
+#include <fmt/core.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace fl::tools {
-void register_heap_commands(CLI::App& /*app*/) {}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_heap_sigint(int /*sig*/) { g_stop = true; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the setup file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Reference values quoted from the paper (shared/paper; datasets/measured/ holds the same
+// tables with provenance). Table 1: measured ledge sAoR; Table 11: the paper's DEM with
+// [0.643, 0.284]; Table 2: measured Psi's; Table 12: the paper's DEM.
+struct Ref {
+  const char* what;
+  double mean, ci;
+};
+constexpr Ref kLedgeMeasured{"measured (Table 1)", 34.93, 0.31};
+constexpr Ref kLedgePaperDem{"paper DEM [0.643, 0.284] (Table 11)", 35.44, 0.21};
+
+void print_reference(const char* kpi, double mean, const Ref& r) {
+  fmt::print("  {:<6} vs {:<40} {:6.2f} +- {:4.2f} deg: relative error {:5.1f} % ({})\n", kpi, r.what, r.mean, r.ci,
+             100.0 * std::abs(mean - r.mean) / r.mean,
+             std::abs(mean - r.mean) / r.mean < 0.05 ? "< 5 %: validated" : ">= 5 %");
+}
+
+std::string ci_text(const analysis::HeapMeanCI& m) {
+  return m.half_width ? fmt::format("{:.2f} +- {:.2f} deg (n = {})", m.mean, *m.half_width, m.n)
+                      : fmt::format("{:.2f} deg (n = 1, no CI)", m.mean);
+}
+
+// ---------------------------------------------------------------------------------------------
+// simulate ledge
+
+struct LedgeOptions {
+  std::string setup_file;
+  std::string protocol = "paper";
+  std::string out = "ledge.h5";
+  std::optional<double> width_over_d50, shear_modulus, timestep_fraction, mu_s, mu_r, max_time, fill_mass;
+  double frame_interval = 0.1;
+  std::optional<double> frames_from;
+  int threads = 0;
+  std::uint64_t seed = 1;
+};
+
+dem::LedgeParams ledge_params(const LedgeOptions& o) {
+  dem::LedgeParams p;
+  if (o.protocol == "quick") {
+    p.particle.shear_modulus = 3.3e6;  // G / 10: time step x sqrt(10)
+  } else if (o.protocol != "paper") {
+    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper or quick)", o.protocol);
+  }
+  if (!o.setup_file.empty()) p = ledge_from_toml(read_text(o.setup_file), o.setup_file, p);
+  if (o.width_over_d50) {
+    // Table A.1: the mass (and the rate, for a ~1 s fill) scale with the width.
+    const double w = *o.width_over_d50 * dem::kLedgeD50;
+    p.fill_mass *= w / p.width;
+    p.fill_rate *= w / p.width;
+    p.width = w;
+  }
+  if (o.fill_mass) {
+    p.fill_rate *= *o.fill_mass / p.fill_mass;
+    p.fill_mass = *o.fill_mass;
+  }
+  if (o.shear_modulus) p.particle.shear_modulus = *o.shear_modulus;
+  if (o.timestep_fraction) p.timestep_fraction = *o.timestep_fraction;
+  if (o.mu_s) p.particle_particle.mu_s = *o.mu_s;
+  if (o.mu_r) p.particle_particle.mu_r = *o.mu_r;
+  if (o.max_time) p.max_time = *o.max_time;
+  p.threads = o.threads;
+  p.seed = o.seed;
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError("command line", 0, "simulate ledge", e.what());
+  }
+  return p;
+}
+
+int run_ledge(const LedgeOptions& o) {
+  const dem::LedgeParams p = ledge_params(o);
+  if (!(o.frame_interval > 0.0))
+    throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(o.frame_interval));
+  dem::LedgeSim sim = dem::build_ledge(p);
+  dem::System& sys = *sim.system;
+  dem::LedgeRun run(sim);
+  const std::string toml = ledge_to_toml(p);
+  const analysis::SetupMeta meta = ledge_meta(p, toml);
+  const double frames_from = o.frames_from.value_or(p.hatch_time);
+  fmt::print(
+      "flowlayer simulate ledge: box {:.0f} x {:.0f} mm (y x z), periodic width {:.2f} mm (W/D50 = {:.3g}), "
+      "{:.4g} g at {:.4g} kg/s\n",
+      p.length * 1e3, p.height * 1e3, p.width * 1e3, p.width / dem::kLedgeD50, p.fill_mass * 1e3, p.fill_rate);
+  fmt::print(
+      "  ledge {:.1f} mm high at y = {:.1f} mm; hatch opens at t = {:.3g} s ({:.3g} m/s over {:.0f} mm); stop when "
+      "nothing has left for {:.3g} s (cap {:.3g} s)\n",
+      p.ledge_height * 1e3, p.ledge_position() * 1e3, p.hatch_time, p.hatch_speed, p.hatch_travel * 1e3, p.quiet_time,
+      p.max_time);
+  fmt::print("  G = {:.3g} MPa; dt = {:.4g} s ({:.0f} % of Rayleigh); [mu_s, mu_r] = [{:.3f}, {:.3f}]\n",
+             p.particle.shear_modulus * 1e-6, sys.dt(), 100.0 * p.timestep_fraction, p.particle_particle.mu_s,
+             p.particle_particle.mu_r);
+  std::fflush(stdout);
+
+  fs::path out(o.out);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  io::RunFileWriter writer(out, meta);
+  g_stop = false;
+  auto old = std::signal(SIGINT, on_heap_sigint);
+  Progress progress("simulate ledge", p.max_time, "s");
+  const auto t0 = std::chrono::steady_clock::now();
+  double next_frame = frames_from;
+  long long particle_steps = 0;
+  while (!run.finished()) {
+    run.step();
+    particle_steps += static_cast<long long>(sys.particles().size());
+    if (sys.time() + 0.5 * sys.dt() >= next_frame && sys.particles().size() > 0) {
+      sys.check_stable();
+      writer.append(snapshot(sys, meta));
+      next_frame += o.frame_interval;
+    }
+    if ((sys.step_count() & 255) == 0) {
+      if (g_stop) break;
+      progress.update(sys.time(), sys.step_count());
+    }
+  }
+  std::signal(SIGINT, old);
+  progress.finish(sys.time(), sys.step_count());
+  if (g_stop) {
+    fmt::print(stderr, "flowlayer simulate ledge: interrupted at t = {:.4g} s; {} was not touched\n", sys.time(),
+               o.out);
+    return 130;
+  }
+  run.remove_leavers();
+  sys.check_stable();
+  writer.append(snapshot(sys, meta));  // the final state, for the sAoR
+  const long frames = writer.frames_written();
+  writer.close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double mass = 0.0;
+  for (double m : sys.particles().mass) mass += m;
+  fmt::print("summary:\n");
+  fmt::print("  stop             {} at t = {:.4g} s (last particle left at {:.4g} s)\n",
+             run.capped() ? "CAPPED (particles still leaving)" : "no particle left for the quiet time", sys.time(),
+             run.last_exit_time());
+  fmt::print("  retained         {} particles, {:.4g} g\n", sys.particles().size(), mass * 1e3);
+  fmt::print("  left the box     {} particles, {:.4g} g (inserted {:.4g} g)\n", run.left_count(), run.left_mass() * 1e3,
+             sim.factory->inserted_mass() * 1e3);
+  fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s ({:.3g} M particle-steps/s)\n",
+             sys.time(), sys.step_count(), sys.dt(), wall, static_cast<double>(particle_steps) / wall * 1e-6);
+  fmt::print("  run file         {} ({} frames; the last is the final state)\n", o.out, frames);
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// simulate incline
+
+struct InclineOptions {
+  std::string setup_file;
+  std::string protocol = "paper";
+  std::string out = "incline.h5";
+  std::optional<double> rate, periodic_width, shear_modulus, timestep_fraction, mu_s, mu_r, fill_mass, tilt_angle,
+      after_tilt;
+  double frame_interval = 0.1;
+  std::optional<double> frames_from;
+  int threads = 0;
+  std::uint64_t seed = 1;
+};
+
+dem::InclineParams incline_params(const InclineOptions& o) {
+  dem::InclineParams p;
+  if (o.protocol == "quick") {
+    p.particle.shear_modulus = 3.3e6;
+  } else if (o.protocol != "paper") {
+    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper or quick)", o.protocol);
+  }
+  if (!o.setup_file.empty()) p = incline_from_toml(read_text(o.setup_file), o.setup_file, p);
+  if (o.rate) p.tilt_rate_deg = *o.rate;
+  if (o.periodic_width) {
+    // The slice holds the bin's mass per width (fill rate scaled alike).
+    const double f = *o.periodic_width / p.bin_width;
+    p.periodic_width = *o.periodic_width;
+    p.fill_mass *= f;
+    p.fill_rate *= f;
+  }
+  if (o.fill_mass) {
+    p.fill_rate *= *o.fill_mass / p.fill_mass;
+    p.fill_mass = *o.fill_mass;
+  }
+  if (o.shear_modulus) p.particle.shear_modulus = *o.shear_modulus;
+  if (o.timestep_fraction) p.timestep_fraction = *o.timestep_fraction;
+  if (o.mu_s) p.particle_particle.mu_s = *o.mu_s;
+  if (o.mu_r) p.particle_particle.mu_r = *o.mu_r;
+  if (o.tilt_angle) p.tilt_angle_deg = *o.tilt_angle;
+  if (o.after_tilt) p.after_tilt = *o.after_tilt;
+  p.threads = o.threads;
+  p.seed = o.seed;
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError("command line", 0, "simulate incline", e.what());
+  }
+  return p;
+}
+
+int run_incline(const InclineOptions& o) {
+  const dem::InclineParams p = incline_params(o);
+  if (!(o.frame_interval > 0.0))
+    throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(o.frame_interval));
+  dem::InclineSim sim = dem::build_incline(p);
+  dem::System& sys = *sim.system;
+  const std::string toml = incline_to_toml(p);
+  const analysis::SetupMeta meta = incline_meta(p, toml);
+  const double frames_from = o.frames_from.value_or(p.hatch_time());
+  fmt::print("flowlayer simulate incline: {:.4g} g, {}; tilt {:.3g} deg/s to {:.3g} deg ({:.3g} s), {:.3g} s in all\n",
+             p.fill_mass * 1e3,
+             p.periodic_width > 0.0 ? fmt::format("periodic slice {:.1f} mm wide", p.periodic_width * 1e3)
+                                    : std::string("full width with side walls"),
+             p.tilt_rate_deg, p.tilt_angle_deg, p.tilt_time(), p.end_time());
+  fmt::print("  hatch at t = {:.3g} s, tilt from {:.3g} s; G = {:.3g} MPa; dt = {:.4g} s ({:.0f} % of Rayleigh)\n",
+             p.hatch_time(), p.tilt_start(), p.particle.shear_modulus * 1e-6, sys.dt(), 100.0 * p.timestep_fraction);
+  std::fflush(stdout);
+  fs::path out(o.out);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  io::RunFileWriter writer(out, meta);
+  g_stop = false;
+  auto old = std::signal(SIGINT, on_heap_sigint);
+  Progress progress("simulate incline", p.end_time(), "s");
+  const auto t0 = std::chrono::steady_clock::now();
+  double next_frame = frames_from;
+  bool wrote_tilt_start = false;
+  std::size_t lost = 0;
+  double lost_mass = 0.0;
+  const long long steps_total = std::llround(p.end_time() / sys.dt());
+  const double dmax = p.psd.max_diameter();
+  for (long long s = 0; s < steps_total; ++s) {
+    if (!sim.factory->done()) sim.factory->insert_due(sys);
+    sys.step();
+    const bool at_tilt = !wrote_tilt_start && sys.time() >= p.tilt_start();
+    if ((sys.time() + 0.5 * sys.dt() >= next_frame || at_tilt) && sys.particles().size() > 0) {
+      sys.check_stable();
+      writer.append(snapshot(sys, meta));
+      if (!at_tilt) next_frame += o.frame_interval;
+      wrote_tilt_start = wrote_tilt_start || at_tilt;
+    }
+    if ((s & 255) == 0) {
+      // Particles below the receiving bin's floor have escaped: removed and counted.
+      const auto& part = sys.particles();
+      std::vector<char> flag(part.size(), 0);
+      bool any = false;
+      for (std::size_t i = 0; i < part.size(); ++i) {
+        if (part.position[i].z() < p.receiver_floor() - 4.0 * dmax) {
+          flag[i] = 1;
+          any = true;
+          ++lost;
+          lost_mass += part.mass[i];
+        }
+      }
+      if (any) sys.remove_particles(flag);
+      if (g_stop) break;
+      progress.update(sys.time(), sys.step_count());
+    }
+  }
+  std::signal(SIGINT, old);
+  progress.finish(sys.time(), sys.step_count());
+  if (g_stop) {
+    fmt::print(stderr, "flowlayer simulate incline: interrupted at t = {:.4g} s; {} was not touched\n", sys.time(),
+               o.out);
+    return 130;
+  }
+  sys.check_stable();
+  writer.append(snapshot(sys, meta));
+  const long frames = writer.frames_written();
+  writer.close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double m_surface = 0.0, m_receiver = 0.0, m_other = 0.0;
+  const auto& part = sys.particles();
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    switch (dem::incline_place(p, part.position[i], sys.time())) {
+      case dem::InclinePlace::Surface:
+        m_surface += part.mass[i];
+        break;
+      case dem::InclinePlace::Receiver:
+        m_receiver += part.mass[i];
+        break;
+      case dem::InclinePlace::Lost:
+        m_other += part.mass[i];
+        break;
+    }
+  }
+  fmt::print("summary:\n");
+  fmt::print("  inserted         {:.4g} g ({} particles)\n", sim.factory->inserted_mass() * 1e3,
+             sim.factory->inserted_count());
+  fmt::print("  on the surface   {:.4g} g; in the receiving bin {:.4g} g; elsewhere {:.4g} g; escaped {} ({:.4g} g)\n",
+             m_surface * 1e3, m_receiver * 1e3, m_other * 1e3, lost, lost_mass * 1e3);
+  fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s\n", sys.time(), sys.step_count(),
+             sys.dt(), wall);
+  fmt::print("  run file         {} ({} frames)\n", o.out, frames);
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// kpi ledge / kpi incline
+
+struct LedgeKpiOptions {
+  std::vector<std::string> runs;
+  double window_lo = 0.1, window_hi = 0.9;  ///< fractions of the retained length (back plate to ledge)
+  std::optional<double> bin_width;
+  double max_speed = std::numeric_limits<double>::infinity();
+  std::string profile_out;
+};
+
+/// The last frame of a run file (the final state) and the setup text.
+analysis::Frame last_frame(const std::string& path) {
+  auto reader = io::open_frames(path);
+  analysis::Frame f, last;
+  bool any = false;
+  while (reader->next(f)) {
+    last = f;
+    any = true;
+  }
+  if (!any) throw InputError(path, 0, "frames", "the run file holds no frame");
+  return last;
+}
+
+int kpi_ledge(const LedgeKpiOptions& o) {
+  std::vector<double> angles;
+  std::string profiles = "run,s_m,top_m,fit_m\n";
+  fmt::print("flowlayer kpi ledge: sAoR = atan|slope| of the least-squares line through the heap surface\n");
+  for (const std::string& path : o.runs) {
+    const analysis::Frame f = last_frame(path);
+    if (f.setup.kind != "ledge") throw InputError(path, 0, "/setup/kind", "is not a ledge run", f.setup.kind);
+    const dem::LedgeParams p = ledge_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
+    analysis::SurfaceOptions so;
+    so.axis = 1;
+    so.lo = o.window_lo * p.ledge_position();
+    so.hi = o.window_hi * p.ledge_position();
+    so.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
+    so.z_min = 0.0;
+    so.max_speed = o.max_speed;
+    const analysis::HeapAngle a = analysis::heap_angle(f, so);
+    angles.push_back(a.angle_deg);
+    fmt::print(
+        "  {}: t = {:.3g} s, {} particles, window y = {:.1f}..{:.1f} mm, {} bins: sAoR = {:.2f} deg (rmse {:.2f} mm)\n",
+        path, f.time, f.size(), so.lo * 1e3, so.hi * 1e3, a.profile.size(), a.angle_deg, a.line.rmse * 1e3);
+    for (std::size_t k = 0; k < a.profile.size(); ++k)
+      profiles += fmt::format("{},{:.6g},{:.6g},{:.6g}\n", path, a.profile.s[k], a.profile.z[k],
+                              a.line.intercept + a.line.slope * a.profile.s[k]);
+  }
+  const analysis::HeapMeanCI m = analysis::mean_ci95(angles);
+  fmt::print("  sAoR   {}\n", ci_text(m));
+  print_reference("sAoR", m.mean, kLedgeMeasured);
+  print_reference("sAoR", m.mean, kLedgePaperDem);
+  if (!o.profile_out.empty()) {
+    const std::string partial = o.profile_out + ".partial";
+    {
+      std::ofstream out(partial, std::ios::trunc);
+      if (!out) throw InputError(partial, 0, "--profile-out", "cannot open for writing");
+      out << profiles;
+    }
+    fs::rename(partial, o.profile_out);
+  }
+  return 0;
+}
+
+struct InclineKpiOptions {
+  std::vector<std::string> runs;
+  double psi3_fraction = 0.6;
+  std::optional<double> bin_width;
+  double initiation_fraction = 0.005, collapse_rate_fraction = 0.5;
+};
+
+struct InclineKpis {
+  double psi1 = 0.0, psi3 = 0.0;
+  analysis::DischargeAngles discharge;
+  double rate = 0.0;
+};
+
+InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
+  auto reader = io::open_frames(path);
+  analysis::Frame f, before_tilt, last;
+  bool have_before = false, any = false;
+  std::optional<dem::InclineParams> p;
+  // Discharge history: the mass past the gate (surface-frame x), per frame from the tilt start.
+  std::vector<double> ht, hm;
+  std::optional<double> gate;
+  InclineKpis k;
+  double total = 0.0;
+  while (reader->next(f)) {
+    any = true;
+    if (!p) {
+      if (f.setup.kind != "incline") throw InputError(path, 0, "/setup/kind", "is not an incline run", f.setup.kind);
+      p = incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
+    }
+    // The frame written at the tilt start (the first step at or after it) gives Psi_1.
+    if (f.time <= p->tilt_start() + 1e-3) {
+      before_tilt = f;
+      have_before = true;
+    }
+    if (f.time >= p->tilt_start() - 1e-9 && have_before) {
+      if (!gate) {
+        // Psi_1 from the frame at the tilt start; the gate is two D50 past its heap's toe.
+        analysis::SurfaceOptions so;
+        so.axis = 0;
+        so.lo = -p->bin_length;
+        so.hi = p->x_end();
+        so.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
+        so.z_min = 0.0;
+        const analysis::SurfaceProfile prof = analysis::heap_surface(before_tilt, so);
+        const auto win = analysis::full_heap_window(prof, 0.0, 2.0 * dem::kLedgeD50, dem::kLedgeD50);
+        analysis::SurfaceOptions s1 = so;
+        s1.lo = win.first;
+        s1.hi = win.second + 0.5 * so.bin_width;
+        k.psi1 = analysis::heap_angle(before_tilt, s1).angle_deg;
+        gate = win.second + 2.0 * dem::kLedgeD50;
+        for (std::size_t i = 0; i < before_tilt.size(); ++i) total += before_tilt.mass[static_cast<Eigen::Index>(i)];
+      }
+      double m = 0.0;
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const auto r = static_cast<Eigen::Index>(i);
+        const dem::Vec3 x(f.position(r, 0), f.position(r, 1), f.position(r, 2));
+        if (dem::to_surface_frame(*p, x, f.time).x() > *gate) m += f.mass[r];
+      }
+      if (ht.empty() || f.time > ht.back()) {
+        ht.push_back(f.time);
+        hm.push_back(m);
+      }
+    }
+    last = f;
+  }
+  if (!any || !p) throw InputError(path, 0, "frames", "the run file holds no frame");
+  if (!have_before || !gate) throw InputError(path, 0, "frames", "no frame at the tilt start (Psi_1)");
+  analysis::SurfaceOptions s3;
+  s3.axis = 0;
+  const auto w3 = analysis::central_window(p->receiver_x0(), p->receiver_x1(), o.psi3_fraction);
+  s3.lo = w3.first;
+  s3.hi = w3.second;
+  s3.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
+  s3.z_min = p->receiver_floor();
+  s3.z_max = -p->receiver_drop + 0.05;
+  k.psi3 = analysis::heap_angle(last, s3).angle_deg;
+  analysis::DischargeOptions d;
+  d.total_mass = total;
+  d.initiation_fraction = o.initiation_fraction;
+  d.collapse_rate_fraction = o.collapse_rate_fraction;
+  k.discharge = analysis::discharge_angles(ht, hm, p->tilt_start(), p->tilt_rate_deg, p->tilt_end(), d);
+  k.rate = p->tilt_rate_deg;
+  return k;
+}
+
+int kpi_incline(const InclineKpiOptions& o) {
+  std::vector<double> psi1, psi3, psi2, psimax;
+  fmt::print(
+      "flowlayer kpi incline: Psi_1 (full heap at the tilt start), Psi_3 (central {:.0f} % of the receiving "
+      "bin, final frame), Psi_2 / Psi_max from the discharge history (not for validation)\n",
+      100.0 * o.psi3_fraction);
+  for (const std::string& path : o.runs) {
+    const InclineKpis k = incline_kpis(path, o);
+    psi1.push_back(k.psi1);
+    psi3.push_back(k.psi3);
+    if (k.discharge.psi2_deg) psi2.push_back(*k.discharge.psi2_deg);
+    if (k.discharge.psi_max_deg) psimax.push_back(*k.discharge.psi_max_deg);
+    fmt::print("  {} ({:.3g} deg/s): Psi_1 = {:.2f}, Psi_3 = {:.2f}, Psi_2 = {}, Psi_max = {}\n", path, k.rate, k.psi1,
+               k.psi3, k.discharge.psi2_deg ? fmt::format("{:.2f}", *k.discharge.psi2_deg) : "none",
+               k.discharge.psi_max_deg ? fmt::format("{:.2f}", *k.discharge.psi_max_deg) : "none");
+  }
+  fmt::print("  Psi_1   {}\n", ci_text(analysis::mean_ci95(psi1)));
+  fmt::print("  Psi_3   {}\n", ci_text(analysis::mean_ci95(psi3)));
+  if (!psi2.empty()) fmt::print("  Psi_2   {}\n", ci_text(analysis::mean_ci95(psi2)));
+  if (!psimax.empty()) fmt::print("  Psi_max {}\n", ci_text(analysis::mean_ci95(psimax)));
+  fmt::print(
+      "  reference (paper Tables 2 and 12): measured Psi_1 29.15 +- 0.56 / 29.06 +- 0.38, Psi_3 35.29 +- 3.44 / "
+      "30.54 +- 1.50 (0.556 / 1.90 deg/s); paper DEM Psi_1 28.30 / 28.36, Psi_3 36.49 / 35.61\n");
+  return 0;
+}
+
+}  // namespace
+
+void register_heap_commands(CLI::App& app) {
+  CLI::App* sim = app.get_subcommand("simulate");
+  {
+    auto o = std::make_shared<LedgeOptions>();
+    CLI::App* c = sim->add_subcommand("ledge", "The paper's ledge test (Fig. 5, Table 5): fill, settle, hatch, heap");
+    c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/ledge.toml)");
+    c->add_option("--protocol", o->protocol, "paper (Table 5) or quick (G = 3.3 MPa)")->capture_default_str();
+    c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
+    c->add_option("--width-over-d50", o->width_over_d50,
+                  "Periodic width as W/D50 (D50 = 1.52 mm); mass and rate scale with it (Table A.1)");
+    c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)");
+    c->add_option("--shear-modulus", o->shear_modulus, "Particle shear modulus G [Pa]");
+    c->add_option("--timestep-fraction", o->timestep_fraction, "Time step as a fraction of the Rayleigh time");
+    c->add_option("--mu-s", o->mu_s, "Particle-particle static friction");
+    c->add_option("--mu-r", o->mu_r, "Particle-particle rolling friction");
+    c->add_option("--max-time", o->max_time, "Cap on the simulated time [s]");
+    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
+    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
+    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+    c->add_option("--seed", o->seed, "Seed of the particle factory (one per repetition)")->capture_default_str();
+    c->callback([o]() {
+      const int rc = run_ledge(*o);
+      if (rc != 0) throw CLI::RuntimeError(rc);
+    });
+  }
+  {
+    auto o = std::make_shared<InclineOptions>();
+    CLI::App* c =
+        sim->add_subcommand("incline", "The paper's inclined surface test (Fig. 7, Table 9): bin, hatch, tilt");
+    c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/incline.toml)");
+    c->add_option("--protocol", o->protocol, "paper (Table 9) or quick (G = 3.3 MPa)")->capture_default_str();
+    c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
+    c->add_option("--rate", o->rate, "Tilting rate [deg/s] (0.556 or 1.90)");
+    c->add_option("--periodic-width", o->periodic_width,
+                  "Reduction: a periodic slice of this width [m] instead of the walled channel (mass scaled)");
+    c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)");
+    c->add_option("--tilt-angle", o->tilt_angle, "Final tilt angle [deg] (default 39.9 = 21 s at 1.90 deg/s)");
+    c->add_option("--after-tilt", o->after_tilt, "Time after the tilt stops [s]");
+    c->add_option("--shear-modulus", o->shear_modulus, "Particle shear modulus G [Pa]");
+    c->add_option("--timestep-fraction", o->timestep_fraction, "Time step as a fraction of the Rayleigh time");
+    c->add_option("--mu-s", o->mu_s, "Particle-particle static friction");
+    c->add_option("--mu-r", o->mu_r, "Particle-particle rolling friction");
+    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
+    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
+    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+    c->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
+    c->callback([o]() {
+      const int rc = run_incline(*o);
+      if (rc != 0) throw CLI::RuntimeError(rc);
+    });
+  }
+  CLI::App* kpi = app.get_subcommand("kpi");
+  {
+    auto o = std::make_shared<LedgeKpiOptions>();
+    CLI::App* c = kpi->add_subcommand("ledge", "Static angle of repose of ledge runs (mean +- 95 % CI)");
+    c->add_option("runs", o->runs, "Ledge run files (repetitions); the last frame of each is used")->required();
+    c->add_option("--window-lo", o->window_lo, "Fit window start, fraction of back plate -> ledge")
+        ->capture_default_str();
+    c->add_option("--window-hi", o->window_hi, "Fit window end, fraction of back plate -> ledge")
+        ->capture_default_str();
+    c->add_option("--bin-width", o->bin_width, "Surface bin width [m] (default 2 D50 = 3.04 mm)");
+    c->add_option("--max-speed", o->max_speed, "Ignore particles faster than this [m/s]");
+    c->add_option("--profile-out", o->profile_out, "CSV of the surface bins and the fitted line");
+    c->callback([o]() {
+      if (!(o->window_lo >= 0.0 && o->window_lo < o->window_hi && o->window_hi <= 1.0))
+        throw InputError("command line", 0, "--window-lo/--window-hi", "need 0 <= lo < hi <= 1",
+                         std::to_string(o->window_lo) + ", " + std::to_string(o->window_hi));
+      kpi_ledge(*o);
+    });
+  }
+  {
+    auto o = std::make_shared<InclineKpiOptions>();
+    CLI::App* c = kpi->add_subcommand("incline", "Psi_1, Psi_3 (and Psi_2, Psi_max) of inclined-surface runs");
+    c->add_option("runs", o->runs, "Incline run files (repetitions)")->required();
+    c->add_option("--psi3-fraction", o->psi3_fraction, "Central fraction of the receiving bin for Psi_3")
+        ->capture_default_str();
+    c->add_option("--bin-width", o->bin_width, "Surface bin width [m] (default 3.04 mm)");
+    c->add_option("--initiation-fraction", o->initiation_fraction,
+                  "Psi_2: passed mass fraction that marks flow initiation")
+        ->capture_default_str();
+    c->add_option("--collapse-rate-fraction", o->collapse_rate_fraction,
+                  "Psi_max: fraction of the peak discharge rate that marks the collapse")
+        ->capture_default_str();
+    c->callback([o]() { kpi_incline(*o); });
+  }
+}
+
 }  // namespace fl::tools
