@@ -83,8 +83,25 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   dem::LedgeParams p;
   if (o.protocol == "quick") {
     p.particle.shear_modulus = 3.3e6;  // G / 10: time step x sqrt(10)
+  } else if (o.protocol == "reduced") {
+    // The affordable protocol of datasets/results/ledge.md: the box scaled by 1/3 (61 x 83 mm),
+    // W/D50 = 5, G / 100 (time step x 10), 0.3 s fill, hatch at 0.5 s, 0.5 s quiet rule. Its
+    // biases (W/D, time step) are measured there; the scale and G biases are not yet.
+    p.length /= 3.0;
+    p.height /= 3.0;
+    p.ledge_height = 0.004;  // > d_max = 3.58 mm (the 8 mm / 3 would be below it)
+    p.width = 5.0 * dem::kLedgeD50;
+    p.fill_mass = 0.289 / 9.0 * (p.width / 0.0152);
+    p.fill_rate = p.fill_mass / 0.3;
+    p.fill_bottom = 0.055;
+    p.particle.shear_modulus = 0.33e6;
+    p.settle_time = 0.2;
+    p.hatch_time = 0.5;
+    p.hatch_travel = 0.05;
+    p.quiet_time = 0.5;
+    p.max_time = 4.0;
   } else if (o.protocol != "paper") {
-    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper or quick)", o.protocol);
+    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
   if (!o.setup_file.empty()) p = ledge_from_toml(read_text(o.setup_file), o.setup_file, p);
   if (o.width_over_d50) {
@@ -206,14 +223,32 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   dem::InclineParams p;
   if (o.protocol == "quick") {
     p.particle.shear_modulus = 3.3e6;
+  } else if (o.protocol == "reduced") {
+    // The affordable protocol of datasets/results/incline.md: every length scaled by 1/3, a
+    // periodic slice of W/D50 = 5 (7.6 mm) instead of the walled channel, the bin's mass per
+    // width, G / 100; the tilt rate and the final angle as the paper's (the time scale is not
+    // reduced). Its biases are not yet measured against the full version.
+    const double f = 1.0 / 3.0;
+    for (double* v : {&p.bin_length, &p.bin_height, &p.segment1_length, &p.segment2_length, &p.side_wall_height,
+                      &p.receiver_length, &p.receiver_depth, &p.receiver_drop, &p.receiver_offset, &p.pivot_depth})
+      *v *= f;
+    p.periodic_width = 5.0 * dem::kLedgeD50;
+    p.fill_mass = 0.5 * f * f * (p.periodic_width / p.bin_width);
+    p.fill_rate = p.fill_mass / 0.5;
+    p.fill_bottom = 0.045;
+    p.settle_time = 0.5;
+    p.hatch_travel = 0.25;
+    p.hatch_settle = 1.0;
+    p.after_tilt = 2.0;
+    p.particle.shear_modulus = 0.33e6;
   } else if (o.protocol != "paper") {
-    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper or quick)", o.protocol);
+    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
   if (!o.setup_file.empty()) p = incline_from_toml(read_text(o.setup_file), o.setup_file, p);
   if (o.rate) p.tilt_rate_deg = *o.rate;
   if (o.periodic_width) {
     // The slice holds the bin's mass per width (fill rate scaled alike).
-    const double f = *o.periodic_width / p.bin_width;
+    const double f = *o.periodic_width / (p.periodic_width > 0.0 ? p.periodic_width : p.bin_width);
     p.periodic_width = *o.periodic_width;
     p.fill_mass *= f;
     p.fill_rate *= f;
@@ -517,7 +552,9 @@ void register_heap_commands(CLI::App& app) {
     auto o = std::make_shared<LedgeOptions>();
     CLI::App* c = sim->add_subcommand("ledge", "The paper's ledge test (Fig. 5, Table 5): fill, settle, hatch, heap");
     c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/ledge.toml)");
-    c->add_option("--protocol", o->protocol, "paper (Table 5) or quick (G = 3.3 MPa)")->capture_default_str();
+    c->add_option("--protocol", o->protocol,
+                  "paper (Table 5), quick (G = 3.3 MPa) or reduced (box / 3, W/D50 = 5, G / 100, short phases)")
+        ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--width-over-d50", o->width_over_d50,
                   "Periodic width as W/D50 (D50 = 1.52 mm); mass and rate scale with it (Table A.1)");
@@ -541,7 +578,9 @@ void register_heap_commands(CLI::App& app) {
     CLI::App* c =
         sim->add_subcommand("incline", "The paper's inclined surface test (Fig. 7, Table 9): bin, hatch, tilt");
     c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/incline.toml)");
-    c->add_option("--protocol", o->protocol, "paper (Table 9) or quick (G = 3.3 MPa)")->capture_default_str();
+    c->add_option("--protocol", o->protocol,
+                  "paper (Table 9), quick (G = 3.3 MPa) or reduced (lengths / 3, periodic 7.6 mm slice, G / 100)")
+        ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--rate", o->rate, "Tilting rate [deg/s] (0.556 or 1.90)");
     c->add_option("--periodic-width", o->periodic_width,
