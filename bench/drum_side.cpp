@@ -6,6 +6,7 @@
 //   bench_drum_side run   --bed DIR/bed.dump --steps N [--warmup W] [--threads T]
 //                         [--physics-time T --average-from T0 --frame-every S]
 //                                                   import the bed, rotate at 60 rpm, time N steps
+//                         [--save DIR]             write the state after the physics run as a new bed
 //   bench_drum_side params                          print "dt skin" of the benchmark run
 //   bench_drum_side angle --dump FILE --timestep DT --average-from T0
 //                                                   dynamic angle of a LIGGGHTS dump series
@@ -174,6 +175,18 @@ struct Profile {
   }
 };
 
+/// The state as DIR/bed.dump (read by flowlayer) and DIR/bed.data (read by LIGGGHTS), time 0.
+void write_bed(const std::filesystem::path& dir, const fl::dem::System& s, const fl::dem::DrumParams& p) {
+  fl::analysis::Frame f = to_frame(s);
+  f.time = 0.0;
+  f.step = 0;
+  const auto& dom = s.config().domain;
+  fl::io::DumpWriteOptions wo;
+  wo.box = std::array<double, 6>{dom.lo.x(), dom.hi.x(), dom.lo.y(), dom.hi.y(), dom.lo.z(), dom.hi.z()};
+  fl::io::write_liggghts_dump(dir / "bed.dump", f, wo);
+  write_data_file(dir / "bed.data", s, p);
+}
+
 int cmd_bed(const std::map<std::string, std::string>& o) {
   const std::filesystem::path dir = str(o, "out");
   std::filesystem::create_directories(dir);
@@ -200,14 +213,7 @@ int cmd_bed(const std::map<std::string, std::string>& o) {
   const double t2 = num(o, "relax", 0.05);
   sim2.system->run_until(t2);
   sim2.system->check_stable();
-  fl::analysis::Frame f = to_frame(*sim2.system);
-  f.time = 0.0;
-  f.step = 0;
-  const auto& dom = sim2.system->config().domain;
-  fl::io::DumpWriteOptions wo;
-  wo.box = std::array<double, 6>{dom.lo.x(), dom.hi.x(), dom.lo.y(), dom.hi.y(), dom.lo.z(), dom.hi.z()};
-  fl::io::write_liggghts_dump(dir / "bed.dump", f, wo);
-  write_data_file(dir / "bed.data", *sim2.system, p2);
+  write_bed(dir, *sim2.system, p2);
   std::printf("bed stage 2: relaxed %.3g s at G = 33 MPa (dt = %.4g s), KE = %.3g J; wrote %s and %s\n", t2,
               sim2.system->dt(), sim2.system->kinetic_energy(), (dir / "bed.dump").c_str(), (dir / "bed.data").c_str());
   return 0;
@@ -233,9 +239,10 @@ int cmd_run(const std::map<std::string, std::string>& o) {
   for (long k = 0; k < steps; ++k) s.step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   std::printf("flowlayer: %.0f particles, %ld steps (after %ld warm-up) of dt = %.4g s at %g rpm, %d thread(s): "
-              "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds, %zu pair + %zu wall contacts)\n",
+              "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds, %zu listed pairs, %zu pair + %zu wall contacts)\n",
               n, steps, warmup, s.dt(), p.rpm, threads, wall, n * static_cast<double>(steps) / wall,
-              s.neighbour_builds() - builds0, s.last_stats().pair_contacts, s.last_stats().wall_contacts);
+              s.neighbour_builds() - builds0, s.neighbour_pairs(), s.last_stats().pair_contacts,
+              s.last_stats().wall_contacts);
   {
     // FNV-1a of the final positions, velocities and spins: equal hashes = bit-identical runs.
     std::uint64_t h = 1469598103934665603ull;
@@ -272,6 +279,10 @@ int cmd_run(const std::map<std::string, std::string>& o) {
     }
     const double wall1 = std::chrono::duration<double>(std::chrono::steady_clock::now() - c1).count();
     s.check_stable();
+    if (o.count("save")) {  // e.g. a bed already flowing at 60 rpm, for the timed block
+      std::filesystem::create_directories(o.at("save"));
+      write_bed(o.at("save"), s, p);
+    }
     std::printf("flowlayer physics: %.3g s simulated (%ld steps, %.4g particle-steps/s), %d frames from t = %.3g s: "
                 "dynamic angle %.2f deg\n",
                 s.time(), s.step_count() - steps0, n * static_cast<double>(s.step_count() - steps0) / wall1, frames,

@@ -63,6 +63,8 @@ class NeighbourList {
   /// Linear cell index of each particle at the last build (for cell-ordered storage).
   [[nodiscard]] const std::vector<std::uint32_t>& cell_of() const { return cell_of_; }
   [[nodiscard]] double skin() const { return skin_; }
+  /// Positions at the last build (the reference of needs_rebuild()).
+  [[nodiscard]] const std::vector<Vec3>& build_positions() const { return x_at_build_; }
   [[nodiscard]] std::size_t builds() const { return builds_; }
 
  private:

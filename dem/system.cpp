@@ -416,7 +416,7 @@ void System::update_pair_geometry() {
   pair_geom_dirty_ = false;
 }
 
-void System::compute_forces() {
+void System::compute_forces(bool kick) {
   const std::size_t n = p_.size();
   const std::size_t nm = materials_.size();
   const int nthreads = active_threads();
@@ -475,6 +475,8 @@ void System::compute_forces() {
   const std::uint32_t always = wall_always_;
   const auto ni = static_cast<std::int64_t>(n);
   const std::size_t* split = row_split_.data();
+  const double h = 0.5 * dt_;
+  const Vec3 g = cfg_.gravity;
 #pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
@@ -525,6 +527,10 @@ void System::compute_forces() {
     }
     p_.force[i] = f;
     p_.torque[i] = tq;
+    if (kick) {
+      p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + g);
+      p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
+    }
   }
   stats_.pair_contacts = pair_contacts;
   stats_.wall_contacts = wall_contacts;
@@ -547,31 +553,37 @@ void System::step() {
       pair_state_.assign(nlist_.pair_count(), ContactState{});
       pair_touch_.assign(nlist_.pair_count(), 0);
     }
-    compute_forces();
+    compute_forces(false);
     forces_valid_ = true;
   }
   const double dt = dt_, h = 0.5 * dt_;
   const Vec3 g = cfg_.gravity;
   const auto ni = static_cast<std::int64_t>(p_.size());
-#pragma omp parallel for num_threads(nthreads) schedule(static)
+  // Half kick and drift, with the neighbour list's rebuild test (has any particle moved more
+  // than skin/2 since the build?) fused into the same pass.
+  const Domain dom = cfg_.domain;
+  const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
+  const bool list_ok = nlist_.builds() > 0 && nlist_.build_positions().size() == p_.size();
+  const Vec3* xb = nlist_.build_positions().data();
+  const double lim2 = 0.25 * nlist_.skin() * nlist_.skin();
+  int moved = 0;
+#pragma omp parallel for num_threads(nthreads) schedule(static) reduction(| : moved)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + g);
     p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
     p_.position[i] += dt * p_.velocity[i];
-    cfg_.domain.wrap(p_.position[i]);
+    dom.wrap(p_.position[i]);
+    if (list_ok) {
+      const Vec3 d = periodic ? dom.delta(p_.position[i], xb[i]) : Vec3(p_.position[i] - xb[i]);
+      moved |= d.squaredNorm() > lim2 ? 1 : 0;
+    }
   }
   time_ += dt;
   ++step_;
   for (Wall& w : walls_) w.update(time_);
-  if (force_rebuild_ || nlist_.needs_rebuild(p_.position, cfg_.domain)) rebuild_neighbours();
-  compute_forces();
-#pragma omp parallel for num_threads(nthreads) schedule(static)
-  for (std::int64_t ii = 0; ii < ni; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + g);
-    p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
-  }
+  if (force_rebuild_ || !list_ok || moved) rebuild_neighbours();
+  compute_forces(true);  // the closing half kick is applied per particle inside the last pass
 }
 
 void System::run_until(double t) {

@@ -110,7 +110,9 @@ class System {
   void prepare();
   [[nodiscard]] int active_threads() const;
   void rebuild_neighbours(bool force_sort = false);
-  void compute_forces();
+  /// Forces and torques of the current state; with kick, also the closing half kick
+  /// v += dt/2 a (fused into the per-particle reduction pass).
+  void compute_forces(bool kick);
   /// Which particles each wall can touch before the next neighbour rebuild (see system.cpp).
   void update_wall_candidates();
   void transfer_history(const std::vector<std::uint32_t>& old_i, const std::vector<std::uint32_t>& old_j,

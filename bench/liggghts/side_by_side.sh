@@ -32,6 +32,11 @@ work=${WORK:-$(cd "$build" && pwd)/side_by_side}
 mkdir -p "$work"
 cd "$work"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+# Waiting threads / ranks sleep instead of spinning: on a shared 2-core machine a spinning
+# waiter steals the core its partner needs (measured: 6x slower OpenMP steps at load 8).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1}
+# BED=DIR: use DIR/bed.dump + DIR/bed.data (e.g. a bed already flowing, from run --save).
+if [[ -n ${BED:-} ]]; then cp "$BED/bed.dump" "$BED/bed.data" "$work/"; fi
 
 if [[ ! -s bed.dump || ! -s bed.data ]]; then
   echo "== making the settled bed (once; cached in $work)"
@@ -72,7 +77,7 @@ lig_time() {  # ranks -> prints particle-steps/s of the timed block
 }
 fl_time() {  # threads -> particle-steps/s
   "$bin" run --bed bed.dump --steps "$STEPS" --warmup "$WARMUP" --threads "$1" | tee "fl_time_t$1.log" >&2
-  sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s.*/\1/p' "fl_time_t$1.log"
+  sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s.*/\1/p' "fl_time_t$1.log" | head -1
 }
 
 echo "== timing $STEPS steps after $WARMUP warm-up steps (dt = $dt s, skin = $skin m), one code after the other"
