@@ -44,6 +44,10 @@ flowlayer_require(tomlplusplus_FOUND libtomlplusplus-dev "toml++")
 find_package(OpenMP QUIET COMPONENTS CXX)
 flowlayer_require(OpenMP_CXX_FOUND libgomp1 "OpenMP (ships with g++)")
 
+# sqrt and friends without the errno branch: identical results (no code reads errno), and the
+# compiler inlines them in the force kernels (doc/performance.md).
+add_compile_options(-fno-math-errno)
+
 add_library(flowlayer_warnings INTERFACE)
 target_compile_options(flowlayer_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
