@@ -5,6 +5,8 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
 #include "analysis/io/runfile.hpp"
+#include "analysis/kpi/measured.hpp"
+#include "analysis/kpi/stats.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
 #include "tools/commands.hpp"
@@ -21,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -44,20 +47,29 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-// Reference values quoted from the paper (shared/paper; datasets/measured/ holds the same
-// tables with provenance). Table 1: measured ledge sAoR; Table 11: the paper's DEM with
-// [0.643, 0.284]; Table 2: measured Psi's; Table 12: the paper's DEM.
-struct Ref {
-  const char* what;
-  double mean, ci;
-};
-constexpr Ref kLedgeMeasured{"measured (Table 1)", 34.93, 0.31};
-constexpr Ref kLedgePaperDem{"paper DEM [0.643, 0.284] (Table 11)", 35.44, 0.21};
-
-void print_reference(const char* kpi, double mean, const Ref& r) {
-  fmt::print("  {:<6} vs {:<40} {:6.2f} +- {:4.2f} deg: relative error {:5.1f} % ({})\n", kpi, r.what, r.mean, r.ci,
-             100.0 * std::abs(mean - r.mean) / r.mean,
-             std::abs(mean - r.mean) / r.mean < 0.05 ? "< 5 %: validated" : ">= 5 %");
+/// Compare a simulated mean (+- CI) with every entry of the measured/reference files that has
+/// this setup and KPI name and whose numeric conditions include `where` (datasets/measured/,
+/// loaded through fl::kpi::load_measured; the paper's numbers are never re-typed here).
+void compare(const std::vector<std::string>& files, const std::string& setup, const std::string& name,
+             const std::map<std::string, double>& where, const analysis::HeapMeanCI& sim) {
+  for (const std::string& file : files) {
+    const kpi::MeasuredData data = kpi::load_measured(file);
+    int matched = 0;
+    for (const kpi::MeasuredKpi* k : data.find(name, where)) {
+      if (k->setup != setup) continue;
+      ++matched;
+      const double rel = kpi::relative_error(sim.mean, k->mean);
+      const double rel_ci =
+          kpi::relative_error_ci(sim.mean, sim.half_width.value_or(0.0), k->mean, k->ci95.value_or(0.0));
+      const std::string table = k->attributes.count("table") ? " Table " + k->attributes.at("table") : "";
+      fmt::print("  {:<5} vs {}{} [{}]: {:.2f}{} deg; relative error {:.1f} % ({}), accounting for the CIs {:.1f} %\n",
+                 name, fs::path(file).filename().string(), table, k->condition, k->mean,
+                 k->ci95 ? fmt::format(" +- {:.2f}", *k->ci95) : std::string(), 100.0 * rel,
+                 rel < kpi::kValidationTolerance ? "< 5 %: validated" : ">= 5 %: not validated", 100.0 * rel_ci);
+    }
+    if (matched == 0)
+      fmt::print("  {:<5} vs {}: no {} entry for these conditions\n", name, fs::path(file).filename().string(), setup);
+  }
 }
 
 std::string ci_text(const analysis::HeapMeanCI& m) {
@@ -378,6 +390,7 @@ struct LedgeKpiOptions {
   std::optional<double> bin_width;
   double max_speed = std::numeric_limits<double>::infinity();
   std::string profile_out;
+  std::vector<std::string> compare;
 };
 
 /// The last frame of a run file (the final state) and the setup text.
@@ -419,8 +432,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
   }
   const analysis::HeapMeanCI m = analysis::mean_ci95(angles);
   fmt::print("  sAoR   {}\n", ci_text(m));
-  print_reference("sAoR", m.mean, kLedgeMeasured);
-  print_reference("sAoR", m.mean, kLedgePaperDem);
+  compare(o.compare, "ledge", "sAoR", {}, m);
   if (!o.profile_out.empty()) {
     const std::string partial = o.profile_out + ".partial";
     {
@@ -438,6 +450,7 @@ struct InclineKpiOptions {
   double psi3_fraction = 0.6;
   std::optional<double> bin_width;
   double initiation_fraction = 0.005, collapse_rate_fraction = 0.5;
+  std::vector<std::string> compare;
 };
 
 struct InclineKpis {
@@ -519,7 +532,7 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
 }
 
 int kpi_incline(const InclineKpiOptions& o) {
-  std::vector<double> psi1, psi3, psi2, psimax;
+  std::vector<double> psi1, psi3, psi2, psimax, rates;
   fmt::print(
       "flowlayer kpi incline: Psi_1 (full heap at the tilt start), Psi_3 (central {:.0f} % of the receiving "
       "bin, final frame), Psi_2 / Psi_max from the discharge history (not for validation)\n",
@@ -528,19 +541,24 @@ int kpi_incline(const InclineKpiOptions& o) {
     const InclineKpis k = incline_kpis(path, o);
     psi1.push_back(k.psi1);
     psi3.push_back(k.psi3);
+    rates.push_back(k.rate);
     if (k.discharge.psi2_deg) psi2.push_back(*k.discharge.psi2_deg);
     if (k.discharge.psi_max_deg) psimax.push_back(*k.discharge.psi_max_deg);
     fmt::print("  {} ({:.3g} deg/s): Psi_1 = {:.2f}, Psi_3 = {:.2f}, Psi_2 = {}, Psi_max = {}\n", path, k.rate, k.psi1,
                k.psi3, k.discharge.psi2_deg ? fmt::format("{:.2f}", *k.discharge.psi2_deg) : "none",
                k.discharge.psi_max_deg ? fmt::format("{:.2f}", *k.discharge.psi_max_deg) : "none");
   }
-  fmt::print("  Psi_1   {}\n", ci_text(analysis::mean_ci95(psi1)));
-  fmt::print("  Psi_3   {}\n", ci_text(analysis::mean_ci95(psi3)));
+  const auto m1 = analysis::mean_ci95(psi1), m3 = analysis::mean_ci95(psi3);
+  fmt::print("  Psi_1   {}\n", ci_text(m1));
+  fmt::print("  Psi_3   {}\n", ci_text(m3));
   if (!psi2.empty()) fmt::print("  Psi_2   {}\n", ci_text(analysis::mean_ci95(psi2)));
   if (!psimax.empty()) fmt::print("  Psi_max {}\n", ci_text(analysis::mean_ci95(psimax)));
-  fmt::print(
-      "  reference (paper Tables 2 and 12): measured Psi_1 29.15 +- 0.56 / 29.06 +- 0.38, Psi_3 35.29 +- 3.44 / "
-      "30.54 +- 1.50 (0.556 / 1.90 deg/s); paper DEM Psi_1 28.30 / 28.36, Psi_3 36.49 / 35.61\n");
+  const std::map<std::string, double> where{{"tilt_rate_deg_s", rates.front()}};
+  for (double r : rates)
+    if (std::abs(r - rates.front()) > 1e-9)
+      fmt::print("  note: the runs mix tilting rates; the comparison uses {:.3g} deg/s\n", rates.front());
+  compare(o.compare, "incline", "Psi1", where, m1);
+  compare(o.compare, "incline", "Psi3", where, m3);
   return 0;
 }
 
@@ -613,6 +631,9 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--bin-width", o->bin_width, "Surface bin width [m] (default 2 D50 = 3.04 mm)");
     c->add_option("--max-speed", o->max_speed, "Ignore particles faster than this [m/s]");
     c->add_option("--profile-out", o->profile_out, "CSV of the surface bins and the fitted line");
+    c->add_option("--compare", o->compare,
+                  "Measured/reference TOML(s), e.g. datasets/measured/table1_ledge_drum.toml "
+                  "datasets/measured/reference_paper_simulations.toml");
     c->callback([o]() {
       if (!(o->window_lo >= 0.0 && o->window_lo < o->window_hi && o->window_hi <= 1.0))
         throw InputError("command line", 0, "--window-lo/--window-hi", "need 0 <= lo < hi <= 1",
@@ -633,6 +654,9 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--collapse-rate-fraction", o->collapse_rate_fraction,
                   "Psi_max: fraction of the peak discharge rate that marks the collapse")
         ->capture_default_str();
+    c->add_option("--compare", o->compare,
+                  "Measured/reference TOML(s), e.g. datasets/measured/table2_inclined_surface.toml "
+                  "datasets/measured/reference_paper_simulations.toml");
     c->callback([o]() { kpi_incline(*o); });
   }
 }
