@@ -267,8 +267,8 @@ struct PairRows {
 /// are compile-time constants, so the option branches fold away; the arithmetic is the same.
 template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll,
           RollingStiffness kStiff>
-[[gnu::flatten]] std::size_t pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0,
-                                       std::size_t r1, detail::ForceTorque* B) {
+[[gnu::flatten]] std::size_t pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0, std::size_t r1,
+                                       detail::ForceTorque* B) {
   ContactLaw law = runtime_law;
   if constexpr (kFixed) {
     law.attractive_normal = kAttractive;
@@ -476,7 +476,7 @@ void System::compute_forces(bool kick) {
   const auto ni = static_cast<std::int64_t>(n);
   const std::size_t* split = row_split_.data();
   const double h = 0.5 * dt_;
-  const Vec3 g = cfg_.gravity;
+  const Vec3 gravity = cfg_.gravity;
 #pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
@@ -528,7 +528,7 @@ void System::compute_forces(bool kick) {
     p_.force[i] = f;
     p_.torque[i] = tq;
     if (kick) {
-      p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + g);
+      p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + gravity);
       p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
     }
   }

@@ -9,20 +9,29 @@
 #   - the drum instrument's CoI and dAoR against Table 1, and the averaged free surface,
 #   - plots: layer.png (Fig. 13-like), quiver.png (Fig. 12-like), surface.png.
 # Outputs go to ${OUT:-out}/. Each step writes its file atomically.
+#
+# Knobs (environment): OUT, ROTATE (s), and for the ctest smoke version FL (a built flowlayer:
+# skips install and build), FILL_MASS (kg), SETTLE (s), FRAME_INTERVAL (s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j"$(nproc)" --target flowlayer
+if [ -z "${FL:-}" ]; then
+  ./scripts/install-deps.sh
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build build -j"$(nproc)" --target flowlayer
+  FL=./build/tools/flowlayer
+fi
+fl=$FL
 out=${OUT:-out}
 rotate=${ROTATE:-1.0}
 mkdir -p "$out"
-fl=./build/tools/flowlayer
-steady_from=$(awk -v r="$rotate" 'BEGIN { printf "%.4g", 0.5 + 0.5 * r }')  # second half of the rotation
+skip=$(awk -v r="$rotate" 'BEGIN { printf "%.4g", 0.5 * r }')  # frames from the second half of the rotation
+extra=()
+[ -n "${FILL_MASS:-}" ] && extra+=(--fill-mass "$FILL_MASS")
+[ -n "${SETTLE:-}" ] && extra+=(--settle "$SETTLE")
 
 echo "== 1/6 simulate: drum at 60 rpm (quick protocol) =="
-"$fl" simulate drum --protocol quick --rpm 60 --rotate "$rotate" --frame-interval 0.02 \
-  --frames-from "$steady_from" --out "$out/drum.h5"
+"$fl" simulate drum --protocol quick --rpm 60 --rotate "$rotate" --frame-interval "${FRAME_INTERVAL:-0.02}" \
+  --skip-rotation "$skip" "${extra[@]}" --out "$out/drum.h5"
 echo "== 2/6 flowing layer, all 55 velocity intervals =="
 "$fl" layer "$out/drum.h5" --intervals all --out "$out/layer.csv" --quiet
 "$fl" sweep "$out/drum.h5" --intervals all --out "$out/sweep.csv" --quiet

@@ -30,9 +30,10 @@ struct SimulateOptions {
   std::string protocol = "paper";
   std::string out = "drum.h5";
   std::string setup_file;
-  std::optional<double> rpm, fill_rate, settle, rotate, shear_modulus, timestep_fraction, mu_s, mu_r;
+  std::optional<double> rpm, fill_mass, fill_rate, settle, rotate, shear_modulus, timestep_fraction, mu_s, mu_r;
   double frame_interval = 0.05;
   std::optional<double> frames_from;
+  double skip_rotation = 0.0;
   int threads = 0;
   std::uint64_t seed = 1;
 };
@@ -64,10 +65,9 @@ int run_drum(const SimulateOptions& o) {
     p = drum_from_toml(text.str(), o.setup_file, p);
   }
   if (o.rpm) p.rpm = *o.rpm;
-  if (o.fill_rate) {
-    p.fill_rate = *o.fill_rate;
-    p.fill_time = p.fill_mass / p.fill_rate;
-  }
+  if (o.fill_mass) p.fill_mass = *o.fill_mass;
+  if (o.fill_rate) p.fill_rate = *o.fill_rate;
+  if (o.fill_mass || o.fill_rate) p.fill_time = p.fill_mass / p.fill_rate;
   if (o.settle) p.settle_time = *o.settle;
   if (o.rotate) p.rotation_time = *o.rotate;
   if (o.shear_modulus) p.particle.shear_modulus = *o.shear_modulus;
@@ -89,7 +89,9 @@ int run_drum(const SimulateOptions& o) {
   const std::string toml = drum_to_toml(p);
   const analysis::SetupMeta meta = drum_meta(p, toml);
   const double t_end = p.end_time();
-  const double frames_from = o.frames_from.value_or(p.rotation_start());
+  if (!(o.skip_rotation >= 0.0))
+    throw InputError("", 0, "--skip-rotation", "must be >= 0 s", std::to_string(o.skip_rotation));
+  const double frames_from = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
 
   fmt::print("flowlayer simulate: rotating drum D = {:.1f} mm, W = {:.1f} mm, {:.4g} g of the Table 4 PSD, {} rpm\n",
              p.diameter * 1e3, p.width * 1e3, p.fill_mass * 1e3, p.rpm);
@@ -172,6 +174,7 @@ void register_simulate(CLI::App& app) {
                   "override it");
   cmd->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
   cmd->add_option("--rpm", o->rpm, "Drum speed [rpm]");
+  cmd->add_option("--fill-mass", o->fill_mass, "Mass of particles to fill [kg] (default 0.0275)");
   cmd->add_option("--fill-rate", o->fill_rate, "Filling rate [kg/s]");
   cmd->add_option("--settle", o->settle, "Settling time after filling [s]");
   cmd->add_option("--rotate", o->rotate, "Rotation time [s]");
@@ -181,6 +184,9 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--mu-r", o->mu_r, "Particle-particle rolling friction");
   cmd->add_option("--frame-interval", o->frame_interval, "Time between written frames [s]")->capture_default_str();
   cmd->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: rotation start)");
+  cmd->add_option("--skip-rotation", o->skip_rotation,
+                  "Write frames from this long after the rotation starts [s] (ignored with --frames-from)")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
   cmd->callback([o]() {

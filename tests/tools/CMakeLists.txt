@@ -10,3 +10,8 @@ target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
 gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30)
+
+# The README's main job, short: every output present and well formed (needs gnuplot).
+add_test(NAME tools.main_job_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job_smoke.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.main_job_smoke PROPERTIES TIMEOUT 300)
