@@ -1,7 +1,9 @@
 #include "dem/factory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -125,9 +127,30 @@ std::size_t Factory::insert_due(System& sys) {
   };
   std::unordered_map<std::int64_t, std::vector<Ball>> grid;
   const Particles& p = sys.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& x = p.position[i];
-    if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all()) grid[key(x)].push_back({x, p.radius[i]});
+  const Domain& dom = sys.config().domain;
+  // Every particle and, across periodic axes, its images: a new particle must not overlap an
+  // image either (it would be born overlapping its neighbour through the boundary).
+  auto add_ball = [&](const Vec3& x, double r) {
+    const Vec3 len = dom.length();
+    for (int sx = -1; sx <= 1; ++sx)
+      for (int sy = -1; sy <= 1; ++sy)
+        for (int sz = -1; sz <= 1; ++sz) {
+          const int s[3] = {sx, sy, sz};
+          bool ok = true;
+          Vec3 y = x;
+          for (int k = 0; k < 3 && ok; ++k) {
+            if (s[k] == 0) continue;
+            ok = dom.periodic[static_cast<std::size_t>(k)];
+            y[k] += s[k] * len[k];
+          }
+          if (ok && (y.array() >= lo.array()).all() && (y.array() <= hi.array()).all()) grid[key(y)].push_back({y, r});
+        }
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) add_ball(p.position[i], p.radius[i]);
+  std::array<bool, 3> wraps{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto c = static_cast<Eigen::Index>(k);
+    wraps[k] = dom.periodic[k] && cfg_.region.lo[c] <= dom.lo[c] && cfg_.region.hi[c] >= dom.hi[c];
   }
   auto free_at = [&](const Vec3& x, double r) {
     for (int dz = -1; dz <= 1; ++dz)
@@ -158,18 +181,26 @@ std::size_t Factory::insert_due(System& sys) {
     bool ok = false;
     Vec3 x;
     for (int attempt = 0; attempt < cfg_.max_attempts && !ok; ++attempt) {
+      InsertionRegion reg = cfg_.region;
       for (int c = 0; c < 3; ++c) {
+        const auto axis = static_cast<std::size_t>(c);
+        if (wraps[axis]) {  // the region spans a whole periodic axis: anywhere along it, images checked
+          x[c] = dom.lo[c] + (dom.hi[c] - dom.lo[c]) * u01(rng_);
+          reg.lo[c] = -std::numeric_limits<double>::infinity();
+          reg.hi[c] = std::numeric_limits<double>::infinity();
+          continue;
+        }
         const double a = cfg_.region.lo[c] + r, b = cfg_.region.hi[c] - r;
         x[c] = a < b ? a + (b - a) * u01(rng_) : 0.5 * (a + b);
       }
-      ok = cfg_.region.contains(x, r) && free_at(x, r);
+      ok = reg.contains(x, r) && free_at(x, r);
     }
     if (!ok) {
       backlog_ = 1;  // region crowded: the rest waits for the next event
       break;
     }
     sys.add_particle(x, cfg_.velocity, r, cfg_.material);
-    grid[key(x)].push_back({x, r});
+    add_ball(x, r);
     inserted_mass_ += m;
     class_mass_[static_cast<std::size_t>(k)] += m;
     ++class_count_[static_cast<std::size_t>(k)];

@@ -36,7 +36,9 @@ struct Psd {
 };
 
 /// Where particles are born: an axis-aligned box, optionally intersected with the inside of a
-/// cylinder (for filling a drum), keeping each sphere wholly inside.
+/// cylinder (for filling a drum), keeping each sphere wholly inside. Along a periodic axis that
+/// the box spans completely, particles are born anywhere (the box does not cut them), and they
+/// overlap neither particles nor their periodic images.
 struct InsertionRegion {
   Vec3 lo = Vec3::Zero();
   Vec3 hi = Vec3::Zero();

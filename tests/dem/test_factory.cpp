@@ -124,3 +124,37 @@ TEST(Factory, ImpossibleConfigurationIsNamed) {
     EXPECT_NE(std::string(e.what()).find("mass_rate"), std::string::npos);
   }
 }
+
+TEST(Factory, NoOverlapThroughPeriodicBoundaries) {
+  // A region spanning the whole periodic width: a particle near one face must not be placed
+  // overlapping another one's image through the opposite face (minimum-image distance).
+  SystemConfig cfg;
+  cfg.domain.lo = Vec3(0.0, 0.0, 0.0);
+  cfg.domain.hi = Vec3(0.02, 0.01, 0.05);
+  cfg.domain.periodic = {true, true, false};
+  cfg.gravity = Vec3::Zero();
+  System s(cfg);
+  const int m = s.add_material(Material{"NaBH4", 1047.0, 33e6, 0.227});
+  s.set_timestep(1e-3);
+  FactoryConfig fc;
+  fc.psd = Psd::paper_nabh4();
+  fc.total_mass = 0.004;  // dense enough that face-adjacent placements happen often
+  fc.mass_rate = 1.0;
+  fc.region.lo = Vec3(0.0, 0.0, 0.0);
+  fc.region.hi = Vec3(0.02, 0.01, 0.05);
+  fc.interval = 1.0;
+  fc.material = m;
+  Factory f(fc);
+  f.insert_due(s);
+  const auto& p = s.particles();
+  ASSERT_GT(p.size(), 500u);
+  std::size_t straddling = 0;  // spheres cut by a periodic face: their images are neighbours
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const double r = p.radius[i];
+    if (x.x() - r < 0.0 || x.x() + r > 0.02 || x.y() - r < 0.0 || x.y() + r > 0.01) ++straddling;
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      ASSERT_GE(cfg.domain.delta(p.position[i], p.position[j]).norm(), p.radius[i] + p.radius[j]) << i << " " << j;
+  }
+  EXPECT_GT(straddling, 50u);
+}
