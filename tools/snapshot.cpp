@@ -1,6 +1,7 @@
 #include "tools/snapshot.hpp"
 
 #include "analysis/io/error.hpp"
+#include "tools/setup_file.hpp"
 
 #include <toml++/toml.h>
 
@@ -93,116 +94,29 @@ std::string drum_to_toml(const dem::DrumParams& p) {
 
 namespace fl::tools {
 
+using setupfile::Checked;
+using setupfile::line_of;
+
 namespace {
 
-long line_of(const toml::node& n) { return static_cast<long>(n.source().begin.line); }
-
-/// Reads keys of one table, rejecting unknown ones (a typo must not silently keep a default).
-class TableReader {
- public:
-  TableReader(const toml::table& t, std::string prefix, const std::string& source)
-      : t_(t), prefix_(std::move(prefix)), source_(source) {}
-
-  void number(const char* key, double& out) {
-    seen_.push_back(key);
-    const toml::node* n = t_.get(key);
-    if (!n) return;
-    if (auto v = n->value<double>()) {
-      out = *v;
-      return;
-    }
-    throw InputError(source_, line_of(*n), prefix_ + key, "must be a number", to_text(*n));
-  }
-  void integer(const char* key, std::uint64_t& out) {
-    seen_.push_back(key);
-    const toml::node* n = t_.get(key);
-    if (!n) return;
-    if (auto v = n->value<std::int64_t>(); v && *v >= 0) {
-      out = static_cast<std::uint64_t>(*v);
-      return;
-    }
-    throw InputError(source_, line_of(*n), prefix_ + key, "must be a non-negative integer", to_text(*n));
-  }
-  void boolean(const char* key, bool& out) {
-    seen_.push_back(key);
-    const toml::node* n = t_.get(key);
-    if (!n) return;
-    if (auto v = n->value<bool>()) {
-      out = *v;
-      return;
-    }
-    throw InputError(source_, line_of(*n), prefix_ + key, "must be true or false", to_text(*n));
-  }
-  void text(const char* key, std::string& out) {
-    seen_.push_back(key);
-    const toml::node* n = t_.get(key);
-    if (!n) return;
-    if (auto v = n->value<std::string>()) {
-      out = *v;
-      return;
-    }
-    throw InputError(source_, line_of(*n), prefix_ + key, "must be a string", to_text(*n));
-  }
-  std::vector<double> numbers(const char* key) {
-    seen_.push_back(key);
-    std::vector<double> out;
-    const toml::node* n = t_.get(key);
-    if (!n) return out;
-    const toml::array* a = n->as_array();
-    if (!a) throw InputError(source_, line_of(*n), prefix_ + key, "must be an array of numbers", to_text(*n));
-    for (const auto& e : *a) {
-      auto v = e.value<double>();
-      if (!v) throw InputError(source_, line_of(e), prefix_ + key, "must contain only numbers", to_text(e));
-      out.push_back(*v);
-    }
-    return out;
-  }
-  const toml::table* table(const char* key) {
-    seen_.push_back(key);
-    const toml::node* n = t_.get(key);
-    if (!n) return nullptr;
-    if (const toml::table* t = n->as_table()) return t;
-    throw InputError(source_, line_of(*n), prefix_ + key, "must be a table", to_text(*n));
-  }
-  void reject_unknown() const {
-    for (const auto& [k, v] : t_) {
-      const std::string key(k.str());
-      if (std::find(seen_.begin(), seen_.end(), key) == seen_.end())
-        throw InputError(source_, line_of(v), prefix_ + key, "is not a known setting");
-    }
-  }
-
- private:
-  static std::string to_text(const toml::node& n) {
-    std::ostringstream os;
-    n.visit([&](const auto& x) { os << x; });
-    return os.str();
-  }
-  const toml::table& t_;
-  std::string prefix_;
-  const std::string& source_;
-  std::vector<std::string> seen_;
-};
-
-void read_material(TableReader& parent, const char* key, dem::Material& m, const std::string& source) {
+void read_material(Checked& parent, const char* key, dem::Material& m, const std::string& source) {
   if (const toml::table* t = parent.table(key)) {
-    TableReader r(*t, std::string("materials.") + key + ".", source);
-    r.text("name", m.name);
-    r.number("density", m.density);
-    r.number("shear_modulus", m.shear_modulus);
-    r.number("poisson", m.poisson);
+    Checked r(*t, std::string("materials.") + key + ".", source);
+    m.name = r.text("name", m.name);
+    m.density = r.number("density", m.density);
+    m.shear_modulus = r.number("shear_modulus", m.shear_modulus);
+    m.poisson = r.number("poisson", m.poisson);
     r.reject_unknown();
   }
 }
 
-void read_interaction(TableReader& parent, const char* key, dem::Interaction& i, const std::string& source) {
+void read_interaction(Checked& parent, const char* key, dem::Interaction& i, const std::string& source) {
   if (const toml::table* t = parent.table(key)) {
-    TableReader r(*t, std::string("interactions.") + key + ".", source);
-    r.number("restitution", i.restitution);
-    r.number("mu_s", i.mu_s);
-    r.number("mu_r", i.mu_r);
-    std::string note;
-    r.text("note", note);
+    Checked r(*t, std::string("interactions.") + key + ".", source);
+    i.restitution = r.number("restitution", i.restitution);
+    i.mu_s = r.number("mu_s", i.mu_s);
+    i.mu_r = r.number("mu_r", i.mu_r);
+    r.text("note", "");  // free text explaining the choice
     r.reject_unknown();
   }
 }
@@ -210,32 +124,26 @@ void read_interaction(TableReader& parent, const char* key, dem::Interaction& i,
 }  // namespace
 
 dem::DrumParams drum_from_toml(const std::string& text, const std::string& source, const dem::DrumParams& base) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
-  }
+  const toml::table root = setupfile::parse(text, source);
   dem::DrumParams p = base;
-  TableReader top(root, "", source);
-  std::string kind = "drum", axes;
+  Checked top(root, "", source);
   if (const toml::table* t = top.table("setup")) {
-    TableReader r(*t, "setup.", source);
-    r.text("kind", kind);
-    r.text("axes", axes);
-    r.text("description", axes);
+    Checked r(*t, "setup.", source);
+    const std::string kind = r.text("kind", "drum");
+    r.text("axes", "");
+    r.text("description", "");
     r.reject_unknown();
     if (kind != "drum") throw InputError(source, line_of(*t->get("kind")), "setup.kind", "must be \"drum\" here", kind);
   }
   if (const toml::table* t = top.table("geometry")) {
-    TableReader r(*t, "geometry.", source);
-    r.number("diameter", p.diameter);
-    r.number("width", p.width);
+    Checked r(*t, "geometry.", source);
+    p.diameter = r.number("diameter", p.diameter);
+    p.width = r.number("width", p.width);
     r.reject_unknown();
   }
   if (const toml::table* t = top.table("psd")) {
-    TableReader r(*t, "psd.", source);
-    r.number("base_diameter", p.psd.base_diameter);
+    Checked r(*t, "psd.", source);
+    p.psd.base_diameter = r.number("base_diameter", p.psd.base_diameter);
     const auto scales = r.numbers("scale");
     const auto fractions = r.numbers("mass_fraction");
     r.reject_unknown();
@@ -248,26 +156,25 @@ dem::DrumParams drum_from_toml(const std::string& text, const std::string& sourc
     }
   }
   if (const toml::table* t = top.table("materials")) {
-    TableReader r(*t, "materials.", source);
+    Checked r(*t, "materials.", source);
     read_material(r, "particle", p.particle, source);
     read_material(r, "drum_wall", p.drum_wall, source);
     read_material(r, "plates", p.plates, source);
     r.reject_unknown();
   }
   if (const toml::table* t = top.table("interactions")) {
-    TableReader r(*t, "interactions.", source);
+    Checked r(*t, "interactions.", source);
     read_interaction(r, "particle_particle", p.particle_particle, source);
     read_interaction(r, "particle_drum", p.particle_drum, source);
     read_interaction(r, "particle_plates", p.particle_plates, source);
     r.reject_unknown();
   }
   if (const toml::table* t = top.table("contact")) {
-    TableReader r(*t, "contact.", source);
-    std::string rolling = "C";
-    r.text("rolling_model", rolling);
-    r.number("lambda_r", p.law.lambda_r);
-    r.number("eta_r", p.law.eta_r);
-    r.boolean("attractive_normal", p.law.attractive_normal);
+    Checked r(*t, "contact.", source);
+    const std::string rolling = r.text("rolling_model", "C");
+    p.law.lambda_r = r.number("lambda_r", p.law.lambda_r);
+    p.law.eta_r = r.number("eta_r", p.law.eta_r);
+    p.law.attractive_normal = r.flag("attractive_normal", p.law.attractive_normal);
     r.reject_unknown();
     if (rolling == "C") {
       p.law.rolling = dem::RollingModel::C;
@@ -281,16 +188,16 @@ dem::DrumParams drum_from_toml(const std::string& text, const std::string& sourc
     }
   }
   if (const toml::table* t = top.table("protocol")) {
-    TableReader r(*t, "protocol.", source);
-    r.number("fill_mass", p.fill_mass);
-    r.number("fill_rate", p.fill_rate);
-    r.number("fill_time", p.fill_time);
-    r.number("settle_time", p.settle_time);
-    r.number("rotation_time", p.rotation_time);
-    r.number("rpm", p.rpm);
-    r.number("spin_up_time", p.spin_up_time);
-    r.number("timestep_fraction", p.timestep_fraction);
-    r.integer("seed", p.seed);
+    Checked r(*t, "protocol.", source);
+    p.fill_mass = r.number("fill_mass", p.fill_mass);
+    p.fill_rate = r.number("fill_rate", p.fill_rate);
+    p.fill_time = r.number("fill_time", p.fill_time);
+    p.settle_time = r.number("settle_time", p.settle_time);
+    p.rotation_time = r.number("rotation_time", p.rotation_time);
+    p.rpm = r.number("rpm", p.rpm);
+    p.spin_up_time = r.number("spin_up_time", p.spin_up_time);
+    p.timestep_fraction = r.number("timestep_fraction", p.timestep_fraction);
+    p.seed = r.integer("seed", p.seed);
     r.reject_unknown();
   }
   top.reject_unknown();
