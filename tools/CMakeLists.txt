@@ -3,6 +3,7 @@
 add_library(flowlayer_sim
   snapshot.cpp
   progress.cpp
+  cli_util.cpp
   heap_setup.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include "analysis/io/reader.hpp"
 #include "analysis/layer.hpp"
 #include "analysis/regimes.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 
 #include <fmt/format.h>
@@ -27,7 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace fa = fl::analysis;
 
-constexpr const char* kCmdLine = "command line";
 constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------------------------------
@@ -107,18 +107,6 @@ std::string csv_field(std::string_view s) {
 
 // ---------------------------------------------------------------------------------------------
 // Parsing of option values
-
-double parse_number(const std::string& text, const std::string& option) {
-  double v = 0.0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;
-  const auto r = std::from_chars(first, last, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != last || !std::isfinite(v)) {
-    throw InputError(kCmdLine, 0, option, "is not a finite number", text);
-  }
-  return v;
-}
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
   std::vector<double> out;

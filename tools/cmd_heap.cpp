@@ -9,6 +9,7 @@
 #include "analysis/kpi/stats.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/heap_setup.hpp"
 #include "tools/progress.hpp"
@@ -433,15 +434,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
   const analysis::HeapMeanCI m = analysis::mean_ci95(angles);
   fmt::print("  sAoR   {}\n", ci_text(m));
   compare(o.compare, "ledge", "sAoR", {}, m);
-  if (!o.profile_out.empty()) {
-    const std::string partial = o.profile_out + ".partial";
-    {
-      std::ofstream out(partial, std::ios::trunc);
-      if (!out) throw InputError(partial, 0, "--profile-out", "cannot open for writing");
-      out << profiles;
-    }
-    fs::rename(partial, o.profile_out);
-  }
+  if (!o.profile_out.empty()) write_file_atomic(o.profile_out, profiles, "--profile-out");
   return 0;
 }
 

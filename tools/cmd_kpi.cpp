@@ -7,6 +7,7 @@
 #include "analysis/kpi/measured.hpp"
 #include "analysis/kpi/plot.hpp"
 #include "analysis/kpi/stats.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 
 #include <fmt/format.h>
@@ -29,37 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using fl::InputError;
-
-constexpr const char* kCmdLine = "command line";
-
-double parse_number(const std::string& text, const std::string& option) {
-  double v = 0.0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;
-  const auto r = std::from_chars(first, last, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != last || !std::isfinite(v)) {
-    throw InputError(kCmdLine, 0, option, "is not a finite number", text);
-  }
-  return v;
-}
-
-/// Write `text` to PATH.partial and rename it onto PATH.
-void write_atomic(const std::string& path, const std::string& text, const std::string& option) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(partial, 0, option, "cannot open for writing");
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(partial, ec);
-      throw std::runtime_error("cannot write " + partial);
-    }
-  }
-  fs::rename(partial, path);
-}
 
 std::string fmt_num(double v, int prec = 4) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, prec) : "undefined"; }
 std::string fmt_ci(double mean, std::optional<double> half, int prec = 4) {
@@ -265,7 +235,7 @@ void run_kpi_drum(const KpiArgs& a) {
       fmt::print("  {:<16} no measured value in this file (the paper does not use the dAoR as a KPI, §2.2)\n", "dAoR");
     }
   }
-  if (!a.profile_out.empty()) write_atomic(a.profile_out, profile_csv(runs), "--profile-out");
+  if (!a.profile_out.empty()) write_file_atomic(a.profile_out, profile_csv(runs), "--profile-out");
   if (!a.out.empty()) {
     std::string s = "file,rpm,frames_used,frames_seen,t_first,t_last,image_px,crop,coi,daor_deg,line_angle_deg\n";
     for (const auto& rr : runs) {
@@ -275,7 +245,7 @@ void run_kpi_drum(const KpiArgs& a) {
                        r.frame_times.back(), r.image_px, r.crop, r.coi,
                        std::isfinite(r.daor_deg) ? fmt::format("{:.9g}", r.daor_deg) : "", r.line_angle_deg);
     }
-    write_atomic(a.out, s, "--out");
+    write_file_atomic(a.out, s, "--out");
   }
 }
 

@@ -1,0 +1,43 @@
+#include "tools/cli_util.hpp"
+
+#include "analysis/io/error.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace fl::tools {
+
+double parse_number(const std::string& text, const std::string& option) {
+  double v = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto r = std::from_chars(first, last, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != last || !std::isfinite(v)) {
+    throw InputError(kCmdLine, 0, option, "is not a finite number", text);
+  }
+  return v;
+}
+
+void write_file_atomic(const std::string& path, const std::string& text, const std::string& option) {
+  namespace fs = std::filesystem;
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(partial, 0, option, "cannot open for writing");
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(partial, ec);
+      throw std::runtime_error("cannot write " + partial);
+    }
+  }
+  fs::rename(partial, path);
+}
+
+}  // namespace fl::tools
