@@ -6,6 +6,7 @@ add_library(flowlayer_dem
   neighbours.cpp
   system.cpp
   factory.cpp
+  state.cpp
   setups/drum.cpp
   setups/ledge.cpp
   setups/incline.cpp

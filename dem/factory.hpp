@@ -7,6 +7,7 @@
 // (deterministic largest-deficit rule), so even the rare large classes are represented.
 #pragma once
 
+#include "dem/state.hpp"
 #include "dem/system.hpp"
 
 #include <cstdint>
@@ -76,6 +77,12 @@ class Factory {
   /// Particles that could not be placed at the last event (region too crowded).
   [[nodiscard]] std::size_t backlog() const { return backlog_; }
   [[nodiscard]] const FactoryConfig& config() const { return cfg_; }
+  /// The factory's progress and RNG, for checkpoints; restore() continues exactly.
+  [[nodiscard]] FactoryState state() const;
+  /// Throws std::invalid_argument if the state does not fit this factory's PSD.
+  void restore(const FactoryState& s);
+  /// Mark the filling as finished (a run that starts from a stored bed).
+  void mark_done() { done_ = true; }
 
  private:
   int next_class() const;

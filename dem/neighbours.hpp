@@ -66,6 +66,8 @@ class NeighbourList {
   /// Positions at the last build (the reference of needs_rebuild()).
   [[nodiscard]] const std::vector<Vec3>& build_positions() const { return x_at_build_; }
   [[nodiscard]] std::size_t builds() const { return builds_; }
+  /// Set the build counter (a restored checkpoint continues its re-sort schedule).
+  void set_builds(std::size_t n) { builds_ = n; }
 
  private:
   std::vector<std::uint32_t> pair_i_, pair_j_, offsets_, cell_of_;

@@ -11,6 +11,7 @@
 #include "dem/material.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/particles.hpp"
+#include "dem/state.hpp"
 #include "dem/walls.hpp"
 
 #include <cstdint>
@@ -106,6 +107,17 @@ class System {
   /// Rebuild the neighbour list now (optionally re-sorting particles by cell).
   void rebuild_neighbours_now(bool sort);
 
+  // ---- checkpoints ----------------------------------------------------------------------
+  /// The full dynamic state for a checkpoint. Taking it changes nothing: a run restored from
+  /// it continues bit-for-bit like this one (same setup and thread count).
+  [[nodiscard]] SystemState checkpoint() const;
+  /// Replace particles, histories, time and step by `s`. The system must have been set up
+  /// (materials, walls, interactions) as the one that wrote the state. With use_forces the
+  /// stored forces are kept (an exact restart, dt must be equal); otherwise they are
+  /// recomputed on the next step (e.g. a particle bed reused with other contact parameters).
+  /// Throws std::invalid_argument naming the field on an inconsistent state.
+  void restore(const SystemState& s, bool use_forces);
+
  private:
   void prepare();
   [[nodiscard]] int active_threads() const;
@@ -138,9 +150,9 @@ class System {
   std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
   using ForceTorque = detail::ForceTorque;
   std::vector<std::vector<ForceTorque>> thread_ft_;  // per-thread force + torque buffers
-  std::vector<std::size_t> row_split_;              // thread t owns rows [row_split_[t], row_split_[t+1])
-  std::vector<std::uint32_t> wall_mask_;            // per particle: bit w = test wall w (w < 32)
-  std::uint32_t wall_always_ = 0;                   // walls tested against every particle
+  std::vector<std::size_t> row_split_;               // thread t owns rows [row_split_[t], row_split_[t+1])
+  std::vector<std::uint32_t> wall_mask_;             // per particle: bit w = test wall w (w < 32)
+  std::uint32_t wall_always_ = 0;                    // walls tested against every particle
   bool walls_dirty_ = true;
   double time_ = 0.0;
   double dt_ = 0.0;

@@ -1,0 +1,142 @@
+// Checkpoint and restore: a run restored from a mid-run state (mid-fill, rotating walls,
+// live pair and wall histories) continues bit-for-bit like the run that wrote it.
+#include "dem/setups/drum.hpp"
+#include "dem/state.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+using namespace fl::dem;
+
+namespace {
+
+DrumParams small_drum(int threads) {
+  DrumParams p;
+  p.fill_mass = 0.0045;  // ~2100 particles: the force loop uses two threads when asked
+  p.fill_rate = 0.1;     // 0.045 s fill
+  p.fill_time = p.fill_mass / p.fill_rate;
+  p.settle_time = 0.1;  // the first particles land after ~0.1 s
+  p.rotation_time = 0.03;
+  p.particle.shear_modulus = 3.3e6;
+  p.threads = threads;
+  p.seed = 7;
+  return p;
+}
+
+void advance(DrumSim& sim, double t_end) {
+  while (sim.system->time() + 0.5 * sim.system->dt() < t_end) {
+    if (!sim.factory->done()) sim.factory->insert_due(*sim.system);
+    sim.system->step();
+  }
+}
+
+std::vector<double> flatten(const System& s) {
+  std::vector<double> out;
+  const auto& p = s.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out.push_back(static_cast<double>(p.id[i]));
+    for (int k = 0; k < 3; ++k) out.push_back(p.position[i][k]);
+    for (int k = 0; k < 3; ++k) out.push_back(p.velocity[i][k]);
+    for (int k = 0; k < 3; ++k) out.push_back(p.angular_velocity[i][k]);
+  }
+  out.push_back(s.time());
+  return out;
+}
+
+bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+void check_restart(int threads, double t_checkpoint, double t_end, std::size_t min_pairs) {
+  const DrumParams p = small_drum(threads);
+  DrumSim a = build_drum(p);
+  advance(a, t_checkpoint);
+  const SystemState state = a.system->checkpoint();
+  const FactoryState fstate = a.factory->state();
+  ASSERT_GT(state.size(), 500u);
+  ASSERT_GE(state.pairs.size(), min_pairs) << "the state must carry live pair histories";
+  ASSERT_TRUE(state.has_forces);
+  advance(a, t_end);
+
+  DrumSim b = build_drum(p);
+  b.system->restore(state, true);
+  b.factory->restore(fstate);
+  EXPECT_EQ(b.system->time(), state.time);
+  advance(b, t_end);
+  EXPECT_EQ(a.system->step_count(), b.system->step_count());
+  EXPECT_EQ(a.system->particles().size(), b.system->particles().size());
+  EXPECT_TRUE(bit_identical(flatten(*a.system), flatten(*b.system)))
+      << "restored run differs from the original (threads = " << threads << ", checkpoint at t = " << t_checkpoint
+      << " s)";
+}
+
+double p_end_time() { return small_drum(1).end_time(); }
+
+}  // namespace
+
+TEST(State, RestartMidFillIsBitIdentical) { check_restart(1, 0.03, 0.06, 0); }
+
+TEST(State, RestartWhileRotatingIsBitIdenticalWithTwoThreads) {
+  check_restart(2, 0.15, p_end_time(), 1000);  // rotation started at 0.145 s: the walls move, histories live
+}
+
+TEST(State, RestoreWithoutForcesStillRunsTheSameBed) {
+  // A bed reused with other parameters: forces recomputed, the run stays close to the original.
+  const DrumParams p = small_drum(1);
+  DrumSim a = build_drum(p);
+  advance(a, 0.15);
+  SystemState s = a.system->checkpoint();
+  DrumSim b = build_drum(p);
+  b.system->restore(s, false);
+  b.factory->mark_done();
+  b.system->run_until(0.151);
+  a.system->run_until(0.151);
+  const auto& pa = a.system->particles();
+  const auto& pb = b.system->particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa.position[i] - pb.position[i]).norm());
+  // The bed is still landing (chaotic collisions at ~1 m/s): within 1 ms the two runs drift
+  // apart by microns, far below the smallest diameter (0.85 mm).
+  EXPECT_LT(worst, 2e-5) << "1 ms after a force recomputation the bed is the same bed";
+}
+
+TEST(State, InconsistentStatesAreRejectedNamingTheField) {
+  const DrumParams p = small_drum(1);
+  DrumSim a = build_drum(p);
+  advance(a, 0.05);
+  const SystemState good = a.system->checkpoint();
+  const auto expect_error = [&](SystemState s, const char* field) {
+    DrumSim b = build_drum(p);
+    try {
+      b.system->restore(s, true);
+      ADD_FAILURE() << "accepted a state with a bad " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  SystemState s = good;
+  s.mass.pop_back();
+  expect_error(s, "mass");
+  s = good;
+  s.material[3] = 17;
+  expect_error(s, "material");
+  s = good;
+  s.id[1] = s.id[0];
+  expect_error(s, "id");
+  s = good;
+  s.position[5].x() = std::nan("");
+  expect_error(s, "position");
+  s = good;
+  s.dt *= 2.0;
+  expect_error(s, "dt");
+  s = good;
+  s.walls.push_back({s.id[0], 99, 0, {}});
+  expect_error(s, "wall");
+  s = good;
+  s.pairs.push_back({123456789, s.id[0], {}});
+  expect_error(s, "pair");
+}
