@@ -5,6 +5,7 @@ add_library(flowlayer_sim
   progress.cpp
   cli_util.cpp
   heap_setup.cpp
+  checkpoint.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io

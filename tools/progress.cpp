@@ -29,10 +29,12 @@ void Progress::finish(double done, long long steps) { print(done, steps, true); 
 void Progress::print(double done, long long steps, bool final) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = total_ > 0.0 ? std::clamp(done / total_, 0.0, 1.0) : 1.0;
-  const double rate = elapsed > 0.0 ? static_cast<double>(steps) / elapsed : 0.0;
-  const double eta = frac > 0.0 ? elapsed * (1.0 - frac) / frac : 0.0;
+  const double rate = elapsed > 0.0 ? static_cast<double>(steps - steps0_) / elapsed : 0.0;
+  // ETA from the rate of this process's own work (a resumed run started at done0_).
+  const double here = total_ > done0_ ? std::clamp((done - done0_) / (total_ - done0_), 0.0, 1.0) : 1.0;
+  const double eta = here > 0.0 ? elapsed * (1.0 - here) / here : 0.0;
   char eta_s[32];
-  if (frac <= 0.0) {
+  if (here <= 0.0) {
     std::snprintf(eta_s, sizeof eta_s, "--");
   } else {
     const long e = std::lround(eta);

@@ -15,6 +15,12 @@ class Progress {
   void update(double done, long long steps);
   /// Print the final line.
   void finish(double done, long long steps);
+  /// Work already done before this process started (a resumed run): rate and ETA count
+  /// only what is done from here on.
+  void resume_from(double done, long long steps) {
+    done0_ = done;
+    steps0_ = steps;
+  }
 
  private:
   void print(double done, long long steps, bool final);
@@ -24,6 +30,8 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_;
   double interval_s_;
+  double done0_ = 0.0;
+  long long steps0_ = 0;
 };
 
 }  // namespace fl::tools

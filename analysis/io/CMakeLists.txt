@@ -2,6 +2,7 @@
 add_library(flowlayer_io
   reader.cpp
   runfile.cpp
+  state_file.cpp
   liggghts.cpp
   edem.cpp
   detail/text.cpp

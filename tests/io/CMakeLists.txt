@@ -4,6 +4,7 @@ add_executable(test_io
   test_liggghts.cpp
   test_edem.cpp
   test_reader.cpp
+  test_state_file.cpp
 )
 target_link_libraries(test_io PRIVATE flowlayer_io ${HDF5_C_LIBRARIES} ZLIB::ZLIB GTest::gtest GTest::gtest_main
   flowlayer_warnings)

@@ -2,6 +2,8 @@
 // files. Expected numbers: hand calculation of Algorithm 1 on the 5 particles of the data files
 // (4 moving, 1 at rest; d = 2 mm, so bins of 1..5 d hold all of x' in one or two bins), see the
 // comments at each test.
+#include "analysis/io/reader.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -9,6 +11,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -341,4 +344,97 @@ TEST_F(Cli, DrumSetupNeedsARadiusAndBadOptionsAreNamed) {
   r = run("layer '" + data("layer.liggghts") + "' --drum-radius 0.004 --intervals 0-1.0");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(parse_csv(r.out)[1][3], "4");
+}
+
+// ---------------------------------------------------------------- checkpoints and beds
+
+namespace {
+constexpr const char* kTinyBase =
+    "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.1 "
+    "--frame-interval 0.01 --threads 1 --checkpoint-every 0.05";
+const std::string kTinyDrum = std::string(kTinyBase) + " --rotate 0.04";
+
+std::vector<fl::analysis::Frame> read_all(const fs::path& p) {
+  std::vector<fl::analysis::Frame> out;
+  auto r = fl::io::open_frames(p);
+  fl::analysis::Frame f;
+  while (r->next(f)) out.push_back(f);
+  return out;
+}
+bool same_bits(const fl::analysis::RowMatX3& a, const fl::analysis::RowMatX3& b) {
+  return a.rows() == b.rows() &&
+         std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
+}
+}  // namespace
+
+TEST_F(Cli, StoppedAndResumedRunEqualsTheUninterruptedOneBitForBit) {
+  const fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
+  Result r = run(std::string(kTinyDrum) + " --out '" + a.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_FALSE(fs::exists(a.string() + ".ckpt")) << "a completed run removes its checkpoint";
+  r = run(std::string(kTinyDrum) + " --out '" + b.string() + "' --stop-at 0.13");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << "tells how to continue: " << r.err;
+  EXPECT_FALSE(fs::exists(b)) << "a stopped run does not pretend to be complete";
+  EXPECT_TRUE(fs::exists(b.string() + ".ckpt"));
+  EXPECT_TRUE(fs::exists(b.string() + ".partial"));
+  r = run("simulate drum --out '" + b.string() + "' --resume --rpm 10");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--rpm"), std::string::npos) << r.err;
+  r = run("simulate drum --out '" + b.string() + "' --resume --threads 1");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("resuming"), std::string::npos);
+  EXPECT_FALSE(fs::exists(b.string() + ".ckpt"));
+  const auto fa = read_all(a), fb = read_all(b);
+  ASSERT_EQ(fa.size(), 4u + 1u) << "frames at 0.12, 0.13, ..., 0.16 s";
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t k = 0; k < fa.size(); ++k) {
+    EXPECT_EQ(fa[k].time, fb[k].time);
+    EXPECT_EQ(fa[k].id, fb[k].id);
+    EXPECT_TRUE(same_bits(fa[k].position, fb[k].position)) << "frame " << k;
+    EXPECT_TRUE(same_bits(fa[k].velocity, fb[k].velocity)) << "frame " << k;
+  }
+}
+
+TEST_F(Cli, ASavedBedStartsRunsWithoutFillingAndBadStateFilesAreNamed) {
+  const fs::path bed = dir_ / "bed.h5", one = dir_ / "one.h5", two = dir_ / "two.h5";
+  Result r = run(std::string(kTinyBase) + " --rotate 0 --save-bed '" + bed.string() + "' --out '" +
+                 (dir_ / "make.h5").string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_TRUE(fs::exists(bed));
+  const auto made = read_all(dir_ / "make.h5");
+  ASSERT_EQ(made.size(), 1u);
+  // Two runs from the bed at different speeds start from the very same particles.
+  r = run("simulate drum --protocol quick --bed '" + bed.string() +
+          "' --rotate 0.02 --rpm 10 --frame-interval 0.01 --threads 1 --out '" + one.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("starting from the bed"), std::string::npos);
+  r = run("simulate drum --protocol quick --bed '" + bed.string() +
+          "' --rotate 0.02 --rpm 60 --frame-interval 0.01 --threads 1 --out '" + two.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto f1 = read_all(one), f2 = read_all(two);
+  ASSERT_FALSE(f1.empty());
+  ASSERT_FALSE(f2.empty());
+  EXPECT_EQ(f1.front().time, made.front().time) << "the rotation starts at the bed's time";
+  EXPECT_EQ(f1.front().id, made.front().id);
+  EXPECT_EQ(f1.front().size(), made.front().size());
+  EXPECT_NEAR(f1.back().time, made.front().time + 0.02, 2e-5) << "to within a step (1.6e-5 s)";
+  EXPECT_FALSE(same_bits(f1.back().position, f2.back().position)) << "10 and 60 rpm differ after 0.02 s";
+  // Contradictions and bad files.
+  r = run("simulate drum --bed '" + bed.string() + "' --settle 0.5 --out '" + (dir_ / "x.h5").string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--settle"), std::string::npos) << r.err;
+  fs::copy_file(bed, dir_ / "ckpt_as_bed.h5");
+  r = run("simulate drum --resume --out '" + (dir_ / "nothing.h5").string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("nothing.h5.ckpt"), std::string::npos) << r.err;
+  fs::copy_file(bed, dir_ / "bed_as_ckpt.h5.ckpt");
+  r = run("simulate drum --resume --out '" + (dir_ / "bed_as_ckpt.h5").string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("is a bed file"), std::string::npos) << r.err;
+  fs::resize_file(dir_ / "ckpt_as_bed.h5", fs::file_size(bed) / 3);
+  r = run("simulate drum --bed '" + (dir_ / "ckpt_as_bed.h5").string() + "' --out '" + (dir_ / "y.h5").string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("ckpt_as_bed.h5"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "y.h5"));
 }

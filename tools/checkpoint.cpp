@@ -1,0 +1,166 @@
+#include "tools/checkpoint.hpp"
+
+#include "analysis/io/error.hpp"
+#include "analysis/io/state_file.hpp"
+
+#include <cmath>
+
+namespace fl::tools {
+
+namespace {
+constexpr const char* kFormat = "flowlayer-state";
+
+io::StateFile::F64Array vec3s(const std::vector<dem::Vec3>& v) {
+  io::StateFile::F64Array a{std::vector<double>(3 * v.size()), 3};
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) a.data[3 * i + static_cast<std::size_t>(k)] = v[i][k];
+  return a;
+}
+std::vector<dem::Vec3> to_vec3s(const std::vector<double>& d) {
+  std::vector<dem::Vec3> v(d.size() / 3);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = dem::Vec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  return v;
+}
+void put_contact(std::vector<double>& out, const dem::ContactState& s) {
+  for (int k = 0; k < 3; ++k) out.push_back(s.shear[k]);
+  for (int k = 0; k < 3; ++k) out.push_back(s.roll_torque[k]);
+}
+dem::ContactState get_contact(const std::vector<double>& d, std::size_t row) {
+  dem::ContactState s;
+  s.shear = dem::Vec3(d[6 * row], d[6 * row + 1], d[6 * row + 2]);
+  s.roll_torque = dem::Vec3(d[6 * row + 3], d[6 * row + 4], d[6 * row + 5]);
+  return s;
+}
+}  // namespace
+
+void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+  const dem::SystemState& s = c.system;
+  io::StateFile f;
+  f.format = kFormat;
+  f.version = 1;
+  f.text["kind"] = c.kind;
+  f.text["setup_kind"] = c.setup_kind;
+  f.text["setup_toml"] = c.setup_toml;
+  f.f64["time"] = s.time;
+  f.f64["dt"] = s.dt;
+  f.i64["step"] = s.step;
+  f.i64["next_id"] = s.next_id;
+  f.i64["neighbour_builds"] = static_cast<std::int64_t>(s.neighbour_builds);
+  f.i64["has_forces"] = s.has_forces ? 1 : 0;
+  f.i64["frames_written"] = c.frames_written;
+  f.f64["next_frame"] = c.next_frame;
+  f.f64["next_checkpoint"] = c.next_checkpoint;
+  f.f64["frame_interval"] = c.frame_interval;
+  f.f64["checkpoint_every"] = c.checkpoint_every;
+  f.i64_arrays["id"] = {s.id, 1};
+  f.f64_arrays["position"] = vec3s(s.position);
+  f.f64_arrays["velocity"] = vec3s(s.velocity);
+  f.f64_arrays["angular_velocity"] = vec3s(s.angular_velocity);
+  f.f64_arrays["radius"] = {s.radius, 1};
+  f.f64_arrays["mass"] = {s.mass, 1};
+  f.f64_arrays["inertia"] = {s.inertia, 1};
+  f.i64_arrays["material"] = {std::vector<std::int64_t>(s.material.begin(), s.material.end()), 1};
+  if (s.has_forces) {
+    f.f64_arrays["force"] = vec3s(s.force);
+    f.f64_arrays["torque"] = vec3s(s.torque);
+  }
+  if (!s.build_position.empty()) f.f64_arrays["build_position"] = vec3s(s.build_position);
+  io::StateFile::I64Array pair_ids{{}, 2}, wall_ids{{}, 3};
+  io::StateFile::F64Array pair_state{{}, 6}, wall_state{{}, 6};
+  for (const auto& p : s.pairs) {
+    pair_ids.data.push_back(p.id_a);
+    pair_ids.data.push_back(p.id_b);
+    put_contact(pair_state.data, p.state);
+  }
+  for (const auto& w : s.walls) {
+    wall_ids.data.push_back(w.id);
+    wall_ids.data.push_back(w.wall);
+    wall_ids.data.push_back(w.slot);
+    put_contact(wall_state.data, w.state);
+  }
+  f.i64_arrays["pair_ids"] = std::move(pair_ids);
+  f.f64_arrays["pair_state"] = std::move(pair_state);
+  f.i64_arrays["wall_ids"] = std::move(wall_ids);
+  f.f64_arrays["wall_state"] = std::move(wall_state);
+  if (c.factory) {
+    const dem::FactoryState& fs = *c.factory;
+    f.text["factory_rng"] = fs.rng;
+    f.f64_arrays["factory_class_mass"] = {fs.class_mass, 1};
+    f.i64_arrays["factory_class_count"] = {std::vector<std::int64_t>(fs.class_count.begin(), fs.class_count.end()), 1};
+    f.f64["factory_inserted_mass"] = fs.inserted_mass;
+    f.i64["factory_inserted_count"] = static_cast<std::int64_t>(fs.inserted_count);
+    f.f64["factory_next_event"] = fs.next_event;
+    f.i64["factory_done"] = fs.done ? 1 : 0;
+    f.i64["factory_backlog"] = static_cast<std::int64_t>(fs.backlog);
+  }
+  io::write_state_file(path, f);
+}
+
+Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string& kind) {
+  const io::StateFile f = io::read_state_file(path, kFormat);
+  const std::string file = path.string();
+  if (f.version != 1) throw InputError(file, 0, "/@version", "unsupported version", std::to_string(f.version));
+  Checkpoint c;
+  c.kind = f.get_text("kind");
+  if (c.kind != "checkpoint" && c.kind != "bed") throw InputError(file, 0, "/kind", "is not checkpoint or bed", c.kind);
+  if (!kind.empty() && c.kind != kind)
+    throw InputError(file, 0, "/kind", "is a " + c.kind + " file, a " + kind + " file is needed here", c.kind);
+  c.setup_kind = f.get_text("setup_kind");
+  c.setup_toml = f.get_text("setup_toml");
+  dem::SystemState& s = c.system;
+  s.time = f.get_f64("time");
+  s.dt = f.get_f64("dt");
+  if (!(std::isfinite(s.time) && s.time >= 0.0))
+    throw InputError(file, 0, "/@time", "must be >= 0", std::to_string(s.time));
+  if (!(std::isfinite(s.dt) && s.dt > 0.0)) throw InputError(file, 0, "/@dt", "must be > 0", std::to_string(s.dt));
+  s.step = f.get_i64("step");
+  s.next_id = f.get_i64("next_id");
+  s.neighbour_builds = static_cast<std::uint64_t>(f.get_i64("neighbour_builds"));
+  s.has_forces = f.get_i64("has_forces") != 0;
+  c.frames_written = f.get_i64("frames_written");
+  c.next_frame = f.get_f64("next_frame");
+  c.next_checkpoint = f.get_f64("next_checkpoint");
+  c.frame_interval = f.get_f64("frame_interval");
+  c.checkpoint_every = f.get_f64("checkpoint_every");
+  s.id = f.get_i64_array("id", 1);
+  const std::size_t n = s.id.size();
+  s.position = to_vec3s(f.get_f64_array("position", 3, n));
+  s.velocity = to_vec3s(f.get_f64_array("velocity", 3, n));
+  s.angular_velocity = to_vec3s(f.get_f64_array("angular_velocity", 3, n));
+  s.radius = f.get_f64_array("radius", 1, n);
+  s.mass = f.get_f64_array("mass", 1, n);
+  s.inertia = f.get_f64_array("inertia", 1, n);
+  const auto& mat = f.get_i64_array("material", 1, n);
+  s.material.assign(mat.begin(), mat.end());
+  if (s.has_forces) {
+    s.force = to_vec3s(f.get_f64_array("force", 3, n));
+    s.torque = to_vec3s(f.get_f64_array("torque", 3, n));
+  }
+  if (f.has("build_position")) s.build_position = to_vec3s(f.get_f64_array("build_position", 3, n));
+  const auto& pid = f.get_i64_array("pair_ids", 2);
+  const std::size_t np = pid.size() / 2;
+  const auto& pst = f.get_f64_array("pair_state", 6, np);
+  for (std::size_t k = 0; k < np; ++k) s.pairs.push_back({pid[2 * k], pid[2 * k + 1], get_contact(pst, k)});
+  const auto& wid = f.get_i64_array("wall_ids", 3);
+  const std::size_t nw = wid.size() / 3;
+  const auto& wst = f.get_f64_array("wall_state", 6, nw);
+  for (std::size_t k = 0; k < nw; ++k)
+    s.walls.push_back({wid[3 * k], static_cast<std::int32_t>(wid[3 * k + 1]), static_cast<std::int32_t>(wid[3 * k + 2]),
+                       get_contact(wst, k)});
+  if (f.has("factory_rng")) {
+    dem::FactoryState fs;
+    fs.rng = f.get_text("factory_rng");
+    fs.class_mass = f.get_f64_array("factory_class_mass", 1);
+    const auto& cc = f.get_i64_array("factory_class_count", 1, fs.class_mass.size());
+    fs.class_count.assign(cc.begin(), cc.end());
+    fs.inserted_mass = f.get_f64("factory_inserted_mass");
+    fs.inserted_count = static_cast<std::uint64_t>(f.get_i64("factory_inserted_count"));
+    fs.next_event = f.get_f64("factory_next_event");
+    fs.done = f.get_i64("factory_done") != 0;
+    fs.backlog = static_cast<std::uint64_t>(f.get_i64("factory_backlog"));
+    c.factory = fs;
+  }
+  return c;
+}
+
+}  // namespace fl::tools

@@ -1,0 +1,37 @@
+// flowlayer — checkpoints and particle beds: a dem::SystemState (plus the factory's state
+// and the run's progress) in a state file (analysis/io/state_file.hpp, format
+// "flowlayer-state"). A checkpoint lets an interrupted or deliberately stopped run continue
+// bit-for-bit (`flowlayer simulate drum --resume`); a bed is the settled state at the start
+// of rotation, reused by later runs (`--save-bed`, `--bed`). Schema: doc/runfile.md.
+#pragma once
+
+#include "dem/state.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace fl::tools {
+
+struct Checkpoint {
+  std::string kind = "checkpoint";  ///< "checkpoint" (resume a run) or "bed" (start runs from it)
+  std::string setup_kind = "drum";  ///< the setup that wrote it
+  std::string setup_toml;           ///< the resolved setup (as in the run file)
+  dem::SystemState system;
+  std::optional<dem::FactoryState> factory;
+  // Progress of the run that wrote it (checkpoints only).
+  std::int64_t frames_written = 0;
+  double next_frame = 0.0;        ///< [s] time of the next frame to write
+  double next_checkpoint = 0.0;   ///< [s] time of the next scheduled checkpoint
+  double frame_interval = 0.0;    ///< [s] between frames
+  double checkpoint_every = 0.0;  ///< [s] between scheduled checkpoints (0 = none)
+};
+
+/// Write atomically (PATH.partial, then rename). Throws std::runtime_error naming the file.
+void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+/// Read and check a state file; `kind` ("checkpoint" or "bed", empty = either) must match.
+/// Throws fl::InputError naming the file and field.
+Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string& kind = "");
+
+}  // namespace fl::tools
