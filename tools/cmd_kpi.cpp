@@ -46,6 +46,7 @@ struct KpiArgs {
   double crop = 0.10;
   long frames = 0;
   std::optional<double> from, to;
+  int windows = 1;
   std::string profile_out;
   std::string compare;
   std::optional<double> rpm;
@@ -82,7 +83,8 @@ struct RunResult {
   std::optional<double> rpm;
 };
 
-RunResult run_one(const KpiArgs& a, const std::string& file) {
+/// One result per repetition: the file, or each of --windows consecutive time windows of it.
+std::vector<RunResult> run_one(const KpiArgs& a, const std::string& file) {
   io::ReadOptions ro;
   ro.format = io::parse_format(a.format);
   ro.density = a.density;
@@ -110,29 +112,43 @@ RunResult run_one(const KpiArgs& a, const std::string& file) {
   } catch (const std::invalid_argument& e) {
     throw InputError(kCmdLine, 0, "--image-px/--crop/--frames/--segments", e.what());
   }
-  kpi::DrumKpiAnalysis an(ko);
+  const int nw = a.windows;
+  const double lo = a.from.value_or(0.0), hi = a.to.value_or(0.0);
+  const double width = nw > 1 ? (hi - lo) / nw : 0.0;
+  std::vector<kpi::DrumKpiAnalysis> an(static_cast<std::size_t>(nw), kpi::DrumKpiAnalysis(ko));
   auto reader = io::open_frames(file, ro);
   analysis::Frame f;
-  RunResult rr;
-  rr.file = file;
+  std::optional<double> rpm;
   bool first = true;
   long seen = 0;
   while (reader->next(f)) {
     ++seen;
     if (first) {
-      rr.rpm = rpm_from_setup(f.setup.setup_text, file);
+      rpm = rpm_from_setup(f.setup.setup_text, file);
       first = false;
     }
     if (a.from && f.time < *a.from - 1e-12) continue;
     if (a.to && f.time > *a.to + 1e-12) continue;
-    an.add(f, file);
+    const int k = nw > 1 ? std::clamp(static_cast<int>(std::floor((f.time - lo + 1e-12) / width)), 0, nw - 1) : 0;
+    an[static_cast<std::size_t>(k)].add(f, file);
   }
   if (seen == 0) throw InputError(file, 0, "", "holds no frames");
-  if (an.frames() == 0) {
-    throw InputError(file, 0, "--from/--to", fmt::format("none of the {} frames lies in the time window", seen));
+  std::vector<RunResult> out;
+  for (int k = 0; k < nw; ++k) {
+    auto& w = an[static_cast<std::size_t>(k)];
+    if (w.frames() == 0) {
+      throw InputError(file, 0, nw > 1 ? "--windows" : "--from/--to",
+                       nw > 1 ? fmt::format("window {} ({:.4g}..{:.4g} s) holds none of the {} frames", k + 1,
+                                            lo + k * width, lo + (k + 1) * width, seen)
+                              : fmt::format("none of the {} frames lies in the time window", seen));
+    }
+    RunResult rr;
+    rr.file = nw > 1 ? fmt::format("{} [{}/{}]", file, k + 1, nw) : file;
+    rr.rpm = rpm;
+    rr.r = w.finish(file);
+    out.push_back(std::move(rr));
   }
-  rr.r = an.finish(file);
-  return rr;
+  return out;
 }
 
 std::string profile_csv(const std::vector<RunResult>& runs) {
@@ -169,7 +185,11 @@ void compare_line(const std::string& label, const std::vector<double>& sim, cons
 
 void run_kpi_drum(const KpiArgs& a) {
   std::vector<RunResult> runs;
-  for (const auto& file : a.files) runs.push_back(run_one(a, file));
+  if (a.windows < 1) throw InputError(kCmdLine, 0, "--windows", "must be >= 1", std::to_string(a.windows));
+  if (a.windows > 1 && !(a.from && a.to && *a.to > *a.from))
+    throw InputError(kCmdLine, 0, "--windows", "needs --from and --to (to > from): the range it splits");
+  for (const auto& file : a.files)
+    for (auto& r : run_one(a, file)) runs.push_back(std::move(r));
   // rpm: --rpm, else the run files' setup.
   std::optional<double> rpm = a.rpm;
   if (!rpm) {
@@ -315,6 +335,9 @@ void register_kpi_commands(CLI::App& app) {
     c->add_option("--frames", a->frames, "Use N evenly spaced frames (default 0 = all)");
     c->add_option("--from", a->from, "[s] first frame time used");
     c->add_option("--to", a->to, "[s] last frame time used");
+    c->add_option("--windows", a->windows,
+                  "Split [--from, --to] of each file into K consecutive windows, each one repetition (mean ± 95 % "
+                  "CI over them)");
     c->add_option("--profile-out", a->profile_out,
                   "Write the averaged free surface (m) with cubic and piecewise-linear fits to this CSV");
     c->add_option("--segments", a->segments, "Segments of the piecewise-linear surface fit (default 4)");

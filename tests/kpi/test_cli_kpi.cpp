@@ -111,6 +111,23 @@ TEST_F(KpiCli, RepetitionsGiveMeanAndStudentTInterval) {
   EXPECT_NE(r.out.find("CoI 2.449 ± 10"), std::string::npos) << r.out;
 }
 
+TEST_F(KpiCli, TimeWindowsOfOneRunAreRepetitions) {
+  // Frames at t = 0, 0.5, ..., 2.5 s; windows [0, 1.25) and [1.25, 2.5] hold the jitters
+  // {0, 2, -2} and {0, 4, -4}: the same two repetitions as in the test above.
+  const auto a = run_file("a.h5", {0, 2, -2, 0, 4, -4});
+  auto r = run("kpi drum '" + a.string() + "' --from 0 --to 2.5 --windows 2");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("[1/2]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("over 2 repetitions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CoI 2.449 ± 10"), std::string::npos) << r.out;
+  r = run("kpi drum '" + a.string() + "' --windows 2");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--windows"), std::string::npos) << r.err;
+  r = run("kpi drum '" + a.string() + "' --from 0 --to 2.5 --windows 20");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("holds none of the 6 frames"), std::string::npos) << r.err;
+}
+
 TEST_F(KpiCli, BadInputsExitWithTwoAndSayWhere) {
   const auto bad = dir / "bad.csv";
   std::ofstream(bad)
