@@ -15,3 +15,8 @@ gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30)
 add_test(NAME tools.main_job_smoke
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job_smoke.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.main_job_smoke PROPERTIES TIMEOUT 300)
+
+# scripts/drum-campaign.sh, tiny: beds reused, repetitions summarised, reruns skip finished files.
+add_test(NAME tools.drum_campaign_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drum_campaign_smoke.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.drum_campaign_smoke PROPERTIES TIMEOUT 300)
