@@ -18,24 +18,13 @@ SystemState System::checkpoint() const {
   s.dt = dt_;
   s.next_id = next_id_;
   s.neighbour_builds = nlist_.builds();
-  s.id = p_.id;
-  s.position = p_.position;
-  s.velocity = p_.velocity;
-  s.angular_velocity = p_.angular_velocity;
-  s.radius = p_.radius;
-  s.mass = p_.mass;
-  s.inertia = p_.inertia;
-  s.material = p_.material;
+  s.particles = p_;
   // The list's build positions: restore() rebuilds the very same list from them (same order,
   // same pairs, same displacement trigger), so nothing has to be rebuilt here.
   if (!force_rebuild_ && nlist_.builds() > 0 && nlist_.build_positions().size() == p_.size() &&
       pair_state_.size() == nlist_.pair_count())
     s.build_position = nlist_.build_positions();
   s.has_forces = forces_valid_ && p_.force.size() == p_.size();
-  if (s.has_forces) {
-    s.force = p_.force;
-    s.torque = p_.torque;
-  }
   for (const ContactRecord& r : pair_history()) s.pairs.push_back({r.id_a, r.id_b, r.state});
   for (std::size_t i = 0; i < p_.size(); ++i) {
     for (int k = 0; k < kWallSlots; ++k) {
@@ -54,22 +43,23 @@ bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y())
 }  // namespace
 
 void System::restore(const SystemState& s, bool use_forces) {
+  const Particles& q = s.particles;
   const std::size_t n = s.size();
-  const auto check_size = [n](std::size_t got, const char* field) {
+  const auto check_size = [n](std::size_t got, const char* field) {  // q.id sets n
     if (got != n) bad(field, std::to_string(got) + " entries for " + std::to_string(n) + " particles");
   };
-  check_size(s.position.size(), "position");
-  check_size(s.velocity.size(), "velocity");
-  check_size(s.angular_velocity.size(), "angular_velocity");
-  check_size(s.radius.size(), "radius");
-  check_size(s.mass.size(), "mass");
-  check_size(s.inertia.size(), "inertia");
-  check_size(s.material.size(), "material");
+  check_size(q.position.size(), "position");
+  check_size(q.velocity.size(), "velocity");
+  check_size(q.angular_velocity.size(), "angular_velocity");
+  check_size(q.radius.size(), "radius");
+  check_size(q.mass.size(), "mass");
+  check_size(q.inertia.size(), "inertia");
+  check_size(q.material.size(), "material");
   if (!s.build_position.empty()) check_size(s.build_position.size(), "build_position");
   use_forces = use_forces && s.has_forces;
   if (use_forces) {
-    check_size(s.force.size(), "force");
-    check_size(s.torque.size(), "torque");
+    check_size(q.force.size(), "force");
+    check_size(q.torque.size(), "torque");
     if (std::abs(s.dt - dt_) > 1e-12 * dt_)
       bad("dt", "an exact restart needs the same time step (state " + std::to_string(s.dt) + " s, system " +
                     std::to_string(dt_) + " s)");
@@ -80,28 +70,23 @@ void System::restore(const SystemState& s, bool use_forces) {
   std::int64_t max_id = -1;
   for (std::size_t i = 0; i < n; ++i) {
     const std::string at = "particle " + std::to_string(i);
-    if (!index.emplace(s.id[i], static_cast<std::uint32_t>(i)).second)
-      bad("id", "id " + std::to_string(s.id[i]) + " appears twice");
-    max_id = std::max(max_id, s.id[i]);
-    if (s.material[i] < 0 || s.material[i] >= static_cast<std::int32_t>(materials_.size()))
-      bad("material", at + ": material index " + std::to_string(s.material[i]) + " is not defined in this setup");
-    if (!(s.radius[i] > 0.0 && std::isfinite(s.radius[i]))) bad("radius", at + ": " + std::to_string(s.radius[i]));
-    if (!(s.mass[i] > 0.0 && std::isfinite(s.mass[i]))) bad("mass", at + ": " + std::to_string(s.mass[i]));
-    if (!(s.inertia[i] > 0.0 && std::isfinite(s.inertia[i]))) bad("inertia", at + ": " + std::to_string(s.inertia[i]));
-    if (!finite(s.position[i]) || !finite(s.velocity[i]) || !finite(s.angular_velocity[i]))
-      bad("position/velocity", at + " (id " + std::to_string(s.id[i]) + ") is not finite");
+    if (!index.emplace(q.id[i], static_cast<std::uint32_t>(i)).second)
+      bad("id", "id " + std::to_string(q.id[i]) + " appears twice");
+    max_id = std::max(max_id, q.id[i]);
+    if (q.material[i] < 0 || q.material[i] >= static_cast<std::int32_t>(materials_.size()))
+      bad("material", at + ": material index " + std::to_string(q.material[i]) + " is not defined in this setup");
+    if (!(q.radius[i] > 0.0 && std::isfinite(q.radius[i]))) bad("radius", at + ": " + std::to_string(q.radius[i]));
+    if (!(q.mass[i] > 0.0 && std::isfinite(q.mass[i]))) bad("mass", at + ": " + std::to_string(q.mass[i]));
+    if (!(q.inertia[i] > 0.0 && std::isfinite(q.inertia[i]))) bad("inertia", at + ": " + std::to_string(q.inertia[i]));
+    if (!finite(q.position[i]) || !finite(q.velocity[i]) || !finite(q.angular_velocity[i]))
+      bad("position/velocity", at + " (id " + std::to_string(q.id[i]) + ") is not finite");
   }
   // Particles.
-  p_.id = s.id;
-  p_.position = s.position;
-  p_.velocity = s.velocity;
-  p_.angular_velocity = s.angular_velocity;
-  p_.radius = s.radius;
-  p_.mass = s.mass;
-  p_.inertia = s.inertia;
-  p_.material = s.material;
-  p_.force = use_forces ? s.force : std::vector<Vec3>(n, Vec3::Zero());
-  p_.torque = use_forces ? s.torque : std::vector<Vec3>(n, Vec3::Zero());
+  p_ = q;
+  if (!use_forces) {
+    p_.force.assign(n, Vec3::Zero());
+    p_.torque.assign(n, Vec3::Zero());
+  }
   // Wall histories.
   wall_slots_.assign(n * kWallSlots, WallSlot{});
   for (const auto& w : s.walls) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "dem/contact.hpp"
+#include "dem/particles.hpp"
 #include "dem/vec.hpp"
 
 #include <cstdint>
@@ -23,14 +24,11 @@ struct SystemState {
   double dt = 0.0;
   std::int64_t next_id = 0;
   std::uint64_t neighbour_builds = 0;
-  // Particles, in storage order.
-  std::vector<std::int64_t> id;
-  std::vector<Vec3> position, velocity, angular_velocity, force, torque;
-  std::vector<double> radius, mass, inertia;
-  std::vector<std::int32_t> material;
+  /// The particles in storage order; force/torque hold the last evaluation when has_forces.
+  Particles particles;
   /// Positions at the last neighbour build (empty: none valid); restore() rebuilds the same list.
   std::vector<Vec3> build_position;
-  bool has_forces = false;  ///< force/torque hold the last evaluation (exact restart)
+  bool has_forces = false;  ///< particles.force/torque are valid (exact restart)
   // Contact histories.
   struct PairRecord {
     std::int64_t id_a = 0, id_b = 0;  ///< id_a < id_b; the state is "a relative to b"
@@ -44,7 +42,7 @@ struct SystemState {
     ContactState state;
   };
   std::vector<WallRecord> walls;
-  [[nodiscard]] std::size_t size() const { return id.size(); }
+  [[nodiscard]] std::size_t size() const { return particles.size(); }
 };
 
 struct FactoryState {

@@ -52,17 +52,17 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   f.f64["next_checkpoint"] = c.next_checkpoint;
   f.f64["frame_interval"] = c.frame_interval;
   f.f64["checkpoint_every"] = c.checkpoint_every;
-  f.i64_arrays["id"] = {s.id, 1};
-  f.f64_arrays["position"] = vec3s(s.position);
-  f.f64_arrays["velocity"] = vec3s(s.velocity);
-  f.f64_arrays["angular_velocity"] = vec3s(s.angular_velocity);
-  f.f64_arrays["radius"] = {s.radius, 1};
-  f.f64_arrays["mass"] = {s.mass, 1};
-  f.f64_arrays["inertia"] = {s.inertia, 1};
-  f.i64_arrays["material"] = {std::vector<std::int64_t>(s.material.begin(), s.material.end()), 1};
+  f.i64_arrays["id"] = {s.particles.id, 1};
+  f.f64_arrays["position"] = vec3s(s.particles.position);
+  f.f64_arrays["velocity"] = vec3s(s.particles.velocity);
+  f.f64_arrays["angular_velocity"] = vec3s(s.particles.angular_velocity);
+  f.f64_arrays["radius"] = {s.particles.radius, 1};
+  f.f64_arrays["mass"] = {s.particles.mass, 1};
+  f.f64_arrays["inertia"] = {s.particles.inertia, 1};
+  f.i64_arrays["material"] = {std::vector<std::int64_t>(s.particles.material.begin(), s.particles.material.end()), 1};
   if (s.has_forces) {
-    f.f64_arrays["force"] = vec3s(s.force);
-    f.f64_arrays["torque"] = vec3s(s.torque);
+    f.f64_arrays["force"] = vec3s(s.particles.force);
+    f.f64_arrays["torque"] = vec3s(s.particles.torque);
   }
   if (!s.build_position.empty()) f.f64_arrays["build_position"] = vec3s(s.build_position);
   io::StateFile::I64Array pair_ids{{}, 2}, wall_ids{{}, 3};
@@ -122,19 +122,22 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   c.next_checkpoint = f.get_f64("next_checkpoint");
   c.frame_interval = f.get_f64("frame_interval");
   c.checkpoint_every = f.get_f64("checkpoint_every");
-  s.id = f.get_i64_array("id", 1);
-  const std::size_t n = s.id.size();
-  s.position = to_vec3s(f.get_f64_array("position", 3, n));
-  s.velocity = to_vec3s(f.get_f64_array("velocity", 3, n));
-  s.angular_velocity = to_vec3s(f.get_f64_array("angular_velocity", 3, n));
-  s.radius = f.get_f64_array("radius", 1, n);
-  s.mass = f.get_f64_array("mass", 1, n);
-  s.inertia = f.get_f64_array("inertia", 1, n);
+  s.particles.id = f.get_i64_array("id", 1);
+  const std::size_t n = s.particles.id.size();
+  s.particles.position = to_vec3s(f.get_f64_array("position", 3, n));
+  s.particles.velocity = to_vec3s(f.get_f64_array("velocity", 3, n));
+  s.particles.angular_velocity = to_vec3s(f.get_f64_array("angular_velocity", 3, n));
+  s.particles.radius = f.get_f64_array("radius", 1, n);
+  s.particles.mass = f.get_f64_array("mass", 1, n);
+  s.particles.inertia = f.get_f64_array("inertia", 1, n);
   const auto& mat = f.get_i64_array("material", 1, n);
-  s.material.assign(mat.begin(), mat.end());
+  s.particles.material.assign(mat.begin(), mat.end());
   if (s.has_forces) {
-    s.force = to_vec3s(f.get_f64_array("force", 3, n));
-    s.torque = to_vec3s(f.get_f64_array("torque", 3, n));
+    s.particles.force = to_vec3s(f.get_f64_array("force", 3, n));
+    s.particles.torque = to_vec3s(f.get_f64_array("torque", 3, n));
+  } else {
+    s.particles.force.assign(n, dem::Vec3::Zero());
+    s.particles.torque.assign(n, dem::Vec3::Zero());
   }
   if (f.has("build_position")) s.build_position = to_vec3s(f.get_f64_array("build_position", 3, n));
   const auto& pid = f.get_i64_array("pair_ids", 2);

@@ -119,24 +119,24 @@ TEST(State, InconsistentStatesAreRejectedNamingTheField) {
     }
   };
   SystemState s = good;
-  s.mass.pop_back();
+  s.particles.mass.pop_back();
   expect_error(s, "mass");
   s = good;
-  s.material[3] = 17;
+  s.particles.material[3] = 17;
   expect_error(s, "material");
   s = good;
-  s.id[1] = s.id[0];
+  s.particles.id[1] = s.particles.id[0];
   expect_error(s, "id");
   s = good;
-  s.position[5].x() = std::nan("");
+  s.particles.position[5].x() = std::nan("");
   expect_error(s, "position");
   s = good;
   s.dt *= 2.0;
   expect_error(s, "dt");
   s = good;
-  s.walls.push_back({s.id[0], 99, 0, {}});
+  s.walls.push_back({s.particles.id[0], 99, 0, {}});
   expect_error(s, "wall");
   s = good;
-  s.pairs.push_back({123456789, s.id[0], {}});
+  s.pairs.push_back({123456789, s.particles.id[0], {}});
   expect_error(s, "pair");
 }
