@@ -80,22 +80,22 @@ Factory::Factory(FactoryConfig cfg) : cfg_(std::move(cfg)), rng_(cfg_.seed) {
   for (const auto& c : cfg_.psd.classes) sum += c.mass_fraction;
   for (const auto& c : cfg_.psd.classes) {
     class_fraction_.push_back(c.mass_fraction / sum);
-    class_mass_.push_back(0.0);
-    class_count_.push_back(0);
+    st_.class_mass.push_back(0.0);
+    st_.class_count.push_back(0);
     const double d = c.scale * cfg_.psd.base_diameter;
     class_particle_mass_.push_back(M_PI / 6.0 * d * d * d);  // times density later
   }
-  next_event_ = cfg_.t_start;
+  st_.next_event = cfg_.t_start;
 }
 
 int Factory::next_class() const {
   // The class furthest behind its target, measured in particles of that class.
   int best = -1;
   double best_deficit = -1e300;
-  const double total_after = inserted_mass_;
+  const double total_after = st_.inserted_mass;
   for (std::size_t k = 0; k < class_fraction_.size(); ++k) {
     if (class_fraction_[k] <= 0.0) continue;
-    const double deficit = (class_fraction_[k] * total_after - class_mass_[k]) / class_particle_mass_[k] +
+    const double deficit = (class_fraction_[k] * total_after - st_.class_mass[k]) / class_particle_mass_[k] +
                            class_fraction_[k];  // tie-break toward the larger mass fraction
     if (deficit > best_deficit) {
       best_deficit = deficit;
@@ -106,8 +106,8 @@ int Factory::next_class() const {
 }
 
 std::size_t Factory::insert_due(System& sys) {
-  if (done_ || sys.time() + 1e-12 < next_event_) return 0;
-  next_event_ += cfg_.interval;
+  if (st_.done || sys.time() + 1e-12 < st_.next_event) return 0;
+  st_.next_event += cfg_.interval;
   const double density = sys.materials().at(static_cast<std::size_t>(cfg_.material)).density;
   const double due = std::min(cfg_.total_mass, cfg_.mass_rate * (sys.time() - cfg_.t_start + cfg_.interval));
 
@@ -167,15 +167,15 @@ std::size_t Factory::insert_due(System& sys) {
 
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::size_t placed = 0;
-  backlog_ = 0;
-  while (inserted_mass_ < due) {
+  st_.backlog = 0;
+  while (st_.inserted_mass < due) {
     const int k = next_class();
     if (k < 0) break;
     const double d = cfg_.psd.classes[static_cast<std::size_t>(k)].scale * cfg_.psd.base_diameter;
     const double r = 0.5 * d;
     const double m = density * class_particle_mass_[static_cast<std::size_t>(k)];
-    if (inserted_mass_ + 0.5 * m > cfg_.total_mass) {  // the last particle would overshoot by more than half
-      done_ = true;
+    if (st_.inserted_mass + 0.5 * m > cfg_.total_mass) {  // the last particle would overshoot by more than half
+      st_.done = true;
       break;
     }
     bool ok = false;
@@ -196,18 +196,18 @@ std::size_t Factory::insert_due(System& sys) {
       ok = reg.contains(x, r) && free_at(x, r);
     }
     if (!ok) {
-      backlog_ = 1;  // region crowded: the rest waits for the next event
+      st_.backlog = 1;  // region crowded: the rest waits for the next event
       break;
     }
     sys.add_particle(x, cfg_.velocity, r, cfg_.material);
     add_ball(x, r);
-    inserted_mass_ += m;
-    class_mass_[static_cast<std::size_t>(k)] += m;
-    ++class_count_[static_cast<std::size_t>(k)];
-    ++inserted_count_;
+    st_.inserted_mass += m;
+    st_.class_mass[static_cast<std::size_t>(k)] += m;
+    ++st_.class_count[static_cast<std::size_t>(k)];
+    ++st_.inserted_count;
     ++placed;
   }
-  if (inserted_mass_ >= cfg_.total_mass) done_ = true;
+  if (st_.inserted_mass >= cfg_.total_mass) st_.done = true;
   return placed;
 }
 

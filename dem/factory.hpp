@@ -68,33 +68,28 @@ class Factory {
   /// Insert the particles due by the system's current time. Returns how many were inserted.
   std::size_t insert_due(System& sys);
   /// True once the total mass has been inserted.
-  [[nodiscard]] bool done() const { return done_; }
-  [[nodiscard]] double inserted_mass() const { return inserted_mass_; }
-  [[nodiscard]] std::size_t inserted_count() const { return inserted_count_; }
-  [[nodiscard]] const std::vector<double>& inserted_mass_per_class() const { return class_mass_; }
+  [[nodiscard]] bool done() const { return st_.done; }
+  [[nodiscard]] double inserted_mass() const { return st_.inserted_mass; }
+  [[nodiscard]] std::size_t inserted_count() const { return st_.inserted_count; }
+  [[nodiscard]] const std::vector<double>& inserted_mass_per_class() const { return st_.class_mass; }
   /// Time at which all mass is due (t_start + total/rate).
   [[nodiscard]] double end_time() const { return cfg_.t_start + cfg_.total_mass / cfg_.mass_rate; }
   /// Particles that could not be placed at the last event (region too crowded).
-  [[nodiscard]] std::size_t backlog() const { return backlog_; }
+  [[nodiscard]] std::size_t backlog() const { return st_.backlog; }
   [[nodiscard]] const FactoryConfig& config() const { return cfg_; }
   /// The factory's progress and RNG, for checkpoints; restore() continues exactly.
   [[nodiscard]] FactoryState state() const;
   /// Throws std::invalid_argument if the state does not fit this factory's PSD.
   void restore(const FactoryState& s);
   /// Mark the filling as finished (a run that starts from a stored bed).
-  void mark_done() { done_ = true; }
+  void mark_done() { st_.done = true; }
 
  private:
   int next_class() const;
   FactoryConfig cfg_;
   std::mt19937_64 rng_;
-  std::vector<double> class_mass_, class_particle_mass_, class_fraction_;
-  std::vector<std::size_t> class_count_;
-  double inserted_mass_ = 0.0;
-  std::size_t inserted_count_ = 0;
-  double next_event_ = 0.0;
-  bool done_ = false;
-  std::size_t backlog_ = 0;
+  std::vector<double> class_particle_mass_, class_fraction_;
+  FactoryState st_;  ///< progress (st_.rng is only filled by state())
 };
 
 }  // namespace fl::dem

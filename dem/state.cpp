@@ -131,36 +131,24 @@ void System::restore(const SystemState& s, bool use_forces) {
 }
 
 FactoryState Factory::state() const {
-  FactoryState s;
+  FactoryState s = st_;
   std::ostringstream rng;
   rng << rng_;
   s.rng = rng.str();
-  s.class_mass = class_mass_;
-  s.class_count.assign(class_count_.begin(), class_count_.end());
-  s.inserted_mass = inserted_mass_;
-  s.inserted_count = inserted_count_;
-  s.next_event = next_event_;
-  s.done = done_;
-  s.backlog = backlog_;
   return s;
 }
 
 void Factory::restore(const FactoryState& s) {
-  if (s.class_mass.size() != class_mass_.size() || s.class_count.size() != class_count_.size())
+  if (s.class_mass.size() != st_.class_mass.size() || s.class_count.size() != st_.class_count.size())
     throw std::invalid_argument("factory state: " + std::to_string(s.class_mass.size()) +
-                                " size classes, the PSD has " + std::to_string(class_mass_.size()));
+                                " size classes, the PSD has " + std::to_string(st_.class_mass.size()));
   std::istringstream rng(s.rng);
   std::mt19937_64 r;
   rng >> r;
   if (rng.fail()) throw std::invalid_argument("factory state: the random-number generator state is not readable");
   rng_ = r;
-  class_mass_ = s.class_mass;
-  class_count_.assign(s.class_count.begin(), s.class_count.end());
-  inserted_mass_ = s.inserted_mass;
-  inserted_count_ = static_cast<std::size_t>(s.inserted_count);
-  next_event_ = s.next_event;
-  done_ = s.done;
-  backlog_ = static_cast<std::size_t>(s.backlog);
+  st_ = s;
+  st_.rng.clear();
 }
 
 }  // namespace fl::dem
