@@ -635,6 +635,14 @@ void System::check_stable(double max_overlap_fraction) const {
          << " has a non-finite position or velocity; reduce the time step (now " << dt_ << " s)";
       throw std::runtime_error(os.str());
     }
+    const double speed = p_.velocity[i].norm();
+    if (speed > cfg_.max_speed) {
+      std::ostringstream os;
+      os << "simulation became unstable at t = " << time_ << " s (step " << step_ << "): particle id " << p_.id[i]
+         << " moves at " << speed << " m/s, above the setup's bound of " << cfg_.max_speed
+         << " m/s (an ejected particle); reduce the time step (now " << dt_ << " s) or stiffen the contacts";
+      throw std::runtime_error(os.str());
+    }
   }
   const auto& pi = nlist_.pair_i();
   const auto& pj = nlist_.pair_j();

@@ -14,6 +14,7 @@
 #include "dem/state.hpp"
 #include "dem/walls.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ struct SystemConfig {
   double skin_fraction = 0.25;  ///< Verlet skin as a fraction of the smallest particle diameter
   int sort_every_builds = 20;   ///< re-sort particles by cell every N neighbour builds (0 = never)
   int threads = 0;              ///< OpenMP threads for the force loop (0 = OpenMP default)
+  /// check_stable() fails when a particle moves faster [m/s] (a setup sets a bound well above
+  /// its physical speeds; an ejected particle is the signature of a time step too coarse).
+  double max_speed = HUGE_VAL;
 };
 
 namespace detail {
@@ -93,8 +97,9 @@ class System {
   /// Remove particles flagged true (e.g. those that left the domain). History is kept for
   /// the rest.
   void remove_particles(const std::vector<char>& remove);
-  /// Throws std::runtime_error naming the particle if a position/velocity is not finite or an
-  /// overlap exceeds the given fraction of the smaller radius (an unstable time step).
+  /// Throws std::runtime_error naming the particle if a position/velocity is not finite, a
+  /// speed exceeds SystemConfig::max_speed, or an overlap exceeds the given fraction of the
+  /// smaller radius (an unstable time step).
   void check_stable(double max_overlap_fraction = 0.5) const;
 
   /// A live pair contact's history keyed by particle ids (id_a < id_b; the state is "a

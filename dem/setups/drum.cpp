@@ -1,5 +1,6 @@
 #include "dem/setups/drum.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -42,6 +43,9 @@ DrumSim build_drum(const DrumParams& p) {
   cfg.domain.hi = Vec3(R + margin, hw + margin, R + margin);
   cfg.law = p.law;
   cfg.threads = p.threads;
+  // No particle in the drum moves much faster than a free fall across it (sqrt(2 g D) = 1.3 m/s)
+  // or the wall (omega R = 0.26 m/s at 60 rpm); ten times the larger is an ejected particle.
+  cfg.max_speed = 10.0 * std::max(std::sqrt(2.0 * 9.81 * p.diameter), p.omega() * R);
   DrumSim sim;
   sim.params = p;
   sim.system = std::make_unique<System>(cfg);

@@ -140,3 +140,24 @@ TEST(State, InconsistentStatesAreRejectedNamingTheField) {
   s.pairs.push_back({123456789, s.particles.id[0], {}});
   expect_error(s, "pair");
 }
+
+TEST(State, AnEjectedParticleFailsTheStabilityCheckNamingIt) {
+  // The drum's speed bound is 10 x max(sqrt(2 g D), omega R) = 12.8 m/s; a particle at 60 m/s
+  // (as seen with G = 0.33 MPa, datasets/results/drum.md) is an unstable step, not physics.
+  const DrumParams p = small_drum(1);
+  DrumSim a = build_drum(p);
+  advance(a, 0.05);
+  EXPECT_NO_THROW(a.system->check_stable());
+  SystemState s = a.system->checkpoint();
+  s.particles.velocity[7] = Vec3(0.0, 0.0, 60.0);
+  DrumSim b = build_drum(p);
+  b.system->restore(s, true);
+  try {
+    b.system->check_stable();
+    ADD_FAILURE() << "a particle at 60 m/s passed the stability check";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("id " + std::to_string(s.particles.id[7])), std::string::npos) << what;
+    EXPECT_NE(what.find("m/s"), std::string::npos) << what;
+  }
+}
