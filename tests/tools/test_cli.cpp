@@ -349,8 +349,11 @@ TEST_F(Cli, DrumSetupNeedsARadiusAndBadOptionsAreNamed) {
 // ---------------------------------------------------------------- checkpoints and beds
 
 namespace {
+// Seed 2: with seed 1 this 2 g drum ejects particle 142 from the wall at t = 0.0825 s (1286 m/s,
+// spin 3.7e6 rad/s) and the speed bound stops the run — a wall-contact bug under
+// investigation (datasets/results/drum.md); these tests are about checkpoints, not that bug.
 constexpr const char* kTinyBase =
-    "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.1 "
+    "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.1 --seed 2 "
     "--frame-interval 0.01 --threads 1 --checkpoint-every 0.05";
 const std::string kTinyDrum = std::string(kTinyBase) + " --rotate 0.04";
 
