@@ -85,7 +85,8 @@ struct LedgeOptions {
   std::string setup_file;
   std::string protocol = "paper";
   std::string out = "ledge.h5";
-  std::optional<double> width_over_d50, shear_modulus, timestep_fraction, mu_s, mu_r, max_time, fill_mass;
+  std::optional<double> width_over_d50, max_time, fill_mass;
+  ContactOptions contact;
   double frame_interval = 0.1;
   std::optional<double> frames_from;
   int threads = 0;
@@ -128,10 +129,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
     p.fill_rate *= *o.fill_mass / p.fill_mass;
     p.fill_mass = *o.fill_mass;
   }
-  if (o.shear_modulus) p.particle.shear_modulus = *o.shear_modulus;
-  if (o.timestep_fraction) p.timestep_fraction = *o.timestep_fraction;
-  if (o.mu_s) p.particle_particle.mu_s = *o.mu_s;
-  if (o.mu_r) p.particle_particle.mu_r = *o.mu_r;
+  o.contact.apply(p);
   if (o.max_time) p.max_time = *o.max_time;
   p.threads = o.threads;
   p.seed = o.seed;
@@ -224,8 +222,8 @@ struct InclineOptions {
   std::string setup_file;
   std::string protocol = "paper";
   std::string out = "incline.h5";
-  std::optional<double> rate, periodic_width, shear_modulus, timestep_fraction, mu_s, mu_r, fill_mass, tilt_angle,
-      after_tilt;
+  std::optional<double> rate, periodic_width, fill_mass, tilt_angle, after_tilt;
+  ContactOptions contact;
   double frame_interval = 0.1;
   std::optional<double> frames_from;
   int threads = 0;
@@ -270,10 +268,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
     p.fill_rate *= *o.fill_mass / p.fill_mass;
     p.fill_mass = *o.fill_mass;
   }
-  if (o.shear_modulus) p.particle.shear_modulus = *o.shear_modulus;
-  if (o.timestep_fraction) p.timestep_fraction = *o.timestep_fraction;
-  if (o.mu_s) p.particle_particle.mu_s = *o.mu_s;
-  if (o.mu_r) p.particle_particle.mu_r = *o.mu_r;
+  o.contact.apply(p);
   if (o.tilt_angle) p.tilt_angle_deg = *o.tilt_angle;
   if (o.after_tilt) p.after_tilt = *o.after_tilt;
   p.threads = o.threads;
@@ -570,10 +565,7 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--width-over-d50", o->width_over_d50,
                   "Periodic width as W/D50 (D50 = 1.52 mm); mass and rate scale with it (Table A.1)");
     c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)");
-    c->add_option("--shear-modulus", o->shear_modulus, "Particle shear modulus G [Pa]");
-    c->add_option("--timestep-fraction", o->timestep_fraction, "Time step as a fraction of the Rayleigh time");
-    c->add_option("--mu-s", o->mu_s, "Particle-particle static friction");
-    c->add_option("--mu-r", o->mu_r, "Particle-particle rolling friction");
+    o->contact.add_to(c);
     c->add_option("--max-time", o->max_time, "Cap on the simulated time [s]");
     c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
     c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
@@ -599,10 +591,7 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)");
     c->add_option("--tilt-angle", o->tilt_angle, "Final tilt angle [deg] (default 39.9 = 21 s at 1.90 deg/s)");
     c->add_option("--after-tilt", o->after_tilt, "Time after the tilt stops [s]");
-    c->add_option("--shear-modulus", o->shear_modulus, "Particle shear modulus G [Pa]");
-    c->add_option("--timestep-fraction", o->timestep_fraction, "Time step as a fraction of the Rayleigh time");
-    c->add_option("--mu-s", o->mu_s, "Particle-particle static friction");
-    c->add_option("--mu-r", o->mu_r, "Particle-particle rolling friction");
+    o->contact.add_to(c);
     c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
     c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
     c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();

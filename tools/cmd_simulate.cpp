@@ -31,7 +31,8 @@ struct SimulateOptions {
   std::string protocol = "paper";
   std::string out = "drum.h5";
   std::string setup_file;
-  std::optional<double> rpm, fill_mass, fill_rate, settle, rotate, shear_modulus, timestep_fraction, mu_s, mu_r;
+  std::optional<double> rpm, fill_mass, fill_rate, settle, rotate;
+  ContactOptions contact;
   double frame_interval = 0.05;
   std::optional<double> frames_from;
   double skip_rotation = 0.0;
@@ -76,10 +77,10 @@ void reject_with_resume(const SimulateOptions& o) {
                                                 {o.fill_rate.has_value(), "--fill-rate"},
                                                 {o.settle.has_value(), "--settle"},
                                                 {o.rotate.has_value(), "--rotate"},
-                                                {o.shear_modulus.has_value(), "--shear-modulus"},
-                                                {o.timestep_fraction.has_value(), "--timestep-fraction"},
-                                                {o.mu_s.has_value(), "--mu-s"},
-                                                {o.mu_r.has_value(), "--mu-r"},
+                                                {o.contact.shear_modulus.has_value(), "--shear-modulus"},
+                                                {o.contact.timestep_fraction.has_value(), "--timestep-fraction"},
+                                                {o.contact.mu_s.has_value(), "--mu-s"},
+                                                {o.contact.mu_r.has_value(), "--mu-r"},
                                                 {o.frames_from.has_value(), "--frames-from"},
                                                 {!o.bed.empty(), "--bed"},
                                                 {o.seed_given, "--seed"},
@@ -149,10 +150,7 @@ int run_drum(const SimulateOptions& options) {
     if (o.fill_mass || o.fill_rate) p.fill_time = p.fill_mass / p.fill_rate;
     if (o.settle) p.settle_time = *o.settle;
     if (o.rotate) p.rotation_time = *o.rotate;
-    if (o.shear_modulus) p.particle.shear_modulus = *o.shear_modulus;
-    if (o.timestep_fraction) p.timestep_fraction = *o.timestep_fraction;
-    if (o.mu_s) p.particle_particle.mu_s = *o.mu_s;
-    if (o.mu_r) p.particle_particle.mu_r = *o.mu_r;
+    o.contact.apply(p);
     p.seed = o.seed;
     if (!o.bed.empty()) {
       bed = load_checkpoint(o.bed, "bed");
@@ -354,10 +352,7 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--fill-rate", o->fill_rate, "Filling rate [kg/s]");
   cmd->add_option("--settle", o->settle, "Settling time after filling [s]");
   cmd->add_option("--rotate", o->rotate, "Rotation time [s]");
-  cmd->add_option("--shear-modulus", o->shear_modulus, "Particle shear modulus G [Pa]");
-  cmd->add_option("--timestep-fraction", o->timestep_fraction, "Time step as a fraction of the Rayleigh time");
-  cmd->add_option("--mu-s", o->mu_s, "Particle-particle static friction");
-  cmd->add_option("--mu-r", o->mu_r, "Particle-particle rolling friction");
+  o->contact.add_to(cmd);
   cmd->add_option("--frame-interval", o->frame_interval, "Time between written frames [s]")->capture_default_str();
   cmd->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: rotation start)");
   cmd->add_option("--skip-rotation", o->skip_rotation,

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
+
 namespace fl::tools {
 
 void register_simulate(CLI::App& app);           // cmd_simulate.cpp
@@ -10,5 +12,25 @@ void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, qui
 void register_kpi_commands(CLI::App& app);       // cmd_kpi.cpp: kpi, plot
 /// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after the two above.
 void register_heap_commands(CLI::App& app);
+
+/// The particle/contact options every `simulate` setup takes (--shear-modulus,
+/// --timestep-fraction, --mu-s, --mu-r): one registration and one way to apply them.
+struct ContactOptions {
+  std::optional<double> shear_modulus, timestep_fraction, mu_s, mu_r;
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--shear-modulus", shear_modulus, "Particle shear modulus G [Pa]");
+    cmd->add_option("--timestep-fraction", timestep_fraction, "Time step as a fraction of the Rayleigh time");
+    cmd->add_option("--mu-s", mu_s, "Particle-particle static friction");
+    cmd->add_option("--mu-r", mu_r, "Particle-particle rolling friction");
+  }
+  /// Override the given values in a setup's parameters (DrumParams, LedgeParams, InclineParams).
+  template <class Params>
+  void apply(Params& p) const {
+    if (shear_modulus) p.particle.shear_modulus = *shear_modulus;
+    if (timestep_fraction) p.timestep_fraction = *timestep_fraction;
+    if (mu_s) p.particle_particle.mu_s = *mu_s;
+    if (mu_r) p.particle_particle.mu_r = *mu_r;
+  }
+};
 
 }  // namespace fl::tools
