@@ -188,20 +188,7 @@ void read(const std::string& text, const std::string& source, Bindings& b) {
     }
     r.reject_unknown();
   }
-  if (const toml::table* t = top.table("psd")) {
-    Checked r(*t, "psd.", source);
-    b.psd->base_diameter = r.number("base_diameter", b.psd->base_diameter);
-    const auto scales = r.numbers("scale");
-    const auto fractions = r.numbers("mass_fraction");
-    r.reject_unknown();
-    if (scales.size() != fractions.size())
-      throw InputError(source, line_of(*t), "psd", "scale and mass_fraction must have the same length",
-                       std::to_string(scales.size()) + " vs " + std::to_string(fractions.size()));
-    if (!scales.empty()) {
-      b.psd->classes.clear();
-      for (std::size_t k = 0; k < scales.size(); ++k) b.psd->classes.push_back({scales[k], fractions[k]});
-    }
-  }
+  if (const toml::table* t = top.table("psd")) setupfile::read_psd(*t, source, *b.psd);
   if (const toml::table* t = top.table("materials")) {
     Checked r(*t, "materials.", source);
     for (auto& [name, m] : b.materials) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "analysis/io/error.hpp"
+#include "dem/factory.hpp"
 
 #include <toml++/toml.h>
 
@@ -95,6 +96,23 @@ inline toml::table parse(const std::string& text, const std::string& source) {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw InputError(source, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
+  }
+}
+
+/// The [psd] table (Table 4 form: base_diameter, scale = [...], mass_fraction = [...]) over `psd`;
+/// absent keys keep its values, unequal list lengths are an error naming the line.
+inline void read_psd(const toml::table& t, const std::string& source, dem::Psd& psd) {
+  Checked r(t, "psd.", source);
+  psd.base_diameter = r.number("base_diameter", psd.base_diameter);
+  const auto scales = r.numbers("scale");
+  const auto fractions = r.numbers("mass_fraction");
+  r.reject_unknown();
+  if (scales.size() != fractions.size())
+    throw InputError(source, line_of(t), "psd", "scale and mass_fraction must have the same length",
+                     std::to_string(scales.size()) + " vs " + std::to_string(fractions.size()));
+  if (!scales.empty()) {
+    psd.classes.clear();
+    for (std::size_t k = 0; k < scales.size(); ++k) psd.classes.push_back({scales[k], fractions[k]});
   }
 }
 

@@ -141,20 +141,7 @@ dem::DrumParams drum_from_toml(const std::string& text, const std::string& sourc
     p.width = r.number("width", p.width);
     r.reject_unknown();
   }
-  if (const toml::table* t = top.table("psd")) {
-    Checked r(*t, "psd.", source);
-    p.psd.base_diameter = r.number("base_diameter", p.psd.base_diameter);
-    const auto scales = r.numbers("scale");
-    const auto fractions = r.numbers("mass_fraction");
-    r.reject_unknown();
-    if (scales.size() != fractions.size())
-      throw InputError(source, line_of(*t), "psd", "scale and mass_fraction must have the same length",
-                       std::to_string(scales.size()) + " vs " + std::to_string(fractions.size()));
-    if (!scales.empty()) {
-      p.psd.classes.clear();
-      for (std::size_t k = 0; k < scales.size(); ++k) p.psd.classes.push_back({scales[k], fractions[k]});
-    }
-  }
+  if (const toml::table* t = top.table("psd")) setupfile::read_psd(*t, source, p.psd);
   if (const toml::table* t = top.table("materials")) {
     Checked r(*t, "materials.", source);
     read_material(r, "particle", p.particle, source);
