@@ -126,6 +126,7 @@ struct ContactForces {
   Vec3 torque_i = Vec3::Zero();  ///< torque on i about its centre
   Vec3 torque_j = Vec3::Zero();  ///< torque on j about its centre (unused for walls)
   double fn = 0.0;               ///< normal force magnitude applied (after clamping)
+  double k_n = 0.0;              ///< tangent normal stiffness of eq. 8 at this overlap [N/m]
   double ft = 0.0;               ///< tangential force magnitude applied
   bool sliding = false;
 };
@@ -147,6 +148,7 @@ inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& p
   double fn = fn_elastic - two_sqrt_5_6 * pc.beta * std::sqrt(k_n * g.m_star) * v_n;
   if (!law.attractive_normal && fn < 0.0) fn = 0.0;
   out.fn = fn;
+  out.k_n = k_n;
   const double fn_pos = fn > 0.0 ? fn : 0.0;
 
   // Tangential: eq. 9 (stiffness), eq. 5 (spring with Coulomb cap), eq. 6 (damping).

@@ -262,13 +262,18 @@ struct PairRows {
   std::uint8_t* touch;
 };
 
+struct KernelResult {
+  std::size_t contacts = 0;
+  detail::Stiffest stiff;
+};
+
 /// Rows [r0, r1) of the half list into buffer B (zeroed from r0 on). The contact law is
 /// inlined (flatten) and, for the configurations named in select_pair_kernel, its options
 /// are compile-time constants, so the option branches fold away; the arithmetic is the same.
 template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll,
           RollingStiffness kStiff>
-[[gnu::flatten]] std::size_t pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0, std::size_t r1,
-                                       detail::ForceTorque* B) {
+[[gnu::flatten]] KernelResult pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0,
+                                        std::size_t r1, detail::ForceTorque* B) {
   ContactLaw law = runtime_law;
   if constexpr (kFixed) {
     law.attractive_normal = kAttractive;
@@ -287,6 +292,8 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
   std::uint8_t* touch = a.touch;
   const Domain& dom = a.dom;
   std::size_t contacts = 0;
+  double q_max = 0.0;
+  std::uint32_t k_max = 0;
   for (std::size_t i = r0; i < a.n; ++i) {
     B[i].f.setZero();
     B[i].t.setZero();
@@ -332,6 +339,11 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
       const Vec3 v_rel = vi - v[j] - (g.arm_i * wi + g.arm_j * w[j]).cross(g.n);
       const Vec3 w_rel = wi - w[j];
       const ContactForces out = hertz_mindlin(law, pc_row[a.mat[j]], g, v_rel, w_rel, a.dt, state[k]);
+      const double q = out.k_n * a.geo[k].inv_m_star;
+      if (q > q_max) {
+        q_max = q;
+        k_max = k;
+      }
       fi += out.force_i;
       B[j].f -= out.force_i;
       ti += out.torque_i;
@@ -340,10 +352,17 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
     B[i].f = fi;
     B[i].t = ti;
   }
-  return contacts;
+  KernelResult res;
+  res.contacts = contacts;
+  if (q_max > 0.0) {
+    res.stiff.q = q_max;
+    res.stiff.i = static_cast<std::uint32_t>(std::upper_bound(off, off + a.n + 1, k_max) - off - 1);
+    res.stiff.j = pj[k_max];
+  }
+  return res;
 }
 
-using PairKernel = std::size_t (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, detail::ForceTorque*);
+using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, detail::ForceTorque*);
 
 /// The paper's law and the LIGGGHTS-parity law get specialised kernels; any other option set
 /// runs the generic one (same results, option branches at run time).
@@ -410,6 +429,7 @@ void System::update_pair_geometry() {
     const double rsum = rad[i] + rad[j];
     pair_geom_[k].R_star = rad[i] * rad[j] / rsum;
     pair_geom_[k].m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
+    pair_geom_[k].inv_m_star = 1.0 / pair_geom_[k].m_star;
     pair_geom_[k].I_r =
         1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
   }
@@ -460,10 +480,15 @@ void System::compute_forces(bool kick) {
   const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
   const auto kernel = periodic ? select_pair_kernel<true>(law) : select_pair_kernel<false>(law);
 
+  if (thread_stiff_.size() < 2 * static_cast<std::size_t>(nthreads))
+    thread_stiff_.resize(2 * static_cast<std::size_t>(nthreads));
+  detail::Stiffest* stiff = thread_stiff_.data();
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    pair_contacts += kernel(rows, law, row_split_[tid], row_split_[tid + 1], thread_ft_[tid].data());
+    const KernelResult r = kernel(rows, law, row_split_[tid], row_split_[tid + 1], thread_ft_[tid].data());
+    pair_contacts += r.contacts;
+    stiff[2 * tid] = r.stiff;
   }
 
   // Reduce the per-thread buffers in a fixed order, then add wall contacts per particle (each
@@ -477,9 +502,11 @@ void System::compute_forces(bool kick) {
   const std::size_t* split = row_split_.data();
   const double h = 0.5 * dt_;
   const Vec3 gravity = cfg_.gravity;
+  for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
 #pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
+    detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
     Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
     for (int t = 1; t < nthreads; ++t) {
       if (i < split[t]) continue;  // thread t never wrote below its first row
@@ -521,6 +548,8 @@ void System::compute_forces(bool kick) {
         const PairConstants& pc =
             pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
         const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
+        const double q = out.k_n / mass[i];
+        if (q > my_stiff.q) my_stiff = detail::Stiffest{q, static_cast<std::uint32_t>(i), 0, wi};
         f += out.force_i;
         tq += out.torque_i;
       }
@@ -534,6 +563,39 @@ void System::compute_forces(bool kick) {
   }
   stats_.pair_contacts = pair_contacts;
   stats_.wall_contacts = wall_contacts;
+  // The stiffest contact of this pass (pair or wall), in a fixed order over the threads.
+  for (std::size_t t = 0; t < 2 * static_cast<std::size_t>(nthreads); ++t) {
+    const detail::Stiffest& c = stiff[t];
+    const double omega_dt = std::sqrt(c.q) * dt;
+    if (c.q > 0.0 && omega_dt > resolution_.omega_dt) {
+      resolution_.omega_dt = omega_dt;
+      resolution_.time = time_;
+      resolution_.id_a = p_.id[c.i];
+      resolution_.id_b = c.wall < 0 ? p_.id[c.j] : -1;
+      resolution_.wall = c.wall;
+    }
+  }
+}
+
+std::string System::describe_resolution() const {
+  std::ostringstream os;
+  const ContactResolution& r = resolution_;
+  os << "stiffest contact so far: omega_n dt = " << r.omega_dt << " at t = " << r.time << " s (particle " << r.id_a;
+  if (r.wall >= 0) {
+    os << " on wall '" << walls_[static_cast<std::size_t>(r.wall)].name() << "'";
+  } else {
+    os << " and particle " << r.id_b;
+  }
+  os << "), stable below about " << resolution_limit();
+  return os.str();
+}
+
+double System::resolution_limit() const {
+  // Measured by bisection on the pressing force for a 0.855 mm sphere of the paper's
+  // material on a wall (tests/dem/test_resolution.cpp checks both sides of each value):
+  // with the Hertz-Mindlin tangential spring and damping the tangential-rotational mode
+  // becomes unstable at omega_n dt ~ 0.83; model C's rolling spring-damper lowers it to 0.65.
+  return cfg_.law.rolling == RollingModel::C ? 0.65 : 0.83;
 }
 
 int System::active_threads() const {
@@ -641,6 +703,7 @@ void System::check_stable(double max_overlap_fraction) const {
       os << "simulation became unstable at t = " << time_ << " s (step " << step_ << "): particle id " << p_.id[i]
          << " moves at " << speed << " m/s, above the setup's bound of " << cfg_.max_speed
          << " m/s (an ejected particle); reduce the time step (now " << dt_ << " s) or stiffen the contacts";
+      if (resolution_.omega_dt > 0.0) os << "; " << describe_resolution();
       throw std::runtime_error(os.str());
     }
   }

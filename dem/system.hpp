@@ -38,13 +38,32 @@ struct ForceTorque {  ///< a per-thread accumulator entry
   Vec3 f, t;
 };
 struct PairGeometry {  ///< per listed pair, fixed while the list lives
-  double R_star, m_star, I_r;
+  double R_star, m_star, I_r, inv_m_star;
+};
+struct Stiffest {  ///< the stiffest contact of a pass: max k_n/m* and where
+  double q = 0.0;
+  std::uint32_t i = 0, j = 0;  ///< particle indices (j unused for walls)
+  int wall = -1;               ///< wall index for a wall contact, -1 for a pair
 };
 }  // namespace detail
 
 struct StepStats {
   std::size_t pair_contacts = 0;
   std::size_t wall_contacts = 0;
+};
+
+/// How well the time step resolves the stiffest contact: omega_n dt = dt sqrt(k_n / m*), k_n
+/// the tangent normal stiffness (eq. 8) at the contact's overlap, m* its effective mass (the
+/// particle's mass for a wall). The Rayleigh step bounds wave propagation, not this: a small
+/// particle squeezed by a large one or pressed on a wall can exceed the explicit limit of its
+/// tangential-rotational mode (about 0.65 for a loaded sphere with the paper's law, 0.83
+/// without rolling resistance; tests/dem/test_resolution.cpp, doc/dem.md) and spin up.
+struct ContactResolution {
+  double omega_dt = 0.0;  ///< the largest omega_n dt seen since the last reset
+  double time = 0.0;      ///< when it was seen [s]
+  std::int64_t id_a = -1;
+  std::int64_t id_b = -1;  ///< the other particle's id, -1 for a wall contact
+  int wall = -1;           ///< the wall's index for a wall contact, else -1
 };
 
 class System {
@@ -91,6 +110,15 @@ class System {
   [[nodiscard]] std::int64_t step_count() const { return step_; }
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] const StepStats& last_stats() const { return stats_; }
+  /// The stiffest contact since the last reset_contact_resolution() (or the start).
+  [[nodiscard]] const ContactResolution& contact_resolution() const { return resolution_; }
+  void reset_contact_resolution() { resolution_ = ContactResolution{}; }
+  /// The explicit stability limit of omega_n dt for this contact law, measured for a loaded
+  /// sphere on a wall (see ContactResolution).
+  [[nodiscard]] double resolution_limit() const;
+  /// "stiffest contact so far: omega_n dt = ... at t = ... (particle ... on wall '...'), stable
+  /// below about ..." for messages.
+  [[nodiscard]] std::string describe_resolution() const;
   [[nodiscard]] std::size_t neighbour_builds() const { return nlist_.builds(); }
   [[nodiscard]] std::size_t neighbour_pairs() const { return nlist_.pair_count(); }
   [[nodiscard]] double kinetic_energy() const;
@@ -167,6 +195,8 @@ class System {
   bool forces_valid_ = false;
   bool force_rebuild_ = true;
   StepStats stats_;
+  ContactResolution resolution_;
+  std::vector<detail::Stiffest> thread_stiff_;  // per-thread stiffest wall contact of a pass
   double min_diameter_ = 0.0;
 };
 

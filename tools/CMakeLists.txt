@@ -9,7 +9,7 @@ add_library(flowlayer_sim
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io
-  PRIVATE tomlplusplus::tomlplusplus flowlayer_warnings)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 
 add_executable(flowlayer
   main.cpp

@@ -211,6 +211,7 @@ int run_ledge(const LedgeOptions& o) {
              sim.factory->inserted_mass() * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s ({:.3g} M particle-steps/s)\n",
              sys.time(), sys.step_count(), sys.dt(), wall, static_cast<double>(particle_steps) / wall * 1e-6);
+  print_contact_resolution(sys);
   fmt::print("  run file         {} ({} frames; the last is the final state)\n", o.out, frames);
   return 0;
 }
@@ -373,6 +374,7 @@ int run_incline(const InclineOptions& o) {
              m_surface * 1e3, m_receiver * 1e3, m_other * 1e3, lost, lost_mass * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s\n", sys.time(), sys.step_count(),
              sys.dt(), wall);
+  print_contact_resolution(sys);
   fmt::print("  run file         {} ({} frames)\n", o.out, frames);
   return 0;
 }

@@ -53,8 +53,14 @@ dem::DrumParams drum_protocol(const std::string& name) {
   dem::DrumParams p;
   if (name == "paper") return p;
   if (name == "quick") {
-    p.particle.shear_modulus = 3.3e6;  // G/10: time step x sqrt(10)
-    p.fill_rate = 0.11;                // 0.25 s fill
+    p.particle.shear_modulus = 3.3e6;  // G/10: Rayleigh time x sqrt(10)
+    // 45 %, not the paper's 60 %: the Rayleigh time grows as G^-1/2 but impact contact times only
+    // as G^-2/5, so at G/10 the same fraction resolves the stiffest contacts 10^(1/10) = 1.26x
+    // worse; 0.6 x 10^(-1/10) = 0.48. Measured on a 2 g drum over 5 seeds (doc/dem.md, "Contact
+    // resolution"): max omega_n dt 0.78-0.91 at 45 % vs 0.84-0.99 for the paper protocol and
+    // 1.14-3.4 (one ejection) at 60 %.
+    p.timestep_fraction = 0.45;
+    p.fill_rate = 0.11;  // 0.25 s fill
     p.fill_time = p.fill_mass / p.fill_rate;
     p.settle_time = 0.25;
     p.rotation_time = 1.0;
@@ -328,6 +334,7 @@ int run_drum(const SimulateOptions& options) {
   fmt::print("  contacts at end  {} particle-particle, {} particle-wall\n", sys.last_stats().pair_contacts,
              sys.last_stats().wall_contacts);
   fmt::print("  kinetic energy   {:.4g} J at end\n", sys.kinetic_energy());
+  print_contact_resolution(sys);
   fmt::print("  run file         {} ({} frames; ParaView: {})\n", o.out, frames, io::xdmf_sidecar_path(out).string());
   return 0;
 }
@@ -341,7 +348,7 @@ void register_simulate(CLI::App& app) {
   CLI::App* cmd = sim->add_subcommand("drum", "The paper's rotating drum (Fig. 6, Table 7)");
   cmd->add_option("--protocol", o->protocol,
                   "paper (Table 7: 1 s fill, 1 s settle, 20 s rotation, G = 33 MPa) or "
-                  "quick (G = 3.3 MPa, 0.25 s fill, 0.25 s settle, 1 s rotation)")
+                  "quick (G = 3.3 MPa, dt = 45 % of Rayleigh, 0.25 s fill, 0.25 s settle, 1 s rotation)")
       ->capture_default_str();
   cmd->add_option("--setup-file", o->setup_file,
                   "Setup file (TOML, e.g. datasets/setups/drum.toml) applied over the protocol; the options below "

@@ -3,12 +3,26 @@
 #include "analysis/io/error.hpp"
 #include "tools/setup_file.hpp"
 
+#include <fmt/core.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <sstream>
 
 namespace fl::tools {
+
+void print_contact_resolution(const dem::System& sys) {
+  const dem::ContactResolution& r = sys.contact_resolution();
+  const double limit = sys.resolution_limit();
+  fmt::print("  resolution       stiffest contact omega_n dt = {:.3f} at t = {:.4g} s (stable below ~{:.2f})\n",
+             r.omega_dt, r.time, limit);
+  if (r.omega_dt > limit)
+    fmt::print(stderr,
+               "flowlayer simulate: warning: the time step did not resolve every contact: {}. Small particles "
+               "squeezed past the limit spin up (doc/dem.md, \"Contact resolution\"); lower --timestep-fraction "
+               "if the run shows fast particles\n",
+               sys.describe_resolution());
+}
 
 analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup) {
   const dem::Particles& p = sys.particles();

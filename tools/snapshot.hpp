@@ -12,6 +12,10 @@ namespace fl::tools {
 /// Copy the system's particles into a Frame (time, step, ids, x, v, omega, d, m, material).
 analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup);
 
+/// The summary line on how well the time step resolved the stiffest contact of the run
+/// (dem::ContactResolution), and a warning on stderr when it went past the explicit limit.
+void print_contact_resolution(const dem::System& sys);
+
 /// Setup metadata of the drum for Algorithm 1's drum filter.
 analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml);
 

@@ -349,11 +349,10 @@ TEST_F(Cli, DrumSetupNeedsARadiusAndBadOptionsAreNamed) {
 // ---------------------------------------------------------------- checkpoints and beds
 
 namespace {
-// Seed 2: with seed 1 this 2 g drum ejects particle 142 from the wall at t = 0.0825 s (1286 m/s,
-// spin 3.7e6 rad/s) and the speed bound stops the run — a wall-contact bug under
-// investigation (datasets/results/drum.md); these tests are about checkpoints, not that bug.
+// Seed 1: at 60 % of the Rayleigh time this 2 g drum ejected particle 142 (see
+// Cli.TheQuickProtocolResolvesTheContactsThatEjectedAParticleAt60Percent).
 constexpr const char* kTinyBase =
-    "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.1 --seed 2 "
+    "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.1 --seed 1 "
     "--frame-interval 0.01 --threads 1 --checkpoint-every 0.05";
 const std::string kTinyDrum = std::string(kTinyBase) + " --rotate 0.04";
 
@@ -369,6 +368,30 @@ bool same_bits(const fl::analysis::RowMatX3& a, const fl::analysis::RowMatX3& b)
          std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
 }
 }  // namespace
+
+TEST_F(Cli, TheQuickProtocolResolvesTheContactsThatEjectedAParticleAt60Percent) {
+  // At 60 % of the Rayleigh time (G = 3.3 MPa) a 0.855 mm particle of this 2 g drum is squeezed
+  // on the wall past the explicit limit of its tangential-rotational mode and shot out at
+  // 1286 m/s; the error names the particle and the stiffest contact. The quick protocol's
+  // 45 % keeps every contact near the paper protocol's resolution and the run is clean.
+  const fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
+  Result r = run(std::string(kTinyDrum) + " --timestep-fraction 0.6 --out '" + a.string() + "'");
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_NE(r.err.find("particle id 142 moves at"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stiffest contact so far: omega_n dt = "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(a)) << "a failed run leaves no run file";
+  r = run(std::string(kTinyDrum) + " --out '" + b.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto at = r.out.find("stiffest contact omega_n dt = ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double omega_dt = std::stod(r.out.substr(at + std::string("stiffest contact omega_n dt = ").size()));
+  EXPECT_GT(omega_dt, 0.3);
+  EXPECT_LT(omega_dt, 1.0) << "the paper protocol's own peak on this bed is 0.97";
+  double fastest = 0.0;
+  for (const auto& f : read_all(b))
+    for (Eigen::Index k = 0; k < f.velocity.rows(); ++k) fastest = std::max(fastest, f.velocity.row(k).norm());
+  EXPECT_LT(fastest, 2.0) << "no ejected particle in any frame";
+}
 
 TEST_F(Cli, StoppedAndResumedRunEqualsTheUninterruptedOneBitForBit) {
   const fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
