@@ -506,7 +506,6 @@ void System::compute_forces(bool kick) {
 #pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
     Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
     for (int t = 1; t < nthreads; ++t) {
       if (i < split[t]) continue;  // thread t never wrote below its first row
@@ -516,6 +515,7 @@ void System::compute_forces(bool kick) {
     const std::uint32_t mask = wmask[i] | always;
     if (mask != 0u || nwalls > 32) {
       WallSlot* my = slots + i * kWallSlots;
+      detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
       for (int wi = 0; wi < nwalls; ++wi) {
         if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
         const Wall& wall = walls_[static_cast<std::size_t>(wi)];
