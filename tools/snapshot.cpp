@@ -16,11 +16,13 @@ void print_contact_resolution(const dem::System& sys) {
   const double limit = sys.resolution_limit();
   fmt::print("  resolution       stiffest contact omega_n dt = {:.3f} at t = {:.4g} s (stable below ~{:.2f})\n",
              r.omega_dt, r.time, limit);
-  if (r.omega_dt > limit)
+  // Brief peaks past the sustained-contact limit come with every filling (the paper protocol
+  // reaches 0.84-0.99 with model C); warn when a run goes well past it.
+  if (r.omega_dt > 1.5 * limit)
     fmt::print(stderr,
-               "flowlayer simulate: warning: the time step did not resolve every contact: {}. Small particles "
-               "squeezed past the limit spin up (doc/dem.md, \"Contact resolution\"); lower --timestep-fraction "
-               "if the run shows fast particles\n",
+               "flowlayer simulate: warning: the time step resolves the stiffest contacts poorly: {}. Small "
+               "particles held past the limit spin up (doc/dem.md, \"Contact resolution\"); lower "
+               "--timestep-fraction if the run shows fast particles\n",
                sys.describe_resolution());
 }
 
