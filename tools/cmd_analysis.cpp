@@ -591,6 +591,80 @@ void run_quiver(const Common& o, const std::string& interval, std::optional<long
 }
 
 // ---------------------------------------------------------------------------------------------
+// inspect: the healthy-run check (fastest and fastest-spinning particle per frame)
+
+void run_inspect(const Common& o, std::optional<double> speed_limit) {
+  if (speed_limit && !(*speed_limit > 0.0))
+    throw InputError(kCmdLine, 0, "--speed-limit", "must be > 0 m/s", std::to_string(*speed_limit));
+  Output out(o.out);
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b),
+                 "file,frame,time,particles,mean_speed,max_speed,id_fastest,max_spin,id_fastest_spin\n");
+  double worst = 0.0, worst_t = 0.0;
+  std::int64_t worst_id = -1;
+  std::string worst_file;
+  long frames = 0, over = 0;
+  for (const std::string& file : o.files) {
+    auto reader = io::open_frames(file, read_options(o));
+    fa::Frame f;
+    long k = 0;
+    while (reader->next(f)) {
+      double vmax = 0.0, vsum = 0.0, wmax = 0.0;
+      std::int64_t id_v = -1, id_w = -1;
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const auto r = static_cast<Eigen::Index>(i);
+        const double v = f.velocity.row(r).norm();
+        vsum += v;
+        if (v > vmax) {
+          vmax = v;
+          id_v = f.id[i];
+        }
+        if (f.angular_velocity) {
+          const double w = f.angular_velocity->row(r).norm();
+          if (w > wmax) {
+            wmax = w;
+            id_w = f.id[i];
+          }
+        }
+      }
+      fmt::format_to(std::back_inserter(b), "{},{},", file, k);
+      put(b, f.time);
+      fmt::format_to(std::back_inserter(b), ",{},", f.size());
+      put(b, f.size() > 0 ? vsum / static_cast<double>(f.size()) : 0.0);
+      sep(b);
+      put(b, vmax);
+      fmt::format_to(std::back_inserter(b), ",{},", id_v);
+      if (f.angular_velocity) {
+        put(b, wmax);
+        fmt::format_to(std::back_inserter(b), ",{}\n", id_w);
+      } else {
+        fmt::format_to(std::back_inserter(b), ",\n");
+      }
+      if (vmax > worst) {
+        worst = vmax;
+        worst_t = f.time;
+        worst_id = id_v;
+        worst_file = file;
+      }
+      if (speed_limit && vmax > *speed_limit) ++over;
+      ++k;
+      ++frames;
+    }
+    if (k == 0) throw InputError(file, 0, "", "holds no frames");
+  }
+  out.write(b);
+  out.commit();
+  if (!o.quiet)
+    std::fprintf(stderr, "flowlayer inspect: %ld frames; fastest particle %.4g m/s (id %lld, t = %.6g s, %s)\n", frames,
+                 worst, static_cast<long long>(worst_id), worst_t, worst_file.c_str());
+  if (over > 0) {
+    std::fprintf(stderr, "flowlayer inspect: %ld of %ld frames have a particle faster than --speed-limit %g m/s\n",
+                 over, frames, *speed_limit);
+    throw CLI::RuntimeError(1);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // regime
 
 struct RegimeArgs {
@@ -703,6 +777,21 @@ void register_analysis_commands(CLI::App& app) {
     c->add_option("--out", o->out, "Output CSV (default: stdout); written to FILE.partial and renamed on success");
     c->add_flag("--quiet", o->quiet, "No summary line on stderr");
     c->callback([o, interval, frame, time] { run_quiver(*o, *interval, *frame, *time); });
+  }
+  // inspect -----------------------------------------------------------------------------------
+  {
+    auto o = std::make_shared<Common>();
+    auto limit = std::make_shared<std::optional<double>>();
+    auto* c = app.add_subcommand(
+        "inspect",
+        "Healthy-run check per frame: CSV file,frame,time,particles,mean_speed,max_speed,id_fastest,max_spin,"
+        "id_fastest_spin (an ejected particle shows as a max_speed far above the setup's speeds)");
+    c->add_option("FILE", o->files, "Snapshot files: our run files (.h5), LIGGGHTS/LAMMPS dumps, EDEM CSV")->required();
+    add_reader_options(c, *o);
+    c->add_option("--speed-limit", *limit, "[m/s] exit with status 1 if any frame has a particle faster than this");
+    c->add_option("--out", o->out, "Output CSV (default: stdout); written to FILE.partial and renamed on success");
+    c->add_flag("--quiet", o->quiet, "No summary line on stderr");
+    c->callback([o, limit] { run_inspect(*o, *limit); });
   }
   // regime ------------------------------------------------------------------------------------
   {

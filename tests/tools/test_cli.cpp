@@ -89,11 +89,35 @@ constexpr const char* kLayerHeader = "time,vmin,vmax,n_flowing,d_mean,v_mean,the
 }  // namespace
 
 TEST_F(Cli, EveryVerbHasHelp) {
-  for (const char* verb : {"layer", "quiver", "sweep", "regime"}) {
+  for (const char* verb : {"layer", "quiver", "sweep", "regime", "inspect"}) {
     const Result r = run(std::string(verb) + " --help");
     EXPECT_EQ(r.rc, 0) << verb;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << verb;
   }
+}
+
+TEST_F(Cli, InspectFindsTheFastestParticlePerFrameAndEnforcesASpeedLimit) {
+  // layer.liggghts: frame 0 has four particles at vx = 0.5 m/s (ids 1-4) and one at rest (mean
+  // 0.4); frame 1 the same at half speed. No angular velocity column: the spin cells are empty.
+  Result r = run("inspect '" + data("layer.liggghts") + "' --dt 1e-5");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 3u) << r.out;
+  EXPECT_EQ(rows[0][5], "max_speed");
+  EXPECT_DOUBLE_EQ(num(rows[1][2]), 0.01);
+  EXPECT_EQ(rows[1][3], "5");
+  EXPECT_DOUBLE_EQ(num(rows[1][4]), 0.4);
+  EXPECT_DOUBLE_EQ(num(rows[1][5]), 0.5);
+  EXPECT_EQ(rows[1][6], "1") << "the first of the fastest";
+  EXPECT_EQ(rows[1][7], "");
+  EXPECT_DOUBLE_EQ(num(rows[2][5]), 0.25);
+  EXPECT_NE(r.err.find("fastest particle 0.5 m/s (id 1, t = 0.01 s"), std::string::npos) << r.err;
+  r = run("inspect '" + data("layer.liggghts") + "' --dt 1e-5 --speed-limit 0.3");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("1 of 2 frames have a particle faster than --speed-limit 0.3"), std::string::npos) << r.err;
+  r = run("inspect '" + data("layer.liggghts") + "' --speed-limit 0");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--speed-limit"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, LayerOnAHandWrittenLiggghtsDump) {
