@@ -95,8 +95,12 @@ struct LedgeOptions {
 
 dem::LedgeParams ledge_params(const LedgeOptions& o) {
   dem::LedgeParams p;
+  // Softer G at the paper's Rayleigh fraction resolves impacts worse (omega_n dt grows as
+  // G^-1/10 at a fixed fraction; doc/dem.md "Contact resolution"), so the softened protocols
+  // take the fraction that keeps the paper protocol's resolution: 40 % x (G/33 MPa)^(1/10).
   if (o.protocol == "quick") {
-    p.particle.shear_modulus = 3.3e6;  // G / 10: time step x sqrt(10)
+    p.particle.shear_modulus = 3.3e6;  // G / 10: Rayleigh time x sqrt(10)
+    p.timestep_fraction = 0.32;        // 0.4 x 10^(-1/10)
   } else if (o.protocol == "reduced") {
     // The affordable protocol of datasets/results/ledge.md: the box scaled by 1/3 (61 x 83 mm),
     // W/D50 = 5, G / 100 (time step x 10), 0.3 s fill, hatch at 0.5 s, 0.5 s quiet rule. Its
@@ -109,6 +113,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
     p.fill_rate = p.fill_mass / 0.3;
     p.fill_bottom = 0.055;
     p.particle.shear_modulus = 0.33e6;
+    p.timestep_fraction = 0.25;  // 0.4 x 100^(-1/10); the 40 % of the first runs: ledge.md
     p.settle_time = 0.2;
     p.hatch_time = 0.5;
     p.hatch_travel = 0.05;
@@ -233,8 +238,10 @@ struct InclineOptions {
 
 dem::InclineParams incline_params(const InclineOptions& o) {
   dem::InclineParams p;
+  // The softened protocols keep the paper protocol's contact resolution (see ledge_params).
   if (o.protocol == "quick") {
     p.particle.shear_modulus = 3.3e6;
+    p.timestep_fraction = 0.45;  // 0.6 x 10^(-1/10) = 0.48, as the drum's quick protocol
   } else if (o.protocol == "reduced") {
     // The affordable protocol of datasets/results/incline.md: every length scaled by 1/3, a
     // periodic slice of W/D50 = 5 (7.6 mm) instead of the walled channel, the bin's mass per
@@ -253,6 +260,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
     p.hatch_settle = 1.0;
     p.after_tilt = 2.0;
     p.particle.shear_modulus = 0.33e6;
+    p.timestep_fraction = 0.38;  // 0.6 x 100^(-1/10): max omega_n dt 0.86 instead of 1.60 (incline.md)
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
@@ -561,7 +569,7 @@ void register_heap_commands(CLI::App& app) {
     CLI::App* c = sim->add_subcommand("ledge", "The paper's ledge test (Fig. 5, Table 5): fill, settle, hatch, heap");
     c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/ledge.toml)");
     c->add_option("--protocol", o->protocol,
-                  "paper (Table 5), quick (G = 3.3 MPa) or reduced (box / 3, W/D50 = 5, G / 100, short phases)")
+                  "paper (Table 5), quick (G = 3.3 MPa, 32 % T_R) or reduced (box / 3, W/D50 = 5, G / 100, 25 % T_R, short phases)")
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--width-over-d50", o->width_over_d50,
@@ -584,7 +592,7 @@ void register_heap_commands(CLI::App& app) {
         sim->add_subcommand("incline", "The paper's inclined surface test (Fig. 7, Table 9): bin, hatch, tilt");
     c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/incline.toml)");
     c->add_option("--protocol", o->protocol,
-                  "paper (Table 9), quick (G = 3.3 MPa) or reduced (lengths / 3, periodic 7.6 mm slice, G / 100)")
+                  "paper (Table 9), quick (G = 3.3 MPa, 45 % T_R) or reduced (lengths / 3, periodic 7.6 mm slice, G / 100, 38 % T_R)")
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--rate", o->rate, "Tilting rate [deg/s] (0.556 or 1.90)");
