@@ -339,9 +339,8 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
       const Vec3 v_rel = vi - v[j] - (g.arm_i * wi + g.arm_j * w[j]).cross(g.n);
       const Vec3 w_rel = wi - w[j];
       const ContactForces out = hertz_mindlin(law, pc_row[a.mat[j]], g, v_rel, w_rel, a.dt, state[k]);
-      const double q = out.k_n * a.geo[k].inv_m_star;
-      if (q > q_max) {
-        q_max = q;
+      if (out.k_n > q_max * g.m_star) {  // k_n/m* > q_max without a division per contact
+        q_max = out.k_n / g.m_star;
         k_max = k;
       }
       fi += out.force_i;
@@ -429,7 +428,6 @@ void System::update_pair_geometry() {
     const double rsum = rad[i] + rad[j];
     pair_geom_[k].R_star = rad[i] * rad[j] / rsum;
     pair_geom_[k].m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
-    pair_geom_[k].inv_m_star = 1.0 / pair_geom_[k].m_star;
     pair_geom_[k].I_r =
         1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
   }
@@ -548,8 +546,8 @@ void System::compute_forces(bool kick) {
         const PairConstants& pc =
             pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
         const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
-        const double q = out.k_n / mass[i];
-        if (q > my_stiff.q) my_stiff = detail::Stiffest{q, static_cast<std::uint32_t>(i), 0, wi};
+        if (out.k_n > my_stiff.q * mass[i])
+          my_stiff = detail::Stiffest{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
         f += out.force_i;
         tq += out.torque_i;
       }

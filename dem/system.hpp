@@ -38,7 +38,7 @@ struct ForceTorque {  ///< a per-thread accumulator entry
   Vec3 f, t;
 };
 struct PairGeometry {  ///< per listed pair, fixed while the list lives
-  double R_star, m_star, I_r, inv_m_star;
+  double R_star, m_star, I_r;
 };
 struct Stiffest {  ///< the stiffest contact of a pass: max k_n/m* and where
   double q = 0.0;
@@ -59,7 +59,7 @@ struct StepStats {
 /// tangential-rotational mode (about 0.65 for a loaded sphere with the paper's law, 0.83
 /// without rolling resistance; tests/dem/test_resolution.cpp, doc/dem.md) and spin up.
 struct ContactResolution {
-  double omega_dt = 0.0;  ///< the largest omega_n dt seen since the last reset
+  double omega_dt = 0.0;  ///< the largest omega_n dt seen so far
   double time = 0.0;      ///< when it was seen [s]
   std::int64_t id_a = -1;
   std::int64_t id_b = -1;  ///< the other particle's id, -1 for a wall contact
@@ -110,9 +110,8 @@ class System {
   [[nodiscard]] std::int64_t step_count() const { return step_; }
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] const StepStats& last_stats() const { return stats_; }
-  /// The stiffest contact since the last reset_contact_resolution() (or the start).
+  /// The stiffest contact since the run started.
   [[nodiscard]] const ContactResolution& contact_resolution() const { return resolution_; }
-  void reset_contact_resolution() { resolution_ = ContactResolution{}; }
   /// The explicit stability limit of omega_n dt for this contact law, measured for a loaded
   /// sphere on a wall (see ContactResolution).
   [[nodiscard]] double resolution_limit() const;
@@ -196,7 +195,7 @@ class System {
   bool force_rebuild_ = true;
   StepStats stats_;
   ContactResolution resolution_;
-  std::vector<detail::Stiffest> thread_stiff_;  // per-thread stiffest wall contact of a pass
+  std::vector<detail::Stiffest> thread_stiff_;  // per thread: [2t] its stiffest pair, [2t+1] wall contact
   double min_diameter_ = 0.0;
 };
 
