@@ -23,7 +23,8 @@ int cell_coord(double x, double lo, double inv_size, int n) {
 }
 }  // namespace
 
-void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin) {
+void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin,
+                          int threads) {
   const std::size_t n = x.size();
   skin_ = skin;
   ++builds_;
@@ -36,15 +37,28 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
 
   double r_max = 0.0;
   for (double ri : r) r_max = std::max(r_max, ri);
-  const double cell_size = 2.0 * r_max + skin;
+  // Cells of half the largest cutoff (2 r_max + skin) / 2, searched to +-2 cells and pruned per
+  // particle: a cell whose box is farther from x_i than r_i + r_max + skin is skipped. In a
+  // polydisperse bed this tests ~4x fewer candidates than a 27-cell stencil of full-size cells.
+  const double max_cut = 2.0 * r_max + skin;
   const Vec3 len = domain.length();
   std::array<int, 3> nc{};
-  std::array<double, 3> inv{};
+  for (int k = 0; k < 3; ++k) nc[k] = std::max(1, static_cast<int>(std::floor(len[k] / (0.5 * max_cut))));
+  // Bound the grid by the particle count (a huge, sparse domain would otherwise allocate
+  // millions of empty cells): coarsen all axes until there are at most 8 cells per particle.
+  const double cell_budget = std::max(64.0, 8.0 * static_cast<double>(n));
+  for (int iter = 0; iter < 64; ++iter) {
+    const double total = static_cast<double>(nc[0]) * nc[1] * nc[2];
+    if (total <= cell_budget) break;
+    const double f = std::cbrt(total / cell_budget);
+    for (int k = 0; k < 3; ++k) nc[k] = std::max(1, static_cast<int>(std::floor(nc[k] / f)));
+  }
+  std::array<double, 3> inv{}, csize{};
+  std::array<int, 3> reach{};
   for (int k = 0; k < 3; ++k) {
-    nc[k] = std::max(1, static_cast<int>(std::floor(len[k] / cell_size)));
-    // Cap the cell count so memory stays bounded for huge, sparse domains.
-    nc[k] = std::min(nc[k], 1024);
     inv[k] = nc[k] / len[k];
+    csize[k] = len[k] / nc[k];
+    reach[k] = std::clamp(static_cast<int>(std::ceil(max_cut / csize[k])), 1, 3);  // 2, or 3 by rounding
   }
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
 
@@ -59,60 +73,111 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   }
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_particles_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_particles_[cell_fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 
-  // Distinct neighbour cell coordinates along each axis (wrapped when periodic).
-  auto neighbours_1d = [&](int c, int k, std::array<int, 3>& out) {
+  // The cells along axis k within reach of a particle in cell c at offset f from the cell's
+  // low face, each with its gap (a lower bound of the distance along k to any particle listed
+  // in it; out-of-box particles sit in the edge cells, beyond their outer face). A periodic
+  // axis too short for distinct offsets lists each of its cells once, with gap 0.
+  struct Axis {
+    std::array<int, 7> cell{};
+    std::array<double, 7> gap{};
     int m = 0;
-    for (int dc = -1; dc <= 1; ++dc) {
+  };
+  auto axis_cells = [&](int c, int k, double f) {
+    Axis out;
+    if (domain.periodic[k] && 2 * reach[k] + 1 > nc[k]) {
+      for (int cc = 0; cc < nc[k]; ++cc) {
+        out.cell[static_cast<std::size_t>(out.m)] = cc;
+        out.gap[static_cast<std::size_t>(out.m++)] = 0.0;
+      }
+      return out;
+    }
+    for (int dc = -reach[k]; dc <= reach[k]; ++dc) {
       int cc = c + dc;
       if (domain.periodic[k]) {
         cc = (cc + nc[k]) % nc[k];
       } else if (cc < 0 || cc >= nc[k]) {
         continue;
       }
-      bool seen = false;
-      for (int q = 0; q < m; ++q) seen = seen || out[q] == cc;
-      if (!seen) out[m++] = cc;
+      double gap = 0.0;
+      if (dc < 0) gap = f + (-dc - 1) * csize[k];
+      if (dc > 0) gap = (csize[k] - f) + (dc - 1) * csize[k];
+      out.cell[static_cast<std::size_t>(out.m)] = cc;
+      out.gap[static_cast<std::size_t>(out.m++)] = std::max(0.0, gap);
     }
-    return m;
+    return out;
   };
 
+  // Rows in contiguous blocks, one per thread; each block's pairs are gathered in row order,
+  // so the list is the same for any thread count. Within a cell the particles are in
+  // ascending index order (the counting sort above), so the candidates j > i of a cell start
+  // at an upper_bound.
   const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
-  std::vector<std::uint32_t> js;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = x[i];
-    const std::uint32_t ci = cell_of_[i];
-    const int cx = static_cast<int>(ci % nc[0]);
-    const int cy = static_cast<int>((ci / nc[0]) % nc[1]);
-    const int cz = static_cast<int>(ci / (static_cast<std::uint32_t>(nc[0]) * nc[1]));
-    std::array<int, 3> ax{}, ay{}, az{};
-    const int mx = neighbours_1d(cx, 0, ax), my = neighbours_1d(cy, 1, ay), mz = neighbours_1d(cz, 2, az);
-    js.clear();
-    for (int a = 0; a < mz; ++a) {
-      for (int b = 0; b < my; ++b) {
-        for (int c = 0; c < mx; ++c) {
-          const std::size_t cell = (static_cast<std::size_t>(az[a]) * nc[1] + ay[b]) * nc[0] + ax[c];
-          for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-            const std::uint32_t j = cell_particles_[s];
-            if (j <= i) continue;
-            const double cut = r[i] + r[j] + skin;
-            const Vec3 d = periodic ? domain.delta(xi, x[j]) : Vec3(xi - x[j]);
-            if (d.squaredNorm() < cut * cut) js.push_back(j);
+  const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
+  block_j_.resize(static_cast<std::size_t>(nblocks));
+  const std::uint32_t* cp = cell_particles_.data();
+  const std::uint32_t* cs = cell_start_.data();
+#pragma omp parallel for num_threads(nblocks) schedule(static, 1)
+  for (int b = 0; b < nblocks; ++b) {
+    const std::size_t i0 = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(nblocks);
+    const std::size_t i1 = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(nblocks);
+    std::vector<std::uint32_t>& out = block_j_[static_cast<std::size_t>(b)];
+    out.clear();
+    std::vector<std::uint32_t> js;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const Vec3 xi = x[i];
+      const double ri_skin = r[i] + skin;
+      const double reach_i = ri_skin + r_max;
+      const double reach2 = reach_i * reach_i;
+      const auto ii = static_cast<std::uint32_t>(i);
+      const std::uint32_t ci = cell_of_[i];
+      const int cx = static_cast<int>(ci % nc[0]);
+      const int cy = static_cast<int>((ci / nc[0]) % nc[1]);
+      const int cz = static_cast<int>(ci / (static_cast<std::uint32_t>(nc[0]) * nc[1]));
+      const Axis ax = axis_cells(cx, 0, xi.x() - domain.lo.x() - cx * csize[0]);
+      const Axis ay = axis_cells(cy, 1, xi.y() - domain.lo.y() - cy * csize[1]);
+      const Axis az = axis_cells(cz, 2, xi.z() - domain.lo.z() - cz * csize[2]);
+      js.clear();
+      for (int a = 0; a < az.m; ++a) {
+        const double gz2 = az.gap[static_cast<std::size_t>(a)] * az.gap[static_cast<std::size_t>(a)];
+        if (gz2 >= reach2) continue;
+        for (int bb = 0; bb < ay.m; ++bb) {
+          const double gyz2 = gz2 + ay.gap[static_cast<std::size_t>(bb)] * ay.gap[static_cast<std::size_t>(bb)];
+          if (gyz2 >= reach2) continue;
+          const std::size_t row = (static_cast<std::size_t>(az.cell[static_cast<std::size_t>(a)]) * nc[1] +
+                                   ay.cell[static_cast<std::size_t>(bb)]) *
+                                  nc[0];
+          for (int c = 0; c < ax.m; ++c) {
+            const double g = ax.gap[static_cast<std::size_t>(c)];
+            if (gyz2 + g * g >= reach2) continue;
+            const std::size_t cell = row + ax.cell[static_cast<std::size_t>(c)];
+            const std::uint32_t* last = cp + cs[cell + 1];
+            for (const std::uint32_t* s = std::upper_bound(cp + cs[cell], last, ii); s < last; ++s) {
+              const std::uint32_t j = *s;
+              const double cut = ri_skin + r[j];
+              const Vec3 d = periodic ? domain.delta(xi, x[j]) : Vec3(xi - x[j]);
+              if (d.squaredNorm() < cut * cut) js.push_back(j);
+            }
           }
         }
       }
+      std::sort(js.begin(), js.end());
+      out.insert(out.end(), js.begin(), js.end());
+      offsets_[i + 1] = static_cast<std::uint32_t>(js.size());  // row length; prefix-summed below
     }
-    std::sort(js.begin(), js.end());
-    for (std::uint32_t j : js) {
-      pair_i_.push_back(static_cast<std::uint32_t>(i));
-      pair_j_.push_back(j);
-    }
-    offsets_[i + 1] = static_cast<std::uint32_t>(pair_j_.size());
   }
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+  pair_j_.resize(offsets_[n]);
+  pair_i_.resize(offsets_[n]);
+  std::size_t at = 0;
+  for (const auto& out : block_j_) {
+    std::copy(out.begin(), out.end(), pair_j_.begin() + static_cast<std::ptrdiff_t>(at));
+    at += out.size();
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    std::fill(pair_i_.begin() + offsets_[i], pair_i_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
 }
 
 bool NeighbourList::needs_rebuild(const std::vector<Vec3>& x, const Domain& domain) const {

@@ -49,8 +49,10 @@ struct Domain {
 
 class NeighbourList {
  public:
-  /// Build from positions and radii. cutoff for a pair is r_i + r_j + skin.
-  void build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin);
+  /// Build from positions and radii. cutoff for a pair is r_i + r_j + skin. Up to `threads`
+  /// OpenMP threads share the rows; the list does not depend on their number.
+  void build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin,
+             int threads = 1);
   /// True when the list may have missed a pair: max displacement since build > skin/2,
   /// or the particle count changed.
   [[nodiscard]] bool needs_rebuild(const std::vector<Vec3>& x, const Domain& domain) const;
@@ -75,7 +77,8 @@ class NeighbourList {
   double skin_ = 0.0;
   std::size_t builds_ = 0;
   // Scratch reused across builds (no per-build allocation once warm).
-  std::vector<std::uint32_t> cell_start_, cell_particles_;
+  std::vector<std::uint32_t> cell_start_, cell_particles_, cell_fill_;
+  std::vector<std::vector<std::uint32_t>> block_j_;  ///< pairs j of each thread's block of rows
 };
 
 /// All pairs with |x_i - x_j| < r_i + r_j + skin by an N^2 search (minimum image): the

@@ -150,7 +150,7 @@ void System::rebuild_neighbours(bool force_sort) {
   std::vector<ContactState> old_state = std::move(pair_state_);
   if (old_state.size() != old_i.size()) old_state.assign(old_i.size(), ContactState{});
 
-  nlist_.build(p_.position, p_.radius, cfg_.domain, skin);
+  nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
   const bool sort_now = force_sort || (cfg_.sort_every_builds > 0 &&
                                        (nlist_.builds() % static_cast<std::size_t>(cfg_.sort_every_builds)) == 1);
   if (sort_now && p_.size() > 1) {
@@ -166,7 +166,7 @@ void System::rebuild_neighbours(bool force_sort) {
     for (std::size_t k = 0; k < order.size(); ++k)
       for (int s = 0; s < kWallSlots; ++s) slots[k * kWallSlots + s] = wall_slots_[order[k] * kWallSlots + s];
     wall_slots_.swap(slots);
-    nlist_.build(p_.position, p_.radius, cfg_.domain, skin);
+    nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
     transfer_history(old_i, old_j, old_state, &inverse);
   } else {
     transfer_history(old_i, old_j, old_state, nullptr);
@@ -190,7 +190,7 @@ void System::remove_particles(const std::vector<char>& remove) {
   p_.remove_if(remove);
   wall_slots_.swap(slots);
   const double r_min = p_.size() ? *std::min_element(p_.radius.begin(), p_.radius.end()) : 0.0;
-  nlist_.build(p_.position, p_.radius, cfg_.domain, cfg_.skin_fraction * 2.0 * r_min);
+  nlist_.build(p_.position, p_.radius, cfg_.domain, cfg_.skin_fraction * 2.0 * r_min, active_threads());
   if (old_state.size() == old_i.size()) {
     transfer_history(old_i, old_j, old_state, &inverse);
   } else {

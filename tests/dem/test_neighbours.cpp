@@ -87,3 +87,65 @@ TEST(Neighbours, NeedsRebuildAfterHalfSkinDisplacement) {
   x[0].x() += 0.000002;
   EXPECT_TRUE(nl.needs_rebuild(x, d));
 }
+
+// The list is the same for any thread count (rows are split into blocks, gathered in order).
+TEST(Neighbours, TheListDoesNotDependOnTheThreadCount) {
+  Domain d;
+  d.lo = Vec3(0.0, -0.01, 0.0);
+  d.hi = Vec3(0.03, 0.01, 0.025);
+  d.periodic = {false, true, false};
+  const Cloud c = random_cloud(6000, d, 7, 0.0004, 0.0018);
+  NeighbourList one, two;
+  one.build(c.x, c.r, d, 0.0003, 1);
+  two.build(c.x, c.r, d, 0.0003, 2);
+  EXPECT_EQ(one.pair_i(), two.pair_i());
+  EXPECT_EQ(one.pair_j(), two.pair_j());
+  EXPECT_EQ(one.offsets(), two.offsets());
+  const auto bf = brute_force_pairs(c.x, c.r, d, 0.0003);
+  EXPECT_EQ(two.pair_count(), bf.size());
+}
+
+// Periodic axes only a few cells long (the ledge and incline slices are 2-4 cells wide),
+// particles outside a closed box (clamped into its edge cells), a huge sparse domain (the cell
+// grid is coarsened), and a monodisperse cloud: each equals the brute-force search.
+TEST(Neighbours, ShortPeriodicAxesOutOfBoxParticlesAndSparseDomainsEqualBruteForce) {
+  struct Case {
+    Vec3 lo, hi;
+    std::array<bool, 3> periodic;
+    double rmin, rmax;
+    std::size_t n;
+    double spill;  // particles placed up to this far outside the box
+  };
+  const std::vector<Case> cases{
+      {Vec3(0, 0, 0), Vec3(0.03, 0.0076, 0.02), {false, true, false}, 0.0004, 0.0018, 1200, 0.0},
+      {Vec3(0, 0, 0), Vec3(0.03, 0.0045, 0.02), {true, true, false}, 0.0004, 0.0018, 800, 0.0},
+      {Vec3(0, 0, 0), Vec3(0.03, 0.0020, 0.02), {false, true, false}, 0.0004, 0.0009, 400, 0.0},
+      {Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02), {false, false, false}, 0.0004, 0.0018, 1500, 0.006},
+      {Vec3(-1, -1, -1), Vec3(1, 1, 1), {false, false, false}, 0.0004, 0.0018, 300, 0.0},
+      {Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02), {true, false, true}, 0.001, 0.001, 1500, 0.0},
+  };
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    const Case& k = cases[ci];
+    Domain d;
+    d.lo = k.lo;
+    d.hi = k.hi;
+    d.periodic = k.periodic;
+    Domain place = d;
+    for (int a = 0; a < 3; ++a) {
+      if (!k.periodic[a]) {
+        place.lo[a] -= k.spill;
+        place.hi[a] += k.spill;
+      }
+    }
+    Cloud c = random_cloud(k.n, place, 11 + ci, k.rmin, k.rmax);
+    if (ci == 4) {  // sparse: a dense clump in a 2 m box
+      for (auto& p : c.x) p *= 0.01;
+    }
+    NeighbourList nl;
+    nl.build(c.x, c.r, d, 0.0002, 2);
+    const auto bf = brute_force_pairs(c.x, c.r, d, 0.0002);
+    const std::set<std::pair<std::uint32_t, std::uint32_t>> expected(bf.begin(), bf.end());
+    EXPECT_EQ(nl.pair_count(), expected.size()) << "case " << ci;
+    EXPECT_EQ(as_set(nl), expected) << "case " << ci;
+  }
+}
