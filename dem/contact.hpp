@@ -165,19 +165,20 @@ inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& p
   }
   shear += v_t * dt;
   Vec3 f_t = -k_t * shear;
+  // The cap tests compare squares, so the square roots are taken only where a force is scaled
+  // (a sqrt before an unpredictable branch would sit on the critical path).
   const double f_cap = pc.mu_s * fn_pos;
-  const double f_spring = f_t.norm();
-  if (f_spring > f_cap) {
+  const double f_cap2 = f_cap * f_cap;
+  const double f_spring2 = f_t.squaredNorm();
+  if (f_spring2 > f_cap2) {
     // Sliding: force on the cap, history truncated to the cap, no damping.
-    if (f_spring > 0.0) {
-      f_t *= f_cap / f_spring;
-      shear = -f_t / k_t;
-    }
+    f_t *= f_cap / std::sqrt(f_spring2);
+    shear = -f_t / k_t;
     out.sliding = true;
   } else if (law.tangential_damping) {
     f_t -= two_sqrt_5_6 * pc.beta * std::sqrt(k_t * g.m_star) * v_t;
-    const double f_tot = f_t.norm();
-    if (f_tot > f_cap && f_tot > 0.0) f_t *= f_cap / f_tot;
+    const double f_tot2 = f_t.squaredNorm();
+    if (f_tot2 > f_cap2) f_t *= f_cap / std::sqrt(f_tot2);
   }
   state.shear = shear;
   out.ft = f_t.norm();
@@ -210,9 +211,9 @@ inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& p
       Vec3 m_k = state.roll_torque;
       m_k -= m_k.dot(n) * n;
       m_k -= k_r * dt * w_r;  // eq. 11, incremental: dM = -k_r dtheta_r
-      const double mk = m_k.norm();
-      if (mk > m_max) {
-        if (mk > 0.0) m_k *= m_max / mk;
+      const double mk2 = m_k.squaredNorm();
+      if (mk2 > m_max * m_max) {
+        m_k *= m_max / std::sqrt(mk2);
         m_r = m_k;  // at the limit: no damping (f = 0)
       } else {
         m_r = m_k;

@@ -307,46 +307,62 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
     const Vec3 xi = x[i], vi = v[i], wi = w[i];
     const double ri = rad[i];
     const PairConstants* pc_row = a.pc + static_cast<std::size_t>(a.mat[i]) * a.nm;
-    for (std::uint32_t k = k0; k < k1; ++k) {
-      const std::uint32_t j = pj[k];
-      Vec3 d;
-      if constexpr (kPeriodic) {
-        d = dom.delta(xi, x[j]);
-      } else {
-        d = xi - x[j];  // what delta() returns without periodic axes
-      }
-      const double rj = rad[j];
-      const double rsum = ri + rj;
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= rsum * rsum) {
-        if (touch[k]) {  // the contact ended: drop its history
-          state[k] = ContactState{};
-          touch[k] = 0;
+    // The row in chunks: first the contact test for every listed pair of the chunk (no
+    // unpredictable branch: the pairs in contact are compacted into `hit`), then the law for
+    // the pairs in contact, in the list's order (the same summation order as one loop).
+    constexpr std::uint32_t kChunk = 64;
+    std::uint32_t hit[kChunk];
+    Vec3 dh[kChunk];
+    double dist2h[kChunk];
+    for (std::uint32_t kc = k0; kc < k1; kc += kChunk) {
+      const std::uint32_t ke = std::min(k1, kc + kChunk);
+      std::uint32_t m = 0;
+      for (std::uint32_t k = kc; k < ke; ++k) {
+        const std::uint32_t j = pj[k];
+        Vec3 d;
+        if constexpr (kPeriodic) {
+          d = dom.delta(xi, x[j]);
+        } else {
+          d = xi - x[j];  // what delta() returns without periodic axes
         }
-        continue;
+        const double rsum = ri + rad[j];
+        const double dist2 = d.squaredNorm();
+        const bool in = dist2 < rsum * rsum;
+        if (touch[k] && !in) state[k] = ContactState{};  // the contact ended: drop its history
+        touch[k] = in ? 1 : 0;
+        hit[m] = k;
+        dh[m] = d;
+        dist2h[m] = dist2;
+        m += in ? 1u : 0u;
       }
-      touch[k] = 1;
-      ++contacts;
-      const double dist = std::sqrt(dist2);
-      ContactGeometry g;
-      g.n = d / dist;
-      g.delta = rsum - dist;
-      g.R_star = a.geo[k].R_star;
-      g.m_star = a.geo[k].m_star;
-      g.I_r = a.geo[k].I_r;
-      g.arm_i = ri - 0.5 * g.delta;
-      g.arm_j = rj - 0.5 * g.delta;
-      const Vec3 v_rel = vi - v[j] - (g.arm_i * wi + g.arm_j * w[j]).cross(g.n);
-      const Vec3 w_rel = wi - w[j];
-      const ContactForces out = hertz_mindlin(law, pc_row[a.mat[j]], g, v_rel, w_rel, a.dt, state[k]);
-      if (out.k_n > q_max * g.m_star) {  // k_n/m* > q_max without a division per contact
-        q_max = out.k_n / g.m_star;
-        k_max = k;
+      contacts += m;
+      for (std::uint32_t h = 0; h < m; ++h) {
+        const std::uint32_t k = hit[h];
+        const std::uint32_t j = pj[k];
+        const Vec3& d = dh[h];
+        const double rj = rad[j];
+        const double rsum = ri + rj;
+        const double dist = std::sqrt(dist2h[h]);
+        ContactGeometry g;
+        g.n = d / dist;
+        g.delta = rsum - dist;
+        g.R_star = a.geo[k].R_star;
+        g.m_star = a.geo[k].m_star;
+        g.I_r = a.geo[k].I_r;
+        g.arm_i = ri - 0.5 * g.delta;
+        g.arm_j = rj - 0.5 * g.delta;
+        const Vec3 v_rel = vi - v[j] - (g.arm_i * wi + g.arm_j * w[j]).cross(g.n);
+        const Vec3 w_rel = wi - w[j];
+        const ContactForces out = hertz_mindlin(law, pc_row[a.mat[j]], g, v_rel, w_rel, a.dt, state[k]);
+        if (out.k_n > q_max * g.m_star) {  // k_n/m* > q_max without a division per contact
+          q_max = out.k_n / g.m_star;
+          k_max = k;
+        }
+        fi += out.force_i;
+        B[j].f -= out.force_i;
+        ti += out.torque_i;
+        B[j].t += out.torque_j;
       }
-      fi += out.force_i;
-      B[j].f -= out.force_i;
-      ti += out.torque_i;
-      B[j].t += out.torque_j;
     }
     B[i].f = fi;
     B[i].t = ti;
