@@ -124,6 +124,22 @@ std::pair<double, double> full_heap_window(const SurfaceProfile& p, double base_
   return {std::min(a, b), std::max(a, b)};
 }
 
+std::optional<PeakFlanks> interior_peak(const SurfaceProfile& p, double drop) {
+  const std::size_t n = p.size();
+  if (n < 5) return std::nullopt;
+  const auto ip = static_cast<std::size_t>(std::max_element(p.z.begin(), p.z.end()) - p.z.begin());
+  if (ip < 2 || ip + 2 >= n) return std::nullopt;
+  if (!(p.z[ip] - p.z.front() > drop && p.z[ip] - p.z.back() > drop)) return std::nullopt;
+  PeakFlanks f;
+  f.peak_s = p.s[ip];
+  f.peak_z = p.z[ip];
+  f.low_side = fit_heap_line(std::span(p.s).first(ip + 1), std::span(p.z).first(ip + 1));
+  f.high_side = fit_heap_line(std::span(p.s).subspan(ip), std::span(p.z).subspan(ip));
+  f.low_side_deg = slope_angle_deg(f.low_side);
+  f.high_side_deg = slope_angle_deg(f.high_side);
+  return f;
+}
+
 DischargeAngles discharge_angles(std::span<const double> t, std::span<const double> m, double tilt_start,
                                  double tilt_rate_deg, double tilt_end, const DischargeOptions& o) {
   if (t.size() != m.size()) bad("discharge history: t and mass differ in length", static_cast<double>(t.size()));

@@ -78,6 +78,18 @@ std::pair<double, double> central_window(double lo, double hi, double fraction);
 std::pair<double, double> full_heap_window(const SurfaceProfile& profile, double base_z, double toe_height,
                                            double plateau_tolerance);
 
+/// A surface that rises to a peak inside its window and falls again (a tent, e.g. a pile under a
+/// stream that lands mid-bin): one line through it averages two flanks of opposite slope, so its
+/// angle is lower than either. interior_peak() finds the highest bin; when it has at least two
+/// bins on each side and the surface drops by more than `drop` from it to both ends, it returns
+/// the least-squares line of each flank (the peak bin belongs to both). Otherwise nothing.
+struct PeakFlanks {
+  double peak_s = 0.0, peak_z = 0.0;
+  HeapLine low_side, high_side;  ///< the flank at s < peak_s and at s > peak_s
+  double low_side_deg = 0.0, high_side_deg = 0.0;
+};
+std::optional<PeakFlanks> interior_peak(const SurfaceProfile& profile, double drop);
+
 /// Psi_2 and Psi_max from a discharge history (reported, not used for validation, as in the
 /// paper §2.2). The history is the mass that has passed a gate downstream of the heap at times
 /// t (increasing); the tilt angle at time t is tilt_deg(t).

@@ -448,6 +448,7 @@ struct InclineKpiOptions {
   double psi3_fraction = 0.6;
   std::optional<double> bin_width;
   double initiation_fraction = 0.005, collapse_rate_fraction = 0.5;
+  std::string profile_out;
   std::vector<std::string> compare;
 };
 
@@ -455,7 +456,22 @@ struct InclineKpis {
   double psi1 = 0.0, psi3 = 0.0;
   analysis::DischargeAngles discharge;
   double rate = 0.0;
+  std::string profile_rows;                       ///< --profile-out rows: both surfaces, the fit windows and lines
+  std::optional<analysis::PeakFlanks> psi3_peak;  ///< the Psi_3 window's surface is a tent
 };
+
+/// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: every bin of `all`, flagged
+/// when it lies in the fit window [lo, hi], with the fitted line's height there.
+std::string profile_rows(const std::string& run, const char* kpi, double time, const analysis::SurfaceProfile& all,
+                         double lo, double hi, const analysis::HeapLine& line) {
+  std::string out;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const bool in = all.s[k] >= lo && all.s[k] <= hi;
+    out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{},{:.6g}\n", run, kpi, time, all.s[k], all.z[k], in ? 1 : 0,
+                       line.intercept + line.slope * all.s[k]);
+  }
+  return out;
+}
 
 InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
   auto reader = io::open_frames(path);
@@ -492,7 +508,9 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
         analysis::SurfaceOptions s1 = so;
         s1.lo = win.first;
         s1.hi = win.second + 0.5 * so.bin_width;
-        k.psi1 = analysis::heap_angle(before_tilt, s1).angle_deg;
+        const analysis::HeapAngle a1 = analysis::heap_angle(before_tilt, s1);
+        k.psi1 = a1.angle_deg;
+        k.profile_rows += profile_rows(path, "psi1", before_tilt.time, prof, s1.lo, s1.hi, a1.line);
         gate = win.second + 2.0 * dem::kLedgeD50;
         for (std::size_t i = 0; i < before_tilt.size(); ++i) total += before_tilt.mass[static_cast<Eigen::Index>(i)];
       }
@@ -519,7 +537,13 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
   s3.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
   s3.z_min = p->receiver_floor();
   s3.z_max = -p->receiver_drop + 0.05;
-  k.psi3 = analysis::heap_angle(last, s3).angle_deg;
+  const analysis::HeapAngle a3 = analysis::heap_angle(last, s3);
+  k.psi3 = a3.angle_deg;
+  k.psi3_peak = analysis::interior_peak(a3.profile, dem::kLedgeD50);
+  analysis::SurfaceOptions whole = s3;  // the whole receiving bin, for the profile output
+  whole.lo = p->receiver_x0();
+  whole.hi = p->receiver_x1();
+  k.profile_rows += profile_rows(path, "psi3", last.time, analysis::heap_surface(last, whole), s3.lo, s3.hi, a3.line);
   analysis::DischargeOptions d;
   d.total_mass = total;
   d.initiation_fraction = o.initiation_fraction;
@@ -531,12 +555,14 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
 
 int kpi_incline(const InclineKpiOptions& o) {
   std::vector<double> psi1, psi3, psi2, psimax, rates;
+  std::string profiles = "run,kpi,time_s,s_m,top_m,in_fit,fit_m\n";
   fmt::print(
       "flowlayer kpi incline: Psi_1 (full heap at the tilt start), Psi_3 (central {:.0f} % of the receiving "
       "bin, final frame), Psi_2 / Psi_max from the discharge history (not for validation)\n",
       100.0 * o.psi3_fraction);
   for (const std::string& path : o.runs) {
     const InclineKpis k = incline_kpis(path, o);
+    profiles += k.profile_rows;
     psi1.push_back(k.psi1);
     psi3.push_back(k.psi3);
     rates.push_back(k.rate);
@@ -545,6 +571,13 @@ int kpi_incline(const InclineKpiOptions& o) {
     fmt::print("  {} ({:.3g} deg/s): Psi_1 = {:.2f}, Psi_3 = {:.2f}, Psi_2 = {}, Psi_max = {}\n", path, k.rate, k.psi1,
                k.psi3, k.discharge.psi2_deg ? fmt::format("{:.2f}", *k.discharge.psi2_deg) : "none",
                k.discharge.psi_max_deg ? fmt::format("{:.2f}", *k.discharge.psi_max_deg) : "none");
+    if (k.psi3_peak) {
+      const analysis::PeakFlanks& pk = *k.psi3_peak;
+      fmt::print(
+          "    note: the receiving-bin surface peaks inside the Psi_3 window (x = {:.1f} mm), so the one line "
+          "averages two flanks: upstream {:.2f} deg, downstream {:.2f} deg (--profile-out shows the surface)\n",
+          pk.peak_s * 1e3, pk.low_side_deg, pk.high_side_deg);
+    }
   }
   const auto m1 = analysis::mean_ci95(psi1), m3 = analysis::mean_ci95(psi3);
   fmt::print("  Psi_1   {}\n", ci_text(m1));
@@ -557,6 +590,7 @@ int kpi_incline(const InclineKpiOptions& o) {
       fmt::print("  note: the runs mix tilting rates; the comparison uses {:.3g} deg/s\n", rates.front());
   compare(o.compare, "incline", "Psi1", where, m1);
   compare(o.compare, "incline", "Psi3", where, m3);
+  if (!o.profile_out.empty()) write_file_atomic(o.profile_out, profiles, "--profile-out");
   return 0;
 }
 
@@ -569,7 +603,8 @@ void register_heap_commands(CLI::App& app) {
     CLI::App* c = sim->add_subcommand("ledge", "The paper's ledge test (Fig. 5, Table 5): fill, settle, hatch, heap");
     c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/ledge.toml)");
     c->add_option("--protocol", o->protocol,
-                  "paper (Table 5), quick (G = 3.3 MPa, 32 % T_R) or reduced (box / 3, W/D50 = 5, G / 100, 25 % T_R, short phases)")
+                  "paper (Table 5), quick (G = 3.3 MPa, 32 % T_R) or reduced (box / 3, W/D50 = 5, G / 100, 25 % T_R, "
+                  "short phases)")
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--width-over-d50", o->width_over_d50,
@@ -592,7 +627,8 @@ void register_heap_commands(CLI::App& app) {
         sim->add_subcommand("incline", "The paper's inclined surface test (Fig. 7, Table 9): bin, hatch, tilt");
     c->add_option("--setup-file", o->setup_file, "Setup file (TOML, e.g. datasets/setups/incline.toml)");
     c->add_option("--protocol", o->protocol,
-                  "paper (Table 9), quick (G = 3.3 MPa, 45 % T_R) or reduced (lengths / 3, periodic 7.6 mm slice, G / 100, 38 % T_R)")
+                  "paper (Table 9), quick (G = 3.3 MPa, 45 % T_R) or reduced (lengths / 3, periodic 7.6 mm slice, G / "
+                  "100, 38 % T_R)")
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--rate", o->rate, "Tilting rate [deg/s] (0.556 or 1.90)");
@@ -646,6 +682,9 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--collapse-rate-fraction", o->collapse_rate_fraction,
                   "Psi_max: fraction of the peak discharge rate that marks the collapse")
         ->capture_default_str();
+    c->add_option("--profile-out", o->profile_out,
+                  "CSV of both surfaces (Psi_1 at the tilt start, the whole receiving bin at the end): bins, fit "
+                  "window, fitted line");
     c->add_option("--compare", o->compare,
                   "Measured/reference TOML(s), e.g. datasets/measured/table2_inclined_surface.toml "
                   "datasets/measured/reference_paper_simulations.toml");

@@ -170,6 +170,43 @@ TEST(FullHeapWindow, SpansPlateauEdgeToToe) {
   EXPECT_NEAR(wm.second, 0.1 - w.first, 1e-12);
 }
 
+TEST(InteriorPeak, ATentGivesBothFlanksWhileOneLineAveragesThem) {
+  // A pile peaking at s = 6 mm: rising at 20 deg, falling at 35 deg (bins every 1 mm).
+  fl::analysis::SurfaceProfile p;
+  const double peak = 0.006, z0 = 0.02;
+  for (int k = 0; k <= 20; ++k) {
+    const double s = k * 1e-3;
+    p.s.push_back(s);
+    p.z.push_back(s <= peak ? z0 - (peak - s) * std::tan(20.0 * kPi / 180.0)
+                            : z0 - (s - peak) * std::tan(35.0 * kPi / 180.0));
+  }
+  const auto f = fl::analysis::interior_peak(p, 1.5e-3);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_NEAR(f->peak_s, peak, 1e-12);
+  EXPECT_NEAR(f->peak_z, z0, 1e-12);
+  EXPECT_NEAR(f->low_side_deg, 20.0, 1e-9);
+  EXPECT_NEAR(f->high_side_deg, 35.0, 1e-9);
+  // The single line through the tent is well below the steeper flank it mostly covers.
+  const double one = fl::analysis::slope_angle_deg(fl::analysis::fit_heap_line(p.s, p.z));
+  EXPECT_LT(one, 30.0);
+}
+
+TEST(InteriorPeak, NoneForAMonotonicSurfaceAPeakAtTheEdgeOrASmallBump) {
+  fl::analysis::SurfaceProfile mono, edge, bump;
+  for (int k = 0; k <= 20; ++k) {
+    const double s = k * 1e-3;
+    mono.s.push_back(s);
+    mono.z.push_back(0.02 - 0.7 * s);
+    edge.s.push_back(s);
+    edge.z.push_back(k == 1 ? 0.03 : 0.02 - 0.7 * s);  // highest bin next to the end
+    bump.s.push_back(s);
+    bump.z.push_back(0.02 + (k == 10 ? 1e-3 : 0.0));  // 1 mm bump, drop threshold 1.5 mm
+  }
+  EXPECT_FALSE(fl::analysis::interior_peak(mono, 1.5e-3).has_value());
+  EXPECT_FALSE(fl::analysis::interior_peak(edge, 1.5e-3).has_value());
+  EXPECT_FALSE(fl::analysis::interior_peak(bump, 1.5e-3).has_value());
+}
+
 TEST(DischargeAngles, FromAKnownHistory) {
   // Tilt from t = 4 s at 2 deg/s. Nothing passes until t = 10 s (12 deg), a trickle of 1 % per
   // second to t = 15 s (22 deg), then the collapse at 20 % per second.

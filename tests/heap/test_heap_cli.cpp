@@ -1,0 +1,146 @@
+// `flowlayer kpi incline`, run as the built executable on an incline run file written here with
+// known surfaces: a heap on the plate at the tilt start (Psi_1) and a tent-shaped pile in the
+// receiving bin at the end (Psi_3, its two-flank note and --profile-out).
+#include "analysis/io/runfile.hpp"
+#include "dem/setups/ledge.hpp"
+#include "tools/heap_setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Columns of spheres (diameter d) along x from x0 to x1, filled from z_floor up to a top at
+/// top(x) (the top sphere's top exactly there).
+fl::analysis::Frame columns(double x0, double x1, double d, double z_floor, const std::function<double(double)>& top) {
+  std::vector<std::array<double, 3>> pos;
+  for (double x = x0 + 0.5 * d; x < x1; x += d)
+    for (double z = top(x) - 0.5 * d; z > z_floor; z -= d) pos.push_back({x, 0.0, z});
+  fl::analysis::Frame f;
+  f.resize(pos.size(), false);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    f.id[i] = static_cast<std::int64_t>(i);
+    f.position.row(k) << pos[i][0], pos[i][1], pos[i][2];
+    f.velocity.row(k).setZero();
+    f.diameter[k] = d;
+    f.mass[k] = 1e-6;
+    f.material[i] = 0;
+  }
+  return f;
+}
+
+TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) {
+  const fs::path dir = fs::temp_directory_path() / ("flowlayer_incline_kpi_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fl::dem::InclineParams p;  // the paper's geometry
+  const std::string toml = fl::tools::incline_to_toml(p);
+  const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
+  const double d = fl::dem::kLedgeD50;
+  // At the tilt start: a plateau 60 mm high over the top bin, then a 30 deg slope to the plate.
+  fl::analysis::Frame heap = columns(-p.bin_length, p.x_end(), d, 0.0, [](double x) {
+    return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0);
+  });
+  heap.time = p.tilt_start();
+  heap.step = 1;
+  heap.setup = meta;
+  // At the end: nothing on the plate; in the receiving bin a pile peaking at 35 % of its length,
+  // rising at 20 deg from the upstream side and falling at 35 deg downstream.
+  const double x0 = p.receiver_x0(), x1 = p.receiver_x1();
+  const double xp = x0 + 0.35 * (x1 - x0), zp = -p.receiver_drop - 0.02;
+  fl::analysis::Frame pile = columns(x0, x1, d, p.receiver_floor(), [&](double x) {
+    return x < xp ? zp - (xp - x) * std::tan(20.0 * kDeg) : zp - (x - xp) * std::tan(35.0 * kDeg);
+  });
+  pile.time = p.end_time();
+  pile.step = 2;
+  pile.setup = meta;
+  const fs::path run = dir / "incline.h5";
+  {
+    fl::io::RunFileWriter w(run, meta);
+    w.append(heap);
+    w.append(pile);
+    w.close();
+  }
+  const fs::path prof = dir / "profiles.csv", out = dir / "out.txt";
+  const std::string cmd = std::string("'") + FLOWLAYER_EXE + "' kpi incline '" + run.string() + "' --profile-out '" +
+                          prof.string() + "' >'" + out.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string text = slurp(out);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  EXPECT_NE(text.find("peaks inside the Psi_3 window"), std::string::npos) << text;
+
+  // The CSV: both surfaces; Psi_3's rows span the whole bin, in_fit marks the central 60 %.
+  std::ifstream in(prof);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "run,kpi,time_s,s_m,top_m,in_fit,fit_m");
+  int psi1_rows = 0, psi3_rows = 0, psi3_fit = 0;
+  double s_fit_lo = 1e9, s_fit_hi = -1e9, s_lo = 1e9, s_hi = -1e9;
+  std::vector<double> up_s, up_z, down_s, down_z;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string runname, kpi, cell;
+    std::getline(ss, runname, ',');
+    std::getline(ss, kpi, ',');
+    std::vector<double> v;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 5u) << line;
+    if (kpi == "psi1") {
+      ++psi1_rows;
+      EXPECT_NEAR(v[0], p.tilt_start(), 1e-9);
+    } else {
+      ASSERT_EQ(kpi, "psi3");
+      ++psi3_rows;
+      EXPECT_NEAR(v[0], p.end_time(), 1e-9);
+      s_lo = std::min(s_lo, v[1]);
+      s_hi = std::max(s_hi, v[1]);
+      if (v[3] == 1.0) {
+        ++psi3_fit;
+        s_fit_lo = std::min(s_fit_lo, v[1]);
+        s_fit_hi = std::max(s_fit_hi, v[1]);
+      }
+    }
+  }
+  EXPECT_GT(psi1_rows, 40);  // 512 mm of surface in 3.04 mm bins, toe excluded
+  const double L = x1 - x0, bin = 2.0 * d;
+  EXPECT_NEAR(s_lo, x0 + 0.5 * bin, 0.5 * bin);
+  EXPECT_NEAR(s_hi, x1 - 0.5 * bin, 0.5 * bin);
+  EXPECT_GE(s_fit_lo, x0 + 0.2 * L - 1e-9);
+  EXPECT_LE(s_fit_hi, x1 - 0.2 * L + 1e-9);
+  EXPECT_NEAR(s_fit_lo, x0 + 0.2 * L, bin);
+  EXPECT_NEAR(s_fit_hi, x1 - 0.2 * L, bin);
+  EXPECT_GT(psi3_rows, psi3_fit);
+  // Psi_1 is the plateau-to-toe slope; the note names both flanks of the pile.
+  EXPECT_NE(text.find("Psi_1 = 30."), std::string::npos) << text;
+  const auto at = text.find("upstream ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const double up = std::stod(text.substr(at + 9));
+  const double down = std::stod(text.substr(text.find("downstream ") + 11));
+  EXPECT_NEAR(up, 20.0, 1.5);
+  EXPECT_NEAR(down, 35.0, 1.5) << text;
+  fs::remove_all(dir);
+}
+
+}  // namespace
