@@ -17,6 +17,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -460,16 +461,30 @@ struct InclineKpis {
   std::optional<analysis::PeakFlanks> psi3_peak;  ///< the Psi_3 window's surface is a tent
 };
 
-/// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: every bin of `all`, flagged
-/// when it lies in the fit window [lo, hi], with the fitted line's height there.
-std::string profile_rows(const std::string& run, const char* kpi, double time, const analysis::SurfaceProfile& all,
-                         double lo, double hi, const analysis::HeapLine& line) {
-  std::string out;
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    const bool in = all.s[k] >= lo && all.s[k] <= hi;
-    out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{},{:.6g}\n", run, kpi, time, all.s[k], all.z[k], in ? 1 : 0,
-                       line.intercept + line.slope * all.s[k]);
+/// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: the bins the fit used
+/// (in_fit = 1), and for context the bins of [ctx_lo, ctx_hi] outside the fit window on the
+/// same grid (in_fit = 0), in order along s, each with the fitted line's height there.
+std::string profile_rows(const std::string& run, const char* kpi, const analysis::Frame& frame,
+                         const analysis::SurfaceOptions& fit_options, const analysis::HeapAngle& fit, double ctx_lo,
+                         double ctx_hi) {
+  const double bw = fit_options.bin_width;
+  std::vector<std::pair<double, std::pair<double, int>>> bins;  // s -> (top, in_fit)
+  for (std::size_t k = 0; k < fit.profile.size(); ++k) bins.push_back({fit.profile.s[k], {fit.profile.z[k], 1}});
+  analysis::SurfaceOptions ctx = fit_options;
+  ctx.lo = fit_options.lo - std::floor((fit_options.lo - ctx_lo) / bw) * bw;  // the fit's grid, from ctx_lo on
+  ctx.hi = ctx_hi;
+  if (ctx.lo < ctx.hi) {
+    const analysis::SurfaceProfile c = analysis::heap_surface(frame, ctx);
+    const double eps = 1e-9 * bw;
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (c.s[k] + 0.5 * bw <= fit_options.lo + eps || c.s[k] - 0.5 * bw >= fit_options.hi - eps)
+        bins.push_back({c.s[k], {c.z[k], 0}});
   }
+  std::sort(bins.begin(), bins.end());
+  std::string out;
+  for (const auto& [sk, zi] : bins)
+    out += fmt::format("{},{},{:.6g},{:.9g},{:.9g},{},{:.9g}\n", run, kpi, frame.time, sk, zi.first, zi.second,
+                       fit.line.intercept + fit.line.slope * sk);
   return out;
 }
 
@@ -510,7 +525,7 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
         s1.hi = win.second + 0.5 * so.bin_width;
         const analysis::HeapAngle a1 = analysis::heap_angle(before_tilt, s1);
         k.psi1 = a1.angle_deg;
-        k.profile_rows += profile_rows(path, "psi1", before_tilt.time, prof, s1.lo, s1.hi, a1.line);
+        k.profile_rows += profile_rows(path, "psi1", before_tilt, s1, a1, so.lo, so.hi);
         gate = win.second + 2.0 * dem::kLedgeD50;
         for (std::size_t i = 0; i < before_tilt.size(); ++i) total += before_tilt.mass[static_cast<Eigen::Index>(i)];
       }
@@ -540,10 +555,7 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
   const analysis::HeapAngle a3 = analysis::heap_angle(last, s3);
   k.psi3 = a3.angle_deg;
   k.psi3_peak = analysis::interior_peak(a3.profile, dem::kLedgeD50);
-  analysis::SurfaceOptions whole = s3;  // the whole receiving bin, for the profile output
-  whole.lo = p->receiver_x0();
-  whole.hi = p->receiver_x1();
-  k.profile_rows += profile_rows(path, "psi3", last.time, analysis::heap_surface(last, whole), s3.lo, s3.hi, a3.line);
+  k.profile_rows += profile_rows(path, "psi3", last, s3, a3, p->receiver_x0(), p->receiver_x1());
   analysis::DischargeOptions d;
   d.total_mass = total;
   d.initiation_fraction = o.initiation_fraction;

@@ -98,7 +98,7 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   EXPECT_EQ(line, "run,kpi,time_s,s_m,top_m,in_fit,fit_m");
   int psi1_rows = 0, psi3_rows = 0, psi3_fit = 0;
   double s_fit_lo = 1e9, s_fit_hi = -1e9, s_lo = 1e9, s_hi = -1e9;
-  std::vector<double> up_s, up_z, down_s, down_z;
+  std::vector<double> fit1_s, fit1_z, fit3_s, fit3_z;  // the bins flagged in_fit
   while (std::getline(in, line)) {
     std::stringstream ss(line);
     std::string runname, kpi, cell;
@@ -110,6 +110,10 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
     if (kpi == "psi1") {
       ++psi1_rows;
       EXPECT_NEAR(v[0], p.tilt_start(), 1e-9);
+      if (v[3] == 1.0) {
+        fit1_s.push_back(v[1]);
+        fit1_z.push_back(v[2]);
+      }
     } else {
       ASSERT_EQ(kpi, "psi3");
       ++psi3_rows;
@@ -118,6 +122,8 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
       s_hi = std::max(s_hi, v[1]);
       if (v[3] == 1.0) {
         ++psi3_fit;
+        fit3_s.push_back(v[1]);
+        fit3_z.push_back(v[2]);
         s_fit_lo = std::min(s_fit_lo, v[1]);
         s_fit_hi = std::max(s_fit_hi, v[1]);
       }
@@ -125,15 +131,33 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   }
   EXPECT_GT(psi1_rows, 40);  // 512 mm of surface in 3.04 mm bins, toe excluded
   const double L = x1 - x0, bin = 2.0 * d;
-  EXPECT_NEAR(s_lo, x0 + 0.5 * bin, 0.5 * bin);
-  EXPECT_NEAR(s_hi, x1 - 0.5 * bin, 0.5 * bin);
+  EXPECT_GE(s_lo, x0);
+  EXPECT_LT(s_lo, x0 + 1.5 * bin);  // a bin centre on the fit's grid
+  EXPECT_LE(s_hi, x1);
+  EXPECT_GT(s_hi, x1 - 1.5 * bin);
   EXPECT_GE(s_fit_lo, x0 + 0.2 * L - 1e-9);
   EXPECT_LE(s_fit_hi, x1 - 0.2 * L + 1e-9);
   EXPECT_NEAR(s_fit_lo, x0 + 0.2 * L, bin);
   EXPECT_NEAR(s_fit_hi, x1 - 0.2 * L, bin);
   EXPECT_GT(psi3_rows, psi3_fit);
-  // Psi_1 is the plateau-to-toe slope; the note names both flanks of the pile.
+  // Psi_1 is the plateau-to-toe slope; the rows flagged in_fit are the fits' own bins: a line
+  // through them (least squares, computed here) gives the printed Psi_1 and Psi_3.
   EXPECT_NE(text.find("Psi_1 = 30."), std::string::npos) << text;
+  auto angle = [](const std::vector<double>& xs, const std::vector<double>& zs) {
+    double sx = 0, sz = 0, sxx = 0, sxz = 0;
+    const auto n = static_cast<double>(xs.size());
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      sx += xs[k];
+      sz += zs[k];
+      sxx += xs[k] * xs[k];
+      sxz += xs[k] * zs[k];
+    }
+    return std::atan(std::abs((n * sxz - sx * sz) / (n * sxx - sx * sx))) / kDeg;
+  };
+  const double psi1 = std::stod(text.substr(text.find("Psi_1 = ") + 8));
+  const double psi3 = std::stod(text.substr(text.find("Psi_3 = ") + 8));
+  EXPECT_NEAR(angle(fit1_s, fit1_z), psi1, 0.006);
+  EXPECT_NEAR(angle(fit3_s, fit3_z), psi3, 0.006);
   const auto at = text.find("upstream ");
   ASSERT_NE(at, std::string::npos) << text;
   const double up = std::stod(text.substr(at + 9));
