@@ -3,6 +3,7 @@
 // receiving bin at the end (Psi_3, its two-flank note and --profile-out).
 #include "analysis/io/runfile.hpp"
 #include "dem/setups/ledge.hpp"
+#include "heap_frames.hpp"
 #include "tools/heap_setup.hpp"
 
 #include <gtest/gtest.h>
@@ -31,26 +32,6 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-/// Columns of spheres (diameter d) along x from x0 to x1, filled from z_floor up to a top at
-/// top(x) (the top sphere's top exactly there).
-fl::analysis::Frame columns(double x0, double x1, double d, double z_floor, const std::function<double(double)>& top) {
-  std::vector<std::array<double, 3>> pos;
-  for (double x = x0 + 0.5 * d; x < x1; x += d)
-    for (double z = top(x) - 0.5 * d; z > z_floor; z -= d) pos.push_back({x, 0.0, z});
-  fl::analysis::Frame f;
-  f.resize(pos.size(), false);
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    const auto k = static_cast<Eigen::Index>(i);
-    f.id[i] = static_cast<std::int64_t>(i);
-    f.position.row(k) << pos[i][0], pos[i][1], pos[i][2];
-    f.velocity.row(k).setZero();
-    f.diameter[k] = d;
-    f.mass[k] = 1e-6;
-    f.material[i] = 0;
-  }
-  return f;
-}
-
 TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) {
   const fs::path dir = fs::temp_directory_path() / ("flowlayer_incline_kpi_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -60,9 +41,9 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
   const double d = fl::dem::kLedgeD50;
   // At the tilt start: a plateau 60 mm high over the top bin, then a 30 deg slope to the plate.
-  fl::analysis::Frame heap = columns(-p.bin_length, p.x_end(), d, 0.0, [](double x) {
-    return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0);
-  });
+  fl::analysis::Frame heap = fl::test::column_heap(
+      0, -p.bin_length, p.x_end(), d,
+      [](double x) { return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0); }, 0.0, 1);
   heap.time = p.tilt_start();
   heap.step = 1;
   heap.setup = meta;
@@ -70,9 +51,10 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   // rising at 20 deg from the upstream side and falling at 35 deg downstream.
   const double x0 = p.receiver_x0(), x1 = p.receiver_x1();
   const double xp = x0 + 0.35 * (x1 - x0), zp = -p.receiver_drop - 0.02;
-  fl::analysis::Frame pile = columns(x0, x1, d, p.receiver_floor(), [&](double x) {
-    return x < xp ? zp - (xp - x) * std::tan(20.0 * kDeg) : zp - (x - xp) * std::tan(35.0 * kDeg);
-  });
+  fl::analysis::Frame pile = fl::test::column_heap(
+      0, x0, x1, d,
+      [&](double x) { return x < xp ? zp - (xp - x) * std::tan(20.0 * kDeg) : zp - (x - xp) * std::tan(35.0 * kDeg); },
+      0.0, 1, p.receiver_floor());
   pile.time = p.end_time();
   pile.step = 2;
   pile.setup = meta;
