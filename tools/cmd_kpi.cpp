@@ -393,6 +393,16 @@ void register_kpi_commands(CLI::App& app) {
       std::fprintf(stderr, "flowlayer plot surface: wrote %s and %s\n", f.png.c_str(), f.script.c_str());
     });
   }
+  {
+    auto a = std::make_shared<PlotArgs>();
+    auto* c = plot_cmd->add_subcommand(
+        "heap", "Heap surfaces and line fits from `flowlayer kpi ledge|incline --profile-out` CSV (one panel each)");
+    add_common(c, a);
+    c->callback([a] {
+      const auto f = kpi::plot_heap(a->csv, a->out, plot_options(*a));
+      std::fprintf(stderr, "flowlayer plot heap: wrote %s and %s\n", f.png.c_str(), f.script.c_str());
+    });
+  }
 }
 
 }  // namespace fl::tools

@@ -364,6 +364,54 @@ std::string surface_script(const fs::path& csv, const PlotOptions& o) {
   return s;
 }
 
+// ---------------------------------------------------------------------------------------------
+// heap (profiles of `flowlayer kpi ledge|incline --profile-out`)
+
+std::string heap_script(const fs::path& csv, const PlotOptions& o) {
+  const CsvTable t = read_csv_table(csv);
+  const std::size_t crun = t.column("run"), cs = t.column("s_m"), cz = t.column("top_m"), cf = t.column("fit_m");
+  const auto ckpi = t.find_column("kpi");    // incline: psi1 / psi3; ledge: none (sAoR)
+  const auto cin = t.find_column("in_fit");  // ledge: every bin is in the fit
+  struct Panel {
+    std::string name;
+    std::vector<std::array<double, 4>> rows;  // s, top, fit, in_fit
+  };
+  std::vector<Panel> panels;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string name = t.rows[r][crun] + (ckpi ? " " + t.rows[r][*ckpi] : std::string(" sAoR"));
+    if (panels.empty() || panels.back().name != name) panels.push_back(Panel{name, {}});
+    const double in = cin ? t.number(r, *cin) : 1.0;
+    panels.back().rows.push_back({t.number(r, cs), t.number(r, cz), t.number(r, cf), in});
+  }
+  if (panels.empty()) throw InputError(t.path, 0, "", "no data rows");
+  std::string s = preamble("heap", csv, o, "Heap surfaces (filled: the bins of the line fit) and fitted lines");
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    s += fmt::format("# {}: s [mm], top [mm], fit [mm], in_fit\n$p{} << EOD\n", panels[k].name, k);
+    for (const auto& q : panels[k].rows)
+      s += fmt::format("{} {} {} {}\n", num(q[0] * 1e3), num(q[1] * 1e3), num(q[2] * 1e3), num(q[3]));
+    s += "EOD\n";
+  }
+  const std::size_t n = panels.size();
+  const auto cols = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const std::size_t nrows = (n + cols - 1) / cols;
+  const std::string title = o.title.empty() ? std::string("Heap surfaces and line fits") : o.title;
+  s += fmt::format("set multiplot layout {},{} title '{}'\n", nrows, cols, title);
+  s += "set xlabel 's [mm]'\nset ylabel 'top [mm]'\nset key top right font ',8'\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    std::string label = panels[k].name;
+    for (char& c : label)
+      if (c == '\'' || c == '_') c = ' ';  // gnuplot: no quotes; '_' would subscript
+    s += fmt::format("set title '{}' font ',9'\n", label);
+    s += fmt::format(
+        "plot $p{0} using 1:($4 > 0.5 ? $2 : 1/0) with points pt 7 ps 0.8 lc rgb '#1f4e99' title 'fit bins', \\\n"
+        "     $p{0} using 1:($4 > 0.5 ? 1/0 : $2) with points pt 6 ps 0.8 lc rgb '#888888' title 'context', \\\n"
+        "     $p{0} using 1:($4 > 0.5 ? $3 : 1/0) with lines lw 2 lc rgb '#b40426' title 'line fit'\n",
+        k);
+  }
+  s += "unset multiplot\n";
+  return s;
+}
+
 PlotFiles plot_layer(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
   return render(layer_script(csv, o), png);
 }
@@ -372,6 +420,9 @@ PlotFiles plot_quiver(const fs::path& csv, const fs::path& png, const PlotOption
 }
 PlotFiles plot_surface(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
   return render(surface_script(csv, o), png);
+}
+PlotFiles plot_heap(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
+  return render(heap_script(csv, o), png);
 }
 
 }  // namespace fl::kpi

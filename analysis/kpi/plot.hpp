@@ -4,7 +4,9 @@
 //   quiver  : velocity arrows of the flowing particles and the non-flowing ones in black from
 //             `flowlayer quiver` CSV, like Fig. 12;
 //   surface : the averaged free surface (+- sigma band, cubic and piecewise-linear fits) from the
-//             profile CSV of `flowlayer kpi drum --profile-out`.
+//             profile CSV of `flowlayer kpi drum --profile-out`;
+//   heap    : heap surfaces with their fitted lines from `flowlayer kpi ledge|incline
+//             --profile-out` (one panel per surface; the fit's bins filled, context bins open).
 // Each plot writes a self-contained gnuplot script (data in datablocks) next to the PNG as
 // PNG.gp, so it can be edited and re-run (`gnuplot PNG.gp`). PNG and script are written to
 // *.partial and renamed only when gnuplot succeeds. Forms and examples: doc/plots.md.
@@ -40,10 +42,12 @@ struct PlotFiles {
 PlotFiles plot_layer(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 PlotFiles plot_quiver(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 PlotFiles plot_surface(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
+PlotFiles plot_heap(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 
 /// The script alone (no gnuplot run), for tests and for --script-only.
 std::string layer_script(const std::filesystem::path& csv, const PlotOptions& o = {});
 std::string quiver_script(const std::filesystem::path& csv, const PlotOptions& o = {});
 std::string surface_script(const std::filesystem::path& csv, const PlotOptions& o = {});
+std::string heap_script(const std::filesystem::path& csv, const PlotOptions& o = {});
 
 }  // namespace fl::kpi

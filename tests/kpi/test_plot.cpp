@@ -113,6 +113,52 @@ TEST_F(Plot, SurfacePng) {
   expect_png(dir / "surface.png");
 }
 
+// The incline profile CSV (two runs x psi1/psi3) gives four panels, the fit line drawn only over
+// the in_fit bins; the ledge CSV (no kpi/in_fit columns) one panel per run, every bin in the fit.
+TEST_F(Plot, HeapScriptHasOnePanelPerSurfaceAndTheFitOverItsBins) {
+  std::string inc = "run,kpi,time_s,s_m,top_m,in_fit,fit_m\n";
+  for (const char* run : {"a.h5", "b.h5"})
+    for (const char* kpi : {"psi1", "psi3"})
+      for (int i = 0; i < 10; ++i)
+        inc += std::string(run) + "," + kpi + ",2," + std::to_string(0.003 * i) + "," +
+               std::to_string(0.02 - 0.001 * i) + "," + (i >= 2 && i <= 7 ? "1" : "0") + "," +
+               std::to_string(0.02 - 0.001 * i) + "\n";
+  const std::string gp = heap_script(write("incline.csv", inc));
+  EXPECT_NE(gp.find("set multiplot layout 2,2"), std::string::npos) << gp;
+  for (const char* block : {"$p0 <<", "$p1 <<", "$p2 <<", "$p3 <<"}) EXPECT_NE(gp.find(block), std::string::npos);
+  EXPECT_EQ(gp.find("$p4 <<"), std::string::npos);
+  EXPECT_NE(gp.find("set title 'b.h5 psi3'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("($4 > 0.5 ? $3 : 1/0) with lines"), std::string::npos);  // the line only over the fit bins
+  // Rows of panel 0: s and top in mm, in_fit 0/1 as given.
+  EXPECT_NE(gp.find("$p0 << EOD\n0 20 20 0\n3 19 19 0\n6 18 18 1\n"), std::string::npos) << gp;
+
+  const std::string ledge =
+      "run,s_m,top_m,fit_m\nl1.h5,0,0.02,0.02\nl1.h5,0.003,0.018,0.018\nl2.h5,0,0.03,0.03\n"
+      "l2.h5,0.003,0.028,0.028\n";
+  const std::string gl = heap_script(write("ledge.csv", ledge));
+  EXPECT_NE(gl.find("set multiplot layout 1,2"), std::string::npos) << gl;
+  EXPECT_NE(gl.find("set title 'l2.h5 sAoR'"), std::string::npos) << gl;
+  EXPECT_NE(gl.find("$p1 << EOD\n0 30 30 1\n3 28 28 1\n"), std::string::npos) << gl;
+  // A CSV without the surface columns names the file and the missing column.
+  try {
+    (void)heap_script(write("bad.csv", "run,x_m,z_m\nr,0,0\n"));
+    ADD_FAILURE() << "no error for a CSV without s_m";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("s_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Plot, HeapPng) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  std::string csv = "run,kpi,time_s,s_m,top_m,in_fit,fit_m\n";
+  for (int i = 0; i < 12; ++i)
+    csv += "r.h5,psi3,25," + std::to_string(0.14 + 0.003 * i) + "," + std::to_string(-0.003 - 0.001 * i) + "," +
+           (i > 1 && i < 10 ? "1" : "0") + "," + std::to_string(-0.003 - 0.001 * i) + "\n";
+  plot_heap(write("heap.csv", csv), dir / "heap.png");
+  expect_png(dir / "heap.png");
+}
+
 TEST_F(Plot, MalformedCsvFailsCleanlyAndLeavesTheOldPngAlone) {
   const auto png = dir / "layer.png";
   std::ofstream(png) << "old";
