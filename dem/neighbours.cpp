@@ -43,7 +43,11 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   const double max_cut = 2.0 * r_max + skin;
   const Vec3 len = domain.length();
   std::array<int, 3> nc{};
-  for (int k = 0; k < 3; ++k) nc[k] = std::max(1, static_cast<int>(std::floor(len[k] / (0.5 * max_cut))));
+  for (int k = 0; k < 3; ++k) {
+    // (in double first: a huge domain or a zero cutoff must not overflow the int)
+    const double want = max_cut > 0.0 ? std::floor(len[k] / (0.5 * max_cut)) : 1.0;
+    nc[k] = static_cast<int>(std::clamp(want, 1.0, 1.0e6));
+  }
   // Bound the grid by the particle count (a huge, sparse domain would otherwise allocate
   // millions of empty cells): coarsen all axes until there are at most 8 cells per particle.
   const double cell_budget = std::max(64.0, 8.0 * static_cast<double>(n));

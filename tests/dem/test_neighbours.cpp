@@ -149,3 +149,19 @@ TEST(Neighbours, ShortPeriodicAxesOutOfBoxParticlesAndSparseDomainsEqualBruteFor
     EXPECT_EQ(as_set(nl), expected) << "case " << ci;
   }
 }
+
+// A domain 2e7 m across (cells would number ~1e10 per axis) and a zero cutoff build a small grid.
+TEST(Neighbours, AHugeDomainOrAZeroCutoffKeepsTheGridSmall) {
+  Domain d;
+  d.lo = Vec3::Constant(-1e7);
+  d.hi = Vec3::Constant(1e7);
+  const std::vector<Vec3> x{Vec3(0, 0, 0), Vec3(0.0015, 0, 0), Vec3(5e6, 0, 0)};
+  const std::vector<double> r{0.001, 0.001, 0.001};
+  NeighbourList nl;
+  nl.build(x, r, d, 0.0002);
+  ASSERT_EQ(nl.pair_count(), 1u);
+  EXPECT_EQ(nl.pair_j()[0], 1u);
+  NeighbourList none;
+  none.build(x, std::vector<double>{0.0, 0.0, 0.0}, d, 0.0);
+  EXPECT_EQ(none.pair_count(), 0u);
+}
