@@ -468,8 +468,12 @@ std::string profile_rows(const std::string& run, const char* kpi, const analysis
                          const analysis::SurfaceOptions& fit_options, const analysis::HeapAngle& fit, double ctx_lo,
                          double ctx_hi) {
   const double bw = fit_options.bin_width;
-  std::vector<std::pair<double, std::pair<double, int>>> bins;  // s -> (top, in_fit)
-  for (std::size_t k = 0; k < fit.profile.size(); ++k) bins.push_back({fit.profile.s[k], {fit.profile.z[k], 1}});
+  struct Bin {
+    double s, top;
+    int in_fit;
+  };
+  std::vector<Bin> bins;
+  for (std::size_t k = 0; k < fit.profile.size(); ++k) bins.push_back({fit.profile.s[k], fit.profile.z[k], 1});
   analysis::SurfaceOptions ctx = fit_options;
   ctx.lo = fit_options.lo - std::floor((fit_options.lo - ctx_lo) / bw) * bw;  // the fit's grid, from ctx_lo on
   ctx.hi = ctx_hi;
@@ -478,13 +482,13 @@ std::string profile_rows(const std::string& run, const char* kpi, const analysis
     const double eps = 1e-9 * bw;
     for (std::size_t k = 0; k < c.size(); ++k)
       if (c.s[k] + 0.5 * bw <= fit_options.lo + eps || c.s[k] - 0.5 * bw >= fit_options.hi - eps)
-        bins.push_back({c.s[k], {c.z[k], 0}});
+        bins.push_back({c.s[k], c.z[k], 0});
   }
-  std::sort(bins.begin(), bins.end());
+  std::sort(bins.begin(), bins.end(), [](const Bin& a, const Bin& b) { return a.s < b.s; });
   std::string out;
-  for (const auto& [sk, zi] : bins)
-    out += fmt::format("{},{},{:.6g},{:.9g},{:.9g},{},{:.9g}\n", run, kpi, frame.time, sk, zi.first, zi.second,
-                       fit.line.intercept + fit.line.slope * sk);
+  for (const Bin& b : bins)
+    out += fmt::format("{},{},{:.6g},{:.9g},{:.9g},{},{:.9g}\n", run, kpi, frame.time, b.s, b.top, b.in_fit,
+                       fit.line.intercept + fit.line.slope * b.s);
   return out;
 }
 
