@@ -12,6 +12,7 @@ endif()
 option(FLOWLAYER_WERROR "Treat warnings as errors" OFF)
 option(FLOWLAYER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLOWLAYER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FLOWLAYER_NATIVE "Compile for this machine's CPU (-march=native): ~11 % faster DEM, results not bit-identical to the portable build" OFF)
 
 # A missing dependency stops the configure step and names the Debian package to install.
 macro(flowlayer_require found pkg what)
@@ -47,6 +48,10 @@ flowlayer_require(OpenMP_CXX_FOUND libgomp1 "OpenMP (ships with g++)")
 # sqrt and friends without the errno branch: identical results (no code reads errno), and the
 # compiler inlines them in the force kernels (doc/performance.md).
 add_compile_options(-fno-math-errno)
+if(FLOWLAYER_NATIVE)
+  # FMA contraction and AVX change the last bits of the results (doc/performance.md, session 5).
+  add_compile_options(-march=native)
+endif()
 
 add_library(flowlayer_warnings INTERFACE)
 target_compile_options(flowlayer_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
