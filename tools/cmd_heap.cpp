@@ -29,6 +29,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -492,6 +493,20 @@ std::string profile_rows(const std::string& run, const char* kpi, const analysis
   return out;
 }
 
+/// heap_angle() of one KPI's surface, its errors naming the run file, the KPI and the frame
+/// (e.g. a run stopped before the material reached the receiving bin).
+analysis::HeapAngle surface_angle(const std::string& path, const std::string& kpi, const analysis::Frame& frame,
+                                  const analysis::SurfaceOptions& so) {
+  try {
+    return analysis::heap_angle(frame, so);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, 0, kpi,
+                     fmt::format("no surface to fit in the frame at t = {:.4g} s, x in [{:.1f}, {:.1f}] mm ({}); did "
+                                 "the run end before the material got there?",
+                                 frame.time, so.lo * 1e3, so.hi * 1e3, e.what()));
+  }
+}
+
 InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
   auto reader = io::open_frames(path);
   analysis::Frame f, before_tilt, last;
@@ -527,7 +542,7 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
         analysis::SurfaceOptions s1 = so;
         s1.lo = win.first;
         s1.hi = win.second + 0.5 * so.bin_width;
-        const analysis::HeapAngle a1 = analysis::heap_angle(before_tilt, s1);
+        const analysis::HeapAngle a1 = surface_angle(path, "Psi_1 (the heap at the tilt start)", before_tilt, s1);
         k.psi1 = a1.angle_deg;
         k.profile_rows += profile_rows(path, "psi1", before_tilt, s1, a1, so.lo, so.hi);
         gate = win.second + 2.0 * dem::kLedgeD50;
@@ -556,7 +571,8 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
   s3.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
   s3.z_min = p->receiver_floor();
   s3.z_max = -p->receiver_drop + 0.05;
-  const analysis::HeapAngle a3 = analysis::heap_angle(last, s3);
+  const analysis::HeapAngle a3 = surface_angle(
+      path, "Psi_3 (the receiving bin's central " + fmt::format("{:.0f}", 100.0 * o.psi3_fraction) + " %)", last, s3);
   k.psi3 = a3.angle_deg;
   k.psi3_peak = analysis::interior_peak(a3.profile, dem::kLedgeD50);
   k.profile_rows += profile_rows(path, "psi3", last, s3, a3, p->receiver_x0(), p->receiver_x1());

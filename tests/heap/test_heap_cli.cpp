@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -146,6 +147,46 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   const double down = std::stod(text.substr(text.find("downstream ") + 11));
   EXPECT_NEAR(up, 20.0, 1.5);
   EXPECT_NEAR(down, 35.0, 1.5) << text;
+  fs::remove_all(dir);
+}
+
+// A run that ended before the material reached the receiving bin: the error names the file,
+// the KPI and the frame, the exit status is non-zero, and no --profile-out file is written.
+TEST(InclineKpiCli, AnEmptyReceivingBinIsAnErrorNamingTheRunAndPsi3) {
+  const fs::path dir = fs::temp_directory_path() / ("flowlayer_incline_empty_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fl::dem::InclineParams p;
+  const std::string toml = fl::tools::incline_to_toml(p);
+  const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
+  const double d = fl::dem::kLedgeD50;
+  fl::analysis::Frame heap = fl::test::column_heap(
+      0, -p.bin_length, p.x_end(), d,
+      [](double x) { return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0); }, 0.0, 1);
+  heap.setup = meta;
+  const fs::path run = dir / "stopped early.h5";
+  {
+    fl::io::RunFileWriter w(run, meta);
+    heap.time = p.tilt_start();
+    heap.step = 1;
+    w.append(heap);
+    heap.time = p.tilt_start() + 1.0;  // the last frame: everything still on the plate
+    heap.step = 2;
+    w.append(heap);
+    w.close();
+  }
+  const fs::path prof = dir / "profiles.csv", out = dir / "out.txt";
+  const std::string cmd = std::string("'") + FLOWLAYER_EXE + "' kpi incline '" + run.string() + "' --profile-out '" +
+                          prof.string() + "' >'" + out.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string text = slurp(out);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << text;
+  EXPECT_NE(text.find("stopped early.h5"), std::string::npos) << text;
+  EXPECT_NE(text.find("Psi_3 (the receiving bin's central 60 %)"), std::string::npos) << text;
+  std::ostringstream when;
+  when << "t = " << std::setprecision(4) << p.tilt_start() + 1.0 << " s";
+  EXPECT_NE(text.find(when.str()), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(prof));
   fs::remove_all(dir);
 }
 
