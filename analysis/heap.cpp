@@ -140,6 +140,20 @@ std::optional<PeakFlanks> interior_peak(const SurfaceProfile& p, double drop) {
   return f;
 }
 
+std::optional<FallingFlank> falling_flank(const SurfaceProfile& p) {
+  const std::size_t n = p.size();
+  if (n < 4) return std::nullopt;
+  const auto ip = static_cast<std::size_t>(std::max_element(p.z.begin(), p.z.end()) - p.z.begin());
+  if (ip == 0 || n - ip < 3) return std::nullopt;
+  FallingFlank f;
+  f.peak_s = p.s[ip];
+  f.peak_z = p.z[ip];
+  f.line = fit_heap_line(std::span(p.s).subspan(ip), std::span(p.z).subspan(ip));
+  f.angle_deg = slope_angle_deg(f.line);
+  f.bins = n - ip;
+  return f;
+}
+
 DischargeAngles discharge_angles(std::span<const double> t, std::span<const double> m, double tilt_start,
                                  double tilt_rate_deg, double tilt_end, const DischargeOptions& o) {
   if (t.size() != m.size()) bad("discharge history: t and mass differ in length", static_cast<double>(t.size()));

@@ -90,6 +90,18 @@ struct PeakFlanks {
 };
 std::optional<PeakFlanks> interior_peak(const SurfaceProfile& profile, double drop);
 
+/// The flank of a surface from its highest bin toward +s (in the receiving bin: downstream, away
+/// from where the stream lands): the least-squares line over the bins from the highest one to the
+/// end. Nothing when the highest bin is the first (the whole profile is that flank) or when fewer
+/// than three bins remain from it.
+struct FallingFlank {
+  double peak_s = 0.0, peak_z = 0.0;
+  HeapLine line;
+  double angle_deg = 0.0;
+  std::size_t bins = 0;  ///< bins in the fit, the highest included
+};
+std::optional<FallingFlank> falling_flank(const SurfaceProfile& profile);
+
 /// Psi_2 and Psi_max from a discharge history (reported, not used for validation, as in the
 /// paper §2.2). The history is the mass that has passed a gate downstream of the heap at times
 /// t (increasing); the tilt angle at time t is tilt_deg(t).

@@ -458,8 +458,10 @@ struct InclineKpis {
   double psi1 = 0.0, psi3 = 0.0;
   analysis::DischargeAngles discharge;
   double rate = 0.0;
-  std::string profile_rows;                       ///< --profile-out rows: both surfaces, the fit windows and lines
-  std::optional<analysis::PeakFlanks> psi3_peak;  ///< the Psi_3 window's surface is a tent
+  std::string profile_rows;                            ///< --profile-out rows: both surfaces, the fit windows and lines
+  std::optional<analysis::PeakFlanks> psi3_peak;       ///< the Psi_3 window's surface is a tent
+  std::optional<analysis::FallingFlank> psi3_falling;  ///< its flank from the highest bin on
+  double receiver_x0 = 0.0, receiver_x1 = 0.0;
 };
 
 /// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: the bins the fit used
@@ -575,6 +577,9 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
       path, "Psi_3 (the receiving bin's central " + fmt::format("{:.0f}", 100.0 * o.psi3_fraction) + " %)", last, s3);
   k.psi3 = a3.angle_deg;
   k.psi3_peak = analysis::interior_peak(a3.profile, dem::kLedgeD50);
+  k.psi3_falling = analysis::falling_flank(a3.profile);
+  k.receiver_x0 = p->receiver_x0();
+  k.receiver_x1 = p->receiver_x1();
   k.profile_rows += profile_rows(path, "psi3", last, s3, a3, p->receiver_x0(), p->receiver_x1());
   analysis::DischargeOptions d;
   d.total_mass = total;
@@ -603,6 +608,14 @@ int kpi_incline(const InclineKpiOptions& o) {
     fmt::print("  {} ({:.3g} deg/s): Psi_1 = {:.2f}, Psi_3 = {:.2f}, Psi_2 = {}, Psi_max = {}\n", path, k.rate, k.psi1,
                k.psi3, k.discharge.psi2_deg ? fmt::format("{:.2f}", *k.discharge.psi2_deg) : "none",
                k.discharge.psi_max_deg ? fmt::format("{:.2f}", *k.discharge.psi_max_deg) : "none");
+    if (k.psi3_falling) {
+      const analysis::FallingFlank& ff = *k.psi3_falling;
+      fmt::print(
+          "    receiving bin: the window's surface is highest at x = {:.1f} mm ({:.0f} % of the bin's length); from "
+          "there on it falls at {:.2f} deg ({} bins)\n",
+          ff.peak_s * 1e3, 100.0 * (ff.peak_s - k.receiver_x0) / (k.receiver_x1 - k.receiver_x0), ff.angle_deg,
+          ff.bins);
+    }
     if (k.psi3_peak) {
       const analysis::PeakFlanks& pk = *k.psi3_peak;
       fmt::print(

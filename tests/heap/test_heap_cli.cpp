@@ -147,6 +147,15 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   const double down = std::stod(text.substr(text.find("downstream ") + 11));
   EXPECT_NEAR(up, 20.0, 1.5);
   EXPECT_NEAR(down, 35.0, 1.5) << text;
+  // The falling flank from the window's highest bin, and where that bin lies in the receiving bin.
+  const auto hi = text.find("highest at x = ");
+  ASSERT_NE(hi, std::string::npos) << text;
+  const double x_peak_mm = std::stod(text.substr(hi + 15));
+  EXPECT_NEAR(x_peak_mm, 1e3 * xp, 1e3 * bin) << text;
+  const double pct = std::stod(text.substr(text.find("mm (", hi) + 4));
+  EXPECT_NEAR(pct, 35.0, 100.0 * bin / L) << text;
+  const double falls = std::stod(text.substr(text.find("falls at ", hi) + 9));
+  EXPECT_NEAR(falls, 35.0, 1.5) << text;
   fs::remove_all(dir);
 }
 

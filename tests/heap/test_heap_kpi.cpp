@@ -178,6 +178,30 @@ TEST(InteriorPeak, NoneForAMonotonicSurfaceAPeakAtTheEdgeOrASmallBump) {
   EXPECT_FALSE(fl::analysis::interior_peak(bump, 1.5e-3).has_value());
 }
 
+TEST(FallingFlank, FromTheHighestBinOnAndNoneWhenThereIsNoRise) {
+  // Highest bin at s = 1 mm (one rising bin before it), then falling at 35 deg: the flank is the
+  // 35 deg line over the 20 bins from s = 1 mm on, although the one line through all is lower.
+  fl::analysis::SurfaceProfile p, mono, last;
+  const double t35 = std::tan(35.0 * kPi / 180.0);
+  for (int k = 0; k <= 20; ++k) {
+    const double s = k * 1e-3;
+    p.s.push_back(s);
+    p.z.push_back(k == 0 ? 0.02 - 2e-3 : 0.02 - (s - 1e-3) * t35);
+    mono.s.push_back(s);
+    mono.z.push_back(0.02 - s * t35);
+    last.s.push_back(s);
+    last.z.push_back(k == 19 ? 0.05 : 0.02 - s * t35);  // highest bin next to the end
+  }
+  const auto f = fl::analysis::falling_flank(p);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_NEAR(f->peak_s, 1e-3, 1e-12);
+  EXPECT_EQ(f->bins, 20u);
+  EXPECT_NEAR(f->angle_deg, 35.0, 1e-9);
+  EXPECT_LT(fl::analysis::slope_angle_deg(fl::analysis::fit_heap_line(p.s, p.z)), 34.0);
+  EXPECT_FALSE(fl::analysis::falling_flank(mono).has_value());  // highest bin first: no rise
+  EXPECT_FALSE(fl::analysis::falling_flank(last).has_value());  // two bins left after the highest
+}
+
 TEST(DischargeAngles, FromAKnownHistory) {
   // Tilt from t = 4 s at 2 deg/s. Nothing passes until t = 10 s (12 deg), a trickle of 1 % per
   // second to t = 15 s (22 deg), then the collapse at 20 % per second.
