@@ -450,6 +450,51 @@ void System::update_pair_geometry() {
   pair_geom_dirty_ = false;
 }
 
+void System::update_row_split(int nthreads) {
+  // Rows (particles i with their pairs j > i) are split into contiguous blocks of about equal
+  // work, one per thread; a thread's buffer only sees indices >= its first row. The work of a
+  // row is its listed pairs (the contact test) plus kContactWork for each pair in contact at the
+  // list's build positions (12 balances the two threads' kernel instructions in the flowing drum,
+  // `callgrind --separate-threads`; doc/performance.md). Computed once per list from the build
+  // positions, which a checkpoint stores, so a restored run splits its rows as the uninterrupted
+  // one did (bit-identical restarts with several threads).
+  constexpr std::uint64_t kContactWork = 12;
+  const std::size_t n = p_.size();
+  const auto nt = static_cast<std::size_t>(nthreads);
+  row_split_.assign(nt + 1, n);
+  row_split_[0] = 0;
+  if (nt < 2 || n == 0) return;
+  const std::uint32_t* off = nlist_.offsets().data();
+  const std::uint32_t* pj = nlist_.pair_j().data();
+  const bool built = nlist_.offsets().size() == n + 1;
+  if (!built) return;  // no list yet: thread 0 takes every row (the list is built before pairs exist)
+  const Vec3* xb = nlist_.build_positions().size() == n ? nlist_.build_positions().data() : p_.position.data();
+  const double* rad = p_.radius.data();
+  const Domain dom = cfg_.domain;
+  row_work_.resize(n + 1);
+  row_work_[0] = 0;
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    std::uint64_t w = off[i + 1] - off[i];
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::uint32_t j = pj[k];
+      const double rsum = rad[i] + rad[j];
+      if (dom.delta(xb[i], xb[j]).squaredNorm() < rsum * rsum) w += kContactWork;
+    }
+    row_work_[i + 1] = w;
+  }
+  for (std::size_t i = 0; i < n; ++i) row_work_[i + 1] += row_work_[i];
+  const std::uint64_t total = row_work_[n];
+  for (std::size_t t = 1; t < nt; ++t) {
+    const std::uint64_t target = total * t / nt;
+    const auto r =
+        static_cast<std::size_t>(std::lower_bound(row_work_.begin(), row_work_.end(), target) - row_work_.begin());
+    row_split_[t] = std::clamp(r, row_split_[t - 1], n);
+  }
+}
+
 void System::compute_forces(bool kick) {
   const std::size_t n = p_.size();
   const std::size_t nm = materials_.size();
@@ -472,19 +517,10 @@ void System::compute_forces(bool kick) {
   std::uint8_t* touch = pair_touch_.data();
   std::size_t pair_contacts = 0;
   if (walls_dirty_) update_wall_candidates();
+  if (pair_geom_dirty_ || row_split_.size() != static_cast<std::size_t>(nthreads) + 1 || row_split_.back() != n)
+    update_row_split(nthreads);
   if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
   const PairGeometry* pgeo = pair_geom_.data();
-
-  // Rows (particles i with their pairs j > i) are split into contiguous blocks of about equal
-  // pair counts, one per thread. A thread's buffer only sees indices >= its first row.
-  row_split_.assign(static_cast<std::size_t>(nthreads) + 1, n);
-  row_split_[0] = 0;
-  for (int t = 1; t < nthreads; ++t) {
-    const std::size_t target = npairs * static_cast<std::size_t>(t) / static_cast<std::size_t>(nthreads);
-    row_split_[static_cast<std::size_t>(t)] =
-        static_cast<std::size_t>(std::lower_bound(off, off + n + (n ? 0 : 1), target) - off);
-    row_split_[static_cast<std::size_t>(t)] = std::max(row_split_[static_cast<std::size_t>(t)], row_split_[t - 1u]);
-  }
   for (int t = 0; t < nthreads; ++t) {
     auto& buf = thread_ft_[static_cast<std::size_t>(t)];
     if (buf.size() < n) buf.resize(n);
@@ -517,7 +553,7 @@ void System::compute_forces(bool kick) {
   const double h = 0.5 * dt_;
   const Vec3 gravity = cfg_.gravity;
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
-#pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
+#pragma omp parallel for num_threads(nthreads) schedule(static, 256) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;

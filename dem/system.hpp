@@ -183,8 +183,10 @@ class System {
   using ForceTorque = detail::ForceTorque;
   std::vector<std::vector<ForceTorque>> thread_ft_;  // per-thread force + torque buffers
   std::vector<std::size_t> row_split_;               // thread t owns rows [row_split_[t], row_split_[t+1])
-  std::vector<std::uint32_t> wall_mask_;             // per particle: bit w = test wall w (w < 32)
-  std::uint32_t wall_always_ = 0;                    // walls tested against every particle
+  std::vector<std::uint64_t> row_work_;              // prefix of the rows' estimated work (update_row_split)
+  void update_row_split(int nthreads);
+  std::vector<std::uint32_t> wall_mask_;  // per particle: bit w = test wall w (w < 32)
+  std::uint32_t wall_always_ = 0;         // walls tested against every particle
   bool walls_dirty_ = true;
   double time_ = 0.0;
   double dt_ = 0.0;
