@@ -553,7 +553,7 @@ void System::compute_forces(bool kick) {
   const double h = 0.5 * dt_;
   const Vec3 gravity = cfg_.gravity;
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
-#pragma omp parallel for num_threads(nthreads) schedule(static, 256) reduction(+ : wall_contacts)
+#pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
