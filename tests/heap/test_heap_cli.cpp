@@ -19,6 +19,7 @@
 #include <iomanip>
 #include <numbers>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -33,6 +34,22 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+/// Runs `flowlayer kpi incline RUN --profile-out PROF` with its output in OUT: the exit status
+/// (-1 if it did not exit normally) and the output.
+std::pair<int, std::string> kpi_incline(const fs::path& run, const fs::path& prof, const fs::path& out) {
+  const std::string cmd = std::string("'") + FLOWLAYER_EXE + "' kpi incline '" + run.string() + "' --profile-out '" +
+                          prof.string() + "' >'" + out.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out)};
+}
+
+/// The plate at the tilt start: a plateau 60 mm high over the top bin, then a 30 deg slope.
+fl::analysis::Frame plate_heap(const fl::dem::InclineParams& p) {
+  return fl::test::column_heap(
+      0, -p.bin_length, p.x_end(), fl::dem::kLedgeD50,
+      [](double x) { return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0); }, 0.0, 1);
+}
+
 TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) {
   const fs::path dir = fs::temp_directory_path() / ("flowlayer_incline_kpi_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -41,10 +58,7 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   const std::string toml = fl::tools::incline_to_toml(p);
   const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
   const double d = fl::dem::kLedgeD50;
-  // At the tilt start: a plateau 60 mm high over the top bin, then a 30 deg slope to the plate.
-  fl::analysis::Frame heap = fl::test::column_heap(
-      0, -p.bin_length, p.x_end(), d,
-      [](double x) { return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0); }, 0.0, 1);
+  fl::analysis::Frame heap = plate_heap(p);  // at the tilt start
   heap.time = p.tilt_start();
   heap.step = 1;
   heap.setup = meta;
@@ -66,12 +80,9 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
     w.append(pile);
     w.close();
   }
-  const fs::path prof = dir / "profiles.csv", out = dir / "out.txt";
-  const std::string cmd = std::string("'") + FLOWLAYER_EXE + "' kpi incline '" + run.string() + "' --profile-out '" +
-                          prof.string() + "' >'" + out.string() + "' 2>&1";
-  const int status = std::system(cmd.c_str());
-  const std::string text = slurp(out);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  const fs::path prof = dir / "profiles.csv";
+  const auto [status, text] = kpi_incline(run, prof, dir / "out.txt");
+  ASSERT_EQ(status, 0) << text;
   EXPECT_NE(text.find("peaks inside the Psi_3 window"), std::string::npos) << text;
 
   // The CSV: both surfaces; Psi_3's rows span the whole bin, in_fit marks the central 60 %.
@@ -168,10 +179,7 @@ TEST(InclineKpiCli, AnEmptyReceivingBinIsAnErrorNamingTheRunAndPsi3) {
   const fl::dem::InclineParams p;
   const std::string toml = fl::tools::incline_to_toml(p);
   const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
-  const double d = fl::dem::kLedgeD50;
-  fl::analysis::Frame heap = fl::test::column_heap(
-      0, -p.bin_length, p.x_end(), d,
-      [](double x) { return x < 0.0 ? 0.06 : std::max(0.06 - x * std::tan(30.0 * kDeg), 0.0); }, 0.0, 1);
+  fl::analysis::Frame heap = plate_heap(p);
   heap.setup = meta;
   const fs::path run = dir / "stopped early.h5";
   {
@@ -184,12 +192,9 @@ TEST(InclineKpiCli, AnEmptyReceivingBinIsAnErrorNamingTheRunAndPsi3) {
     w.append(heap);
     w.close();
   }
-  const fs::path prof = dir / "profiles.csv", out = dir / "out.txt";
-  const std::string cmd = std::string("'") + FLOWLAYER_EXE + "' kpi incline '" + run.string() + "' --profile-out '" +
-                          prof.string() + "' >'" + out.string() + "' 2>&1";
-  const int status = std::system(cmd.c_str());
-  const std::string text = slurp(out);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << text;
+  const fs::path prof = dir / "profiles.csv";
+  const auto [status, text] = kpi_incline(run, prof, dir / "out.txt");
+  EXPECT_NE(status, 0) << text;
   EXPECT_NE(text.find("stopped early.h5"), std::string::npos) << text;
   EXPECT_NE(text.find("Psi_3 (the receiving bin's central 60 %)"), std::string::npos) << text;
   std::ostringstream when;
