@@ -464,10 +464,9 @@ void System::update_row_split(int nthreads) {
   row_split_.assign(nt + 1, n);
   row_split_[0] = 0;
   if (nt < 2 || n == 0) return;
+  if (nlist_.offsets().size() != n + 1) return;  // no list for these particles yet: thread 0 takes every row
   const std::uint32_t* off = nlist_.offsets().data();
   const std::uint32_t* pj = nlist_.pair_j().data();
-  const bool built = nlist_.offsets().size() == n + 1;
-  if (!built) return;  // no list yet: thread 0 takes every row (the list is built before pairs exist)
   const Vec3* xb = nlist_.build_positions().size() == n ? nlist_.build_positions().data() : p_.position.data();
   const double* rad = p_.radius.data();
   const Domain dom = cfg_.domain;

@@ -461,7 +461,7 @@ struct InclineKpis {
   std::string profile_rows;                            ///< --profile-out rows: both surfaces, the fit windows and lines
   std::optional<analysis::PeakFlanks> psi3_peak;       ///< the Psi_3 window's surface is a tent
   std::optional<analysis::FallingFlank> psi3_falling;  ///< its flank from the highest bin on
-  double receiver_x0 = 0.0, receiver_x1 = 0.0;
+  double psi3_peak_fraction = 0.0;                     ///< where that bin lies along the receiving bin (0..1)
 };
 
 /// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: the bins the fit used
@@ -578,8 +578,8 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
   k.psi3 = a3.angle_deg;
   k.psi3_peak = analysis::interior_peak(a3.profile, dem::kLedgeD50);
   k.psi3_falling = analysis::falling_flank(a3.profile);
-  k.receiver_x0 = p->receiver_x0();
-  k.receiver_x1 = p->receiver_x1();
+  if (k.psi3_falling)
+    k.psi3_peak_fraction = (k.psi3_falling->peak_s - p->receiver_x0()) / (p->receiver_x1() - p->receiver_x0());
   k.profile_rows += profile_rows(path, "psi3", last, s3, a3, p->receiver_x0(), p->receiver_x1());
   analysis::DischargeOptions d;
   d.total_mass = total;
@@ -613,8 +613,7 @@ int kpi_incline(const InclineKpiOptions& o) {
       fmt::print(
           "    receiving bin: the window's surface is highest at x = {:.1f} mm ({:.0f} % of the bin's length); from "
           "there on it falls at {:.2f} deg ({} bins)\n",
-          ff.peak_s * 1e3, 100.0 * (ff.peak_s - k.receiver_x0) / (k.receiver_x1 - k.receiver_x0), ff.angle_deg,
-          ff.bins);
+          ff.peak_s * 1e3, 100.0 * k.psi3_peak_fraction, ff.angle_deg, ff.bins);
     }
     if (k.psi3_peak) {
       const analysis::PeakFlanks& pk = *k.psi3_peak;
