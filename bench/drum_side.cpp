@@ -3,7 +3,7 @@
 //   bench_drum_side bed   --out DIR                 fill and settle the paper's drum, write
 //                                                   DIR/bed.dump (LIGGGHTS dump) and DIR/bed.data
 //                                                   (LIGGGHTS read_data file) of the same state
-//   bench_drum_side run   --bed DIR/bed.dump --steps N [--warmup W] [--threads T]
+//   bench_drum_side run   --bed DIR/bed.dump --steps N [--warmup W] [--threads T] [--per-step 1]
 //                         [--physics-time T --average-from T0 --frame-every S]
 //                                                   import the bed, rotate at 60 rpm, time N steps
 //                         [--save DIR]             write the state after the physics run as a new bed
@@ -109,7 +109,8 @@ void import_frame(fl::dem::System& s, const fl::analysis::Frame& f, int material
   }
   if (f.angular_velocity) {
     auto& p = s.particles_mutable();
-    for (std::size_t i = 0; i < f.size(); ++i) p.angular_velocity[i] = f.angular_velocity->row(static_cast<Eigen::Index>(i)).transpose();
+    for (std::size_t i = 0; i < f.size(); ++i)
+      p.angular_velocity[i] = f.angular_velocity->row(static_cast<Eigen::Index>(i)).transpose();
   }
 }
 
@@ -118,7 +119,8 @@ void write_data_file(const std::filesystem::path& path, const fl::dem::System& s
   const auto& dom = s.config().domain;
   std::FILE* fp = std::fopen(path.c_str(), "w");
   if (!fp) throw std::runtime_error("cannot write " + path.string());
-  std::fprintf(fp, "LIGGGHTS data file: settled flowlayer drum bed (bench_drum_side bed)\n\n%zu atoms\n3 atom types\n\n",
+  std::fprintf(fp,
+               "LIGGGHTS data file: settled flowlayer drum bed (bench_drum_side bed)\n\n%zu atoms\n3 atom types\n\n",
                p.size());
   std::fprintf(fp, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", dom.lo.x(), dom.hi.x(),
                dom.lo.y(), dom.hi.y(), dom.lo.z(), dom.hi.z());
@@ -233,16 +235,26 @@ int cmd_run(const std::map<std::string, std::string>& o) {
   const auto n = static_cast<double>(s.particles().size());
   const auto steps = static_cast<long>(num(o, "steps", 2000));
   const auto warmup = static_cast<long>(num(o, "warmup", 200));
-  for (long k = 0; k < warmup; ++k) s.step();
+  // --per-step 1: one System::step() call per step (two parallel regions per step) instead of
+  // System::advance (one), for comparing the two; the same bits either way.
+  const bool per_step = num(o, "per-step", 0.0) != 0.0;
+  const auto run_steps = [&](long k) {
+    if (per_step) {
+      for (long q = 0; q < k; ++q) s.step();
+    } else {
+      s.advance(k);
+    }
+  };
+  run_steps(warmup);
   const std::size_t builds0 = s.neighbour_builds();
   const auto c0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) s.step();
+  run_steps(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-  std::printf("flowlayer: %.0f particles, %ld steps (after %ld warm-up) of dt = %.4g s at %g rpm, %d thread(s): "
-              "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds, %zu listed pairs, %zu pair + %zu wall contacts)\n",
-              n, steps, warmup, s.dt(), p.rpm, threads, wall, n * static_cast<double>(steps) / wall,
-              s.neighbour_builds() - builds0, s.neighbour_pairs(), s.last_stats().pair_contacts,
-              s.last_stats().wall_contacts);
+  std::printf(
+      "flowlayer: %.0f particles, %ld steps (after %ld warm-up) of dt = %.4g s at %g rpm, %d thread(s): "
+      "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds, %zu listed pairs, %zu pair + %zu wall contacts)\n",
+      n, steps, warmup, s.dt(), p.rpm, threads, wall, n * static_cast<double>(steps) / wall,
+      s.neighbour_builds() - builds0, s.neighbour_pairs(), s.last_stats().pair_contacts, s.last_stats().wall_contacts);
   {
     // FNV-1a of the final positions, velocities and spins: equal hashes = bit-identical runs.
     std::uint64_t h = 1469598103934665603ull;
@@ -270,7 +282,10 @@ int cmd_run(const std::map<std::string, std::string>& o) {
     const auto c1 = std::chrono::steady_clock::now();
     const long steps0 = s.step_count();
     while (s.time() < t_phys - 0.5 * s.dt()) {
-      s.step();
+      // Whole steps up to one short of the next frame (or the end), then single steps: the
+      // frames fall on the same steps as with one step() call per step.
+      const double t_next = std::min(next, t_phys);
+      run_steps(std::max(1L, std::lround((t_next - s.time()) / s.dt()) - 1));
       if (s.time() >= next - 0.5 * s.dt()) {
         prof.add(to_frame(s));
         ++frames;
@@ -283,10 +298,11 @@ int cmd_run(const std::map<std::string, std::string>& o) {
       std::filesystem::create_directories(o.at("save"));
       write_bed(o.at("save"), s, p);
     }
-    std::printf("flowlayer physics: %.3g s simulated (%ld steps, %.4g particle-steps/s), %d frames from t = %.3g s: "
-                "dynamic angle %.2f deg\n",
-                s.time(), s.step_count() - steps0, n * static_cast<double>(s.step_count() - steps0) / wall1, frames,
-                t_avg, prof.angle_deg(frames));
+    std::printf(
+        "flowlayer physics: %.3g s simulated (%ld steps, %.4g particle-steps/s), %d frames from t = %.3g s: "
+        "dynamic angle %.2f deg\n",
+        s.time(), s.step_count() - steps0, n * static_cast<double>(s.step_count() - steps0) / wall1, frames, t_avg,
+        prof.angle_deg(frames));
   }
   return 0;
 }

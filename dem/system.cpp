@@ -393,6 +393,55 @@ PairKernel select_pair_kernel(const ContactLaw& l) {
   }
   return &pair_rows<kPeriodic, false, true, true, true, RM::C, RS::Paper>;
 }
+
+/// The opening half kick and drift of one particle, with the rebuild test (has it moved more
+/// than skin/2 since the list's build?). One definition for the separate pass and the pass
+/// fused into the force reduction, so both do the same arithmetic.
+struct Drift {
+  Vec3* x;
+  Vec3* v;
+  Vec3* w;
+  const Vec3* f;
+  const Vec3* t;
+  const double* m;
+  const double* inertia;
+  double dt, h;
+  Vec3 g;
+  Domain dom;
+  bool periodic;
+  bool list_ok;
+  const Vec3* xb;
+  double lim2;
+
+  [[nodiscard]] int operator()(std::size_t i) const {
+    v[i] += h * (f[i] / m[i] + g);
+    w[i] += (h / inertia[i]) * t[i];
+    x[i] += dt * v[i];
+    dom.wrap(x[i]);
+    if (!list_ok) return 0;
+    const Vec3 d = periodic ? dom.delta(x[i], xb[i]) : Vec3(x[i] - xb[i]);
+    return d.squaredNorm() > lim2 ? 1 : 0;
+  }
+};
+
+Drift make_drift(Particles& p, const SystemConfig& cfg, const NeighbourList& nl, double dt) {
+  const Domain& dom = cfg.domain;
+  return Drift{p.position.data(),
+               p.velocity.data(),
+               p.angular_velocity.data(),
+               p.force.data(),
+               p.torque.data(),
+               p.mass.data(),
+               p.inertia.data(),
+               dt,
+               0.5 * dt,
+               cfg.gravity,
+               dom,
+               dom.periodic[0] || dom.periodic[1] || dom.periodic[2],
+               nl.builds() > 0 && nl.build_positions().size() == p.size(),
+               nl.build_positions().data(),
+               0.25 * nl.skin() * nl.skin()};
+}
 }  // namespace
 
 void System::update_wall_candidates() {
@@ -494,7 +543,7 @@ void System::update_row_split(int nthreads) {
   }
 }
 
-void System::compute_forces(bool kick) {
+bool System::compute_forces(bool kick, bool drift) {
   const std::size_t n = p_.size();
   const std::size_t nm = materials_.size();
   const int nthreads = active_threads();
@@ -532,17 +581,14 @@ void System::compute_forces(bool kick) {
   if (thread_stiff_.size() < 2 * static_cast<std::size_t>(nthreads))
     thread_stiff_.resize(2 * static_cast<std::size_t>(nthreads));
   detail::Stiffest* stiff = thread_stiff_.data();
-#pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
-  {
-    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    const KernelResult r = kernel(rows, law, row_split_[tid], row_split_[tid + 1], thread_ft_[tid].data());
-    pair_contacts += r.contacts;
-    stiff[2 * tid] = r.stiff;
-  }
-
-  // Reduce the per-thread buffers in a fixed order, then add wall contacts per particle (each
-  // wall tested only against the particles in its reach, see update_wall_candidates).
+  // One parallel region: each thread's rows of the pair kernel into its buffer; after the
+  // barrier, per particle (static split), the buffers reduced in a fixed order, the wall
+  // contacts (each wall tested only against the particles in its reach, see
+  // update_wall_candidates), the closing half kick and, with drift, the next step's opening
+  // half kick and drift.
   std::size_t wall_contacts = 0;
+  int moved = 0;
+  const Drift drift_one = make_drift(p_, cfg_, nlist_, dt_);
   const auto nwalls = static_cast<int>(walls_.size());
   WallSlot* slots = wall_slots_.data();
   const std::uint32_t* wmask = wall_mask_.data();
@@ -552,62 +598,71 @@ void System::compute_forces(bool kick) {
   const double h = 0.5 * dt_;
   const Vec3 gravity = cfg_.gravity;
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
-#pragma omp parallel for num_threads(nthreads) schedule(static) reduction(+ : wall_contacts)
-  for (std::int64_t ii = 0; ii < ni; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
-    for (int t = 1; t < nthreads; ++t) {
-      if (i < split[t]) continue;  // thread t never wrote below its first row
-      f += thread_ft_[static_cast<std::size_t>(t)][i].f;
-      tq += thread_ft_[static_cast<std::size_t>(t)][i].t;
-    }
-    const std::uint32_t mask = wmask[i] | always;
-    if (mask != 0u || nwalls > 32) {
-      WallSlot* my = slots + i * kWallSlots;
-      detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
-      for (int wi = 0; wi < nwalls; ++wi) {
-        if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
-        const Wall& wall = walls_[static_cast<std::size_t>(wi)];
-        const auto c = wall.contact(x[i], rad[i]);
-        int slot = -1;
-        for (int s = 0; s < kWallSlots; ++s)
-          if (my[s].wall == wi) slot = s;
-        if (!c) {
-          if (slot >= 0) my[slot] = WallSlot{};
-          continue;
-        }
-        if (slot < 0) {
-          for (int s = 0; s < kWallSlots && slot < 0; ++s)
-            if (my[s].wall < 0) slot = s;
-          if (slot >= 0) my[slot].wall = wi;
-        }
-        ContactState scratch;
-        ContactState& st = slot >= 0 ? my[slot].state : scratch;
-        ++wall_contacts;
-        ContactGeometry g;
-        g.n = c->n;
-        g.delta = c->delta;
-        g.R_star = rad[i];
-        g.m_star = mass[i];
-        g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
-        g.arm_i = rad[i] - 0.5 * c->delta;
-        g.arm_j = 0.0;
-        const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
-        const Vec3 w_rel = w[i] - wall.angular_velocity();
-        const PairConstants& pc =
-            pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
-        const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
-        if (out.k_n > my_stiff.q * mass[i])
-          my_stiff = detail::Stiffest{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
-        f += out.force_i;
-        tq += out.torque_i;
+#pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const KernelResult r = kernel(rows, law, row_split_[tid], row_split_[tid + 1], thread_ft_[tid].data());
+    pair_contacts += r.contacts;
+    stiff[2 * tid] = r.stiff;
+#pragma omp barrier
+#pragma omp for schedule(static) reduction(+ : wall_contacts) reduction(| : moved)
+    for (std::int64_t ii = 0; ii < ni; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
+      for (int t = 1; t < nthreads; ++t) {
+        if (i < split[t]) continue;  // thread t never wrote below its first row
+        f += thread_ft_[static_cast<std::size_t>(t)][i].f;
+        tq += thread_ft_[static_cast<std::size_t>(t)][i].t;
       }
-    }
-    p_.force[i] = f;
-    p_.torque[i] = tq;
-    if (kick) {
-      p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + gravity);
-      p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
+      const std::uint32_t mask = wmask[i] | always;
+      if (mask != 0u || nwalls > 32) {
+        WallSlot* my = slots + i * kWallSlots;
+        detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
+        for (int wi = 0; wi < nwalls; ++wi) {
+          if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
+          const Wall& wall = walls_[static_cast<std::size_t>(wi)];
+          const auto c = wall.contact(x[i], rad[i]);
+          int slot = -1;
+          for (int s = 0; s < kWallSlots; ++s)
+            if (my[s].wall == wi) slot = s;
+          if (!c) {
+            if (slot >= 0) my[slot] = WallSlot{};
+            continue;
+          }
+          if (slot < 0) {
+            for (int s = 0; s < kWallSlots && slot < 0; ++s)
+              if (my[s].wall < 0) slot = s;
+            if (slot >= 0) my[slot].wall = wi;
+          }
+          ContactState scratch;
+          ContactState& st = slot >= 0 ? my[slot].state : scratch;
+          ++wall_contacts;
+          ContactGeometry g;
+          g.n = c->n;
+          g.delta = c->delta;
+          g.R_star = rad[i];
+          g.m_star = mass[i];
+          g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
+          g.arm_i = rad[i] - 0.5 * c->delta;
+          g.arm_j = 0.0;
+          const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
+          const Vec3 w_rel = w[i] - wall.angular_velocity();
+          const PairConstants& pc =
+              pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
+          const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
+          if (out.k_n > my_stiff.q * mass[i])
+            my_stiff = detail::Stiffest{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
+          f += out.force_i;
+          tq += out.torque_i;
+        }
+      }
+      p_.force[i] = f;
+      p_.torque[i] = tq;
+      if (kick) {
+        p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + gravity);
+        p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
+        if (drift) moved |= drift_one(i);
+      }
     }
   }
   stats_.pair_contacts = pair_contacts;
@@ -624,6 +679,7 @@ void System::compute_forces(bool kick) {
       resolution_.wall = c.wall;
     }
   }
+  return moved != 0 || (drift && !drift_one.list_ok);
 }
 
 std::string System::describe_resolution() const {
@@ -655,9 +711,20 @@ int System::active_threads() const {
   return std::clamp(by_size, 1, std::max(1, max_threads));
 }
 
-void System::step() {
+bool System::kick_drift() {
+  const Drift drift_one = make_drift(p_, cfg_, nlist_, dt_);
+  const auto ni = static_cast<std::int64_t>(p_.size());
+  int moved = 0;
+#pragma omp parallel for num_threads(active_threads()) schedule(static) reduction(| : moved)
+  for (std::int64_t ii = 0; ii < ni; ++ii) moved |= drift_one(static_cast<std::size_t>(ii));
+  return moved != 0 || !drift_one.list_ok;
+}
+
+void System::step() { advance(1); }
+
+void System::advance(std::int64_t n) {
+  if (n <= 0) return;
   if (!prepared_) prepare();
-  const int nthreads = active_threads();
   if (!forces_valid_) {
     if (force_rebuild_ || nlist_.needs_rebuild(p_.position, cfg_.domain)) rebuild_neighbours();
     if (pair_state_.size() != nlist_.pair_count()) {
@@ -667,40 +734,24 @@ void System::step() {
     compute_forces(false);
     forces_valid_ = true;
   }
-  const double dt = dt_, h = 0.5 * dt_;
-  const Vec3 g = cfg_.gravity;
-  const auto ni = static_cast<std::int64_t>(p_.size());
-  // Half kick and drift, with the neighbour list's rebuild test (has any particle moved more
-  // than skin/2 since the build?) fused into the same pass.
-  const Domain dom = cfg_.domain;
-  const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
-  const bool list_ok = nlist_.builds() > 0 && nlist_.build_positions().size() == p_.size();
-  const Vec3* xb = nlist_.build_positions().data();
-  const double lim2 = 0.25 * nlist_.skin() * nlist_.skin();
-  int moved = 0;
-#pragma omp parallel for num_threads(nthreads) schedule(static) reduction(| : moved)
-  for (std::int64_t ii = 0; ii < ni; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + g);
-    p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
-    p_.position[i] += dt * p_.velocity[i];
-    dom.wrap(p_.position[i]);
-    if (list_ok) {
-      const Vec3 d = periodic ? dom.delta(p_.position[i], xb[i]) : Vec3(p_.position[i] - xb[i]);
-      moved |= d.squaredNorm() > lim2 ? 1 : 0;
-    }
+  // Velocity Verlet: half kick, drift (with the rebuild test: has any particle moved more than
+  // skin/2 since the build?), forces, half kick. After the first step's own drift pass, each
+  // step's closing half kick runs in the same per-particle pass as the next step's opening
+  // half kick and drift (the same operations on each particle, in the same order).
+  bool rebuild = kick_drift();
+  for (std::int64_t s = 0; s < n; ++s) {
+    time_ += dt_;
+    ++step_;
+    for (Wall& w : walls_) w.update(time_);
+    if (force_rebuild_ || rebuild) rebuild_neighbours();
+    rebuild = compute_forces(true, s + 1 < n);
   }
-  time_ += dt;
-  ++step_;
-  for (Wall& w : walls_) w.update(time_);
-  if (force_rebuild_ || !list_ok || moved) rebuild_neighbours();
-  compute_forces(true);  // the closing half kick is applied per particle inside the last pass
 }
 
 void System::run_until(double t) {
   if (dt_ <= 0.0) throw std::logic_error("system: set a time step before running");
   const auto steps = static_cast<std::int64_t>(std::llround((t - time_) / dt_));
-  for (std::int64_t s = 0; s < steps; ++s) step();
+  advance(steps);
 }
 
 void System::rebuild_neighbours_now(bool sort) {

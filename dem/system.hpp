@@ -87,6 +87,11 @@ class System {
 
   // ---- running ------------------------------------------------------------------------
   void step();
+  /// n steps at once: the same arithmetic in the same order as n calls of step() (the same
+  /// bits), with each step's closing half kick and the next step's opening half kick and drift
+  /// fused into one per-particle pass and the pair kernel and that pass in one parallel region:
+  /// one fork/join per step instead of three. The state between the n steps is not observable.
+  void advance(std::int64_t n);
   /// Advance to time t (whole steps).
   void run_until(double t);
 
@@ -155,8 +160,13 @@ class System {
   [[nodiscard]] int active_threads() const;
   void rebuild_neighbours(bool force_sort = false);
   /// Forces and torques of the current state; with kick, also the closing half kick
-  /// v += dt/2 a (fused into the per-particle reduction pass).
-  void compute_forces(bool kick);
+  /// v += dt/2 a (fused into the per-particle reduction pass); with drift (needs kick), also
+  /// the next step's opening half kick and drift. Returns whether that drift moved a particle
+  /// far enough that the list must be rebuilt (always false without drift).
+  bool compute_forces(bool kick, bool drift = false);
+  /// The opening half kick and drift of a step as its own pass; returns whether the list must
+  /// be rebuilt before the forces.
+  bool kick_drift();
   /// Which particles each wall can touch before the next neighbour rebuild (see system.cpp).
   void update_wall_candidates();
   void transfer_history(const std::vector<std::uint32_t>& old_i, const std::vector<std::uint32_t>& old_j,

@@ -9,6 +9,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -281,15 +282,32 @@ int run_drum(const SimulateOptions& options) {
     writer->append(snapshot(sys, meta));  // a run from a bed: its first frame is the bed
     next_frame += o.frame_interval;
   }
-  for (long long s = 0; sys.time() + 0.5 * sys.dt() < t_end; ++s) {
+  // Steps until `time + dt/2 >= t` first holds (the loop's own test of each event), at least 1.
+  const auto steps_to = [&](double t) -> long long {
+    const double k = std::ceil((t - 0.5 * sys.dt() - sys.time()) / sys.dt());
+    return k < 1.0 ? 1 : (k > 1e9 ? 1000000000LL : static_cast<long long>(k));
+  };
+  long long since_progress = 256;
+  while (sys.time() + 0.5 * sys.dt() < t_end) {
     maybe_save_bed();
     if (sys.time() + 0.5 * sys.dt() >= stop_at) {
       stopped = true;
       break;
     }
-    if (!sim.factory->done()) sim.factory->insert_due(sys);
-    sys.step();
-    particle_steps += static_cast<long long>(sys.particles().size());
+    // Between events the steps run as one System::advance (the same bits as single steps):
+    // up to one step short of the nearest event (frame, checkpoint, bed, stop, end), so every
+    // event falls on the step it fell on before, and at most 256 steps (progress, Ctrl-C).
+    // While particles are being inserted, one step at a time.
+    long long k = 1;
+    if (sim.factory->done()) {
+      k = std::min({256LL, steps_to(next_frame), steps_to(next_checkpoint), steps_to(stop_at), steps_to(t_end),
+                    bed_saved ? 256LL : steps_to(p.rotation_start())});
+      k = std::max(1LL, k - 1);
+    } else {
+      sim.factory->insert_due(sys);
+    }
+    sys.advance(k);
+    particle_steps += k * static_cast<long long>(sys.particles().size());
     if (sys.time() + 0.5 * sys.dt() >= next_frame && sys.particles().size() > 0) {
       sys.check_stable();
       writer->append(snapshot(sys, meta));
@@ -299,7 +317,9 @@ int run_drum(const SimulateOptions& options) {
       next_checkpoint += o.checkpoint_every;
       save_checkpoint(ckpt_file, make_checkpoint("checkpoint"));
     }
-    if ((s & 255) == 0) {
+    since_progress += k;
+    if (since_progress >= 256) {
+      since_progress = 0;
       if (g_interrupted) break;
       progress.update(sys.time(), sys.step_count());
     }

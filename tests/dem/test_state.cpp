@@ -161,3 +161,47 @@ TEST(State, AnEjectedParticleFailsTheStabilityCheckNamingIt) {
     EXPECT_NE(what.find("m/s"), std::string::npos) << what;
   }
 }
+
+namespace {
+
+/// advance(n) fuses each step's closing half kick with the next step's opening kick and drift
+/// and runs one parallel region per step; it must give the bits of n single steps, across
+/// neighbour rebuilds, with rotating walls and live histories.
+void check_advance_equals_single_steps(int threads) {
+  const DrumParams p = small_drum(threads);
+  DrumSim a = build_drum(p);
+  advance(a, 0.15);  // rotating from 0.145 s
+  ASSERT_TRUE(a.factory->done());
+  const SystemState state = a.system->checkpoint();
+  DrumSim b = build_drum(p);
+  DrumSim c = build_drum(p);
+  b.system->restore(state, true);
+  c.system->restore(state, true);
+  const std::size_t builds0 = a.system->neighbour_builds();
+  constexpr int kSteps = 600;
+  for (int k = 0; k < kSteps; ++k) a.system->step();
+  b.system->advance(kSteps);
+  c.system->advance(250);
+  c.system->advance(1);
+  c.system->advance(kSteps - 251);
+  ASSERT_GT(a.system->neighbour_builds(), builds0 + 1) << "the interval must cross neighbour rebuilds";
+  for (const DrumSim* s : {&b, &c}) {
+    EXPECT_EQ(a.system->step_count(), s->system->step_count());
+    EXPECT_TRUE(bit_identical(flatten(*a.system), flatten(*s->system)))
+        << "advance differs from single steps (threads = " << threads << ")";
+    const auto ha = a.system->pair_history(), hs = s->system->pair_history();
+    ASSERT_EQ(ha.size(), hs.size());
+    ASSERT_GT(ha.size(), 500u);
+    bool same = true;
+    for (std::size_t k = 0; k < ha.size(); ++k)
+      same = same && ha[k].id_a == hs[k].id_a && ha[k].id_b == hs[k].id_b && ha[k].state.shear == hs[k].state.shear &&
+             ha[k].state.roll_torque == hs[k].state.roll_torque;
+    EXPECT_TRUE(same) << "contact histories differ (threads = " << threads << ")";
+  }
+}
+
+}  // namespace
+
+TEST(State, AdvanceIsBitIdenticalToSingleStepsWithOneThread) { check_advance_equals_single_steps(1); }
+
+TEST(State, AdvanceIsBitIdenticalToSingleStepsWithTwoThreads) { check_advance_equals_single_steps(2); }
