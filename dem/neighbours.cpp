@@ -114,74 +114,122 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
     return out;
   };
 
-  // Rows in contiguous blocks, one per thread; each block's pairs are gathered in row order,
-  // so the list is the same for any thread count. Within a cell the particles are in
-  // ascending index order (the counting sort above), so the candidates j > i of a cell start
-  // at an upper_bound.
+  // The search runs over the particles in cell order (a copy of positions and radii sorted by
+  // cell, ascending index within a cell: the counting sort above). Particle a (sorted position
+  // sa) looks only at the cells of the stencil that come at or after its own cell in cell
+  // order, and in its own cell only at the particles after it, so each pair is met once. Along x
+  // the kept cells of a stencil row are consecutive cells whose particles are contiguous in the
+  // sorted copy: one range per (z, y) row instead of one search per cell. A pair is kept with
+  // the same test as before (i < j by index: (r_i + skin) + r_j against |x_i - x_j|), then the
+  // pairs are put into rows by their lower index and each row is sorted, so the list does not
+  // depend on the search order or the thread count.
   const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
-  const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
-  block_j_.resize(static_cast<std::size_t>(nblocks));
   const std::uint32_t* cp = cell_particles_.data();
   const std::uint32_t* cs = cell_start_.data();
+  xs_.resize(n);
+  rs_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    xs_[q] = x[cp[q]];
+    rs_[q] = r[cp[q]];
+  }
+  const Vec3* xs = xs_.data();
+  const double* rs = rs_.data();
+  const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
+  block_pairs_.resize(static_cast<std::size_t>(nblocks));
 #pragma omp parallel for num_threads(nblocks) schedule(static, 1)
   for (int b = 0; b < nblocks; ++b) {
-    const std::size_t i0 = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(nblocks);
-    const std::size_t i1 = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(nblocks);
-    std::vector<std::uint32_t>& out = block_j_[static_cast<std::size_t>(b)];
+    const std::size_t q0 = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(nblocks);
+    const std::size_t q1 = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(nblocks);
+    std::vector<std::uint64_t>& out = block_pairs_[static_cast<std::size_t>(b)];
     out.clear();
-    std::vector<std::uint32_t> js;
-    for (std::size_t i = i0; i < i1; ++i) {
-      const Vec3 xi = x[i];
-      const double ri_skin = r[i] + skin;
-      const double reach_i = ri_skin + r_max;
-      const double reach2 = reach_i * reach_i;
-      const auto ii = static_cast<std::uint32_t>(i);
-      const std::uint32_t ci = cell_of_[i];
-      const int cx = static_cast<int>(ci % nc[0]);
-      const int cy = static_cast<int>((ci / nc[0]) % nc[1]);
-      const int cz = static_cast<int>(ci / (static_cast<std::uint32_t>(nc[0]) * nc[1]));
-      const Axis ax = axis_cells(cx, 0, xi.x() - domain.lo.x() - cx * csize[0]);
-      const Axis ay = axis_cells(cy, 1, xi.y() - domain.lo.y() - cy * csize[1]);
-      const Axis az = axis_cells(cz, 2, xi.z() - domain.lo.z() - cz * csize[2]);
-      js.clear();
-      for (int a = 0; a < az.m; ++a) {
-        const double gz2 = az.gap[static_cast<std::size_t>(a)] * az.gap[static_cast<std::size_t>(a)];
-        if (gz2 >= reach2) continue;
-        for (int bb = 0; bb < ay.m; ++bb) {
-          const double gyz2 = gz2 + ay.gap[static_cast<std::size_t>(bb)] * ay.gap[static_cast<std::size_t>(bb)];
-          if (gyz2 >= reach2) continue;
-          const std::size_t row = (static_cast<std::size_t>(az.cell[static_cast<std::size_t>(a)]) * nc[1] +
-                                   ay.cell[static_cast<std::size_t>(bb)]) *
-                                  nc[0];
-          for (int c = 0; c < ax.m; ++c) {
-            const double g = ax.gap[static_cast<std::size_t>(c)];
-            if (gyz2 + g * g >= reach2) continue;
-            const std::size_t cell = row + ax.cell[static_cast<std::size_t>(c)];
-            const std::uint32_t* last = cp + cs[cell + 1];
-            for (const std::uint32_t* s = std::upper_bound(cp + cs[cell], last, ii); s < last; ++s) {
-              const std::uint32_t j = *s;
-              const double cut = ri_skin + r[j];
-              const Vec3 d = periodic ? domain.delta(xi, x[j]) : Vec3(xi - x[j]);
-              if (d.squaredNorm() < cut * cut) js.push_back(j);
-            }
+    for (std::size_t qa = q0; qa < q1; ++qa) {
+      const std::uint32_t ia = cp[qa];
+      const Vec3 xa = xs[qa];
+      const double ra = rs[qa];
+      const double ra_skin = ra + skin;
+      const double reach_a = ra_skin + r_max;
+      const double reach2 = reach_a * reach_a;
+      const std::uint32_t ca = cell_of_[ia];
+      const int cx = static_cast<int>(ca % nc[0]);
+      const int cy = static_cast<int>((ca / nc[0]) % nc[1]);
+      const int cz = static_cast<int>(ca / (static_cast<std::uint32_t>(nc[0]) * nc[1]));
+      const std::size_t row_a = static_cast<std::size_t>(cz) * nc[1] + cy;
+      const Axis ax = axis_cells(cx, 0, xa.x() - domain.lo.x() - cx * csize[0]);
+      const Axis ay = axis_cells(cy, 1, xa.y() - domain.lo.y() - cy * csize[1]);
+      const Axis az = axis_cells(cz, 2, xa.z() - domain.lo.z() - cz * csize[2]);
+      // Candidates in sorted positions [q, q_end): the pair test, kept as (lower index, higher).
+      const auto scan = [&](std::size_t q, std::size_t q_end) {
+        for (; q < q_end; ++q) {
+          const std::uint32_t ib = cp[q];
+          const double rb = rs[q];
+          const bool a_first = ia < ib;
+          const double cut = a_first ? ra_skin + rb : (rb + skin) + ra;
+          const Vec3 d = periodic ? (a_first ? domain.delta(xa, xs[q]) : domain.delta(xs[q], xa))
+                                  : (a_first ? Vec3(xa - xs[q]) : Vec3(xs[q] - xa));
+          if (d.squaredNorm() < cut * cut) {
+            const std::uint64_t lo = a_first ? ia : ib, hi = a_first ? ib : ia;
+            out.push_back(lo << 32 | hi);
           }
         }
+      };
+      for (int za = 0; za < az.m; ++za) {
+        const double gz2 = az.gap[static_cast<std::size_t>(za)] * az.gap[static_cast<std::size_t>(za)];
+        if (gz2 >= reach2) continue;
+        for (int ya = 0; ya < ay.m; ++ya) {
+          const std::size_t row = static_cast<std::size_t>(az.cell[static_cast<std::size_t>(za)]) * nc[1] +
+                                  ay.cell[static_cast<std::size_t>(ya)];
+          if (row < row_a) continue;  // the cells of this row come before a's cell
+          const double gyz2 = gz2 + ay.gap[static_cast<std::size_t>(ya)] * ay.gap[static_cast<std::size_t>(ya)];
+          if (gyz2 >= reach2) continue;
+          const std::size_t base = row * nc[0];
+          // Runs of consecutive kept cells along x (two where a periodic x axis wraps).
+          int first = -1, last = -1;
+          const auto flush = [&]() {
+            if (first < 0) return;
+            std::size_t q = cs[base + static_cast<std::size_t>(first)];
+            const std::size_t q_end = cs[base + static_cast<std::size_t>(last) + 1];
+            if (row == row_a) {
+              if (last < cx) return;        // before a's cell
+              if (first <= cx) q = qa + 1;  // a's cell from after a, then the cells after it
+            }
+            scan(q, q_end);
+          };
+          for (int xc = 0; xc < ax.m; ++xc) {
+            const double g = ax.gap[static_cast<std::size_t>(xc)];
+            if (gyz2 + g * g >= reach2) continue;
+            const int c = ax.cell[static_cast<std::size_t>(xc)];
+            if (first >= 0 && c == last + 1) {
+              last = c;
+            } else {
+              flush();
+              first = last = c;
+            }
+          }
+          flush();
+        }
       }
-      std::sort(js.begin(), js.end());
-      out.insert(out.end(), js.begin(), js.end());
-      offsets_[i + 1] = static_cast<std::uint32_t>(js.size());  // row length; prefix-summed below
     }
   }
+  // Rows by the lower index, each sorted by the higher one.
+  for (const auto& out : block_pairs_)
+    for (const std::uint64_t pr : out) ++offsets_[(pr >> 32) + 1];
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  pair_j_.resize(offsets_[n]);
-  pair_i_.resize(offsets_[n]);
-  std::size_t at = 0;
-  for (const auto& out : block_j_) {
-    std::copy(out.begin(), out.end(), pair_j_.begin() + static_cast<std::ptrdiff_t>(at));
-    at += out.size();
+  const std::size_t npairs = offsets_[n];
+  pair_j_.resize(npairs);
+  pair_i_.resize(npairs);
+  cell_fill_.assign(offsets_.begin(), offsets_.end() - 1);
+  for (const auto& out : block_pairs_)
+    for (const std::uint64_t pr : out) pair_j_[cell_fill_[pr >> 32]++] = static_cast<std::uint32_t>(pr & 0xffffffffu);
+  const auto ni = static_cast<std::int64_t>(n);
+  std::uint32_t* pj = pair_j_.data();
+  std::uint32_t* pi = pair_i_.data();
+  const std::uint32_t* off = offsets_.data();
+#pragma omp parallel for num_threads(nblocks) schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    std::sort(pj + off[i], pj + off[i + 1]);
+    std::fill(pi + off[i], pi + off[i + 1], static_cast<std::uint32_t>(i));
   }
-  for (std::size_t i = 0; i < n; ++i)
-    std::fill(pair_i_.begin() + offsets_[i], pair_i_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
 }
 
 bool NeighbourList::needs_rebuild(const std::vector<Vec3>& x, const Domain& domain) const {

@@ -78,7 +78,9 @@ class NeighbourList {
   std::size_t builds_ = 0;
   // Scratch reused across builds (no per-build allocation once warm).
   std::vector<std::uint32_t> cell_start_, cell_particles_, cell_fill_;
-  std::vector<std::vector<std::uint32_t>> block_j_;  ///< pairs j of each thread's block of rows
+  std::vector<Vec3> xs_;                                 ///< positions in cell order (the search's copy)
+  std::vector<double> rs_;                               ///< radii in cell order
+  std::vector<std::vector<std::uint64_t>> block_pairs_;  ///< pairs (i << 32 | j) found by each thread
 };
 
 /// All pairs with |x_i - x_j| < r_i + r_j + skin by an N^2 search (minimum image): the
