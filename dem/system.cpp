@@ -129,15 +129,25 @@ void System::transfer_history(const std::vector<std::uint32_t>& old_i, const std
   pair_touch_.assign(nlist_.pair_count(), 0);
   walls_dirty_ = true;  // new reference positions for the wall reach test
   pair_geom_dirty_ = true;
-  const auto& off = nlist_.offsets();
-  const auto& pj = nlist_.pair_j();
-  for (const Entry& e : live) {
-    if (e.a + 1 >= off.size()) continue;
-    auto first = pj.begin() + off[e.a], last = pj.begin() + off[e.a + 1];
-    auto it = std::lower_bound(first, last, e.b);
+  // Each live contact finds its slot in the new list (a pair has one slot, so the threads
+  // write disjoint entries).
+  const std::uint32_t* off = nlist_.offsets().data();
+  const std::size_t noff = nlist_.offsets().size();
+  const std::uint32_t* pj = nlist_.pair_j().data();
+  ContactState* ps = pair_state_.data();
+  std::uint8_t* pt = pair_touch_.data();
+  const Entry* lv = live.data();
+  const auto nlive = static_cast<std::int64_t>(live.size());
+#pragma omp parallel for num_threads(active_threads()) schedule(static)
+  for (std::int64_t q = 0; q < nlive; ++q) {
+    const Entry& e = lv[q];
+    if (e.a + 1 >= noff) continue;
+    const std::uint32_t* first = pj + off[e.a];
+    const std::uint32_t* last = pj + off[e.a + 1];
+    const std::uint32_t* it = std::lower_bound(first, last, e.b);
     if (it != last && *it == e.b) {
-      pair_state_[static_cast<std::size_t>(it - pj.begin())] = e.s;
-      pair_touch_[static_cast<std::size_t>(it - pj.begin())] = 1;
+      ps[it - pj] = e.s;
+      pt[it - pj] = 1;
     }
   }
 }
@@ -454,23 +464,42 @@ void System::update_wall_candidates() {
   wall_always_ = 0;
   wall_mask_.assign(n, 0u);
   const double reach = 1.25 * nlist_.skin();
-  for (std::size_t wi = 0; wi < nwalls; ++wi) {
-    const Wall& w = walls_[wi];
-    if (wi >= 32) continue;  // always tested (no mask bit)
+  std::uint32_t tested = 0;  // walls with a reach test (bit w)
+  for (std::size_t wi = 0; wi < nwalls && wi < 32; ++wi) {
     const auto bit = static_cast<std::uint32_t>(1u) << wi;
-    if (!wall_surface_is_static(w) || !(reach > 0.0)) {
+    if (!wall_surface_is_static(walls_[wi]) || !(reach > 0.0)) {
       wall_always_ |= bit;
-      continue;
+    } else {
+      tested |= bit;
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (wall_gap(w, p_.position[i], p_.radius[i]) < reach) {
-        wall_mask_[i] |= bit;
+  }
+  // (walls from the 33rd on have no mask bit and are always tested)
+  if (tested == 0u) {
+    walls_dirty_ = false;
+    return;
+  }
+  const Vec3* x = p_.position.data();
+  const double* rad = p_.radius.data();
+  std::uint32_t* mask = wall_mask_.data();
+  WallSlot* slots = wall_slots_.data();
+  const Wall* walls = walls_.data();
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(active_threads()) schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    std::uint32_t m = 0;
+    for (std::size_t wi = 0; wi < nwalls && wi < 32; ++wi) {
+      const auto bit = static_cast<std::uint32_t>(1u) << wi;
+      if (!(tested & bit)) continue;
+      if (wall_gap(walls[wi], x[i], rad[i]) < reach) {
+        m |= bit;
       } else {
-        WallSlot* my = wall_slots_.data() + i * kWallSlots;
-        for (int s = 0; s < kWallSlots; ++s)
-          if (my[s].wall == static_cast<std::int32_t>(wi)) my[s] = WallSlot{};
+        WallSlot* my = slots + i * kWallSlots;
+        for (int sl = 0; sl < kWallSlots; ++sl)
+          if (my[sl].wall == static_cast<std::int32_t>(wi)) my[sl] = WallSlot{};
       }
     }
+    mask[i] = m;
   }
   walls_dirty_ = false;
 }
