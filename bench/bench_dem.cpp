@@ -15,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -46,7 +47,8 @@ Lattice lattice(std::size_t n_target) {
   for (int k = 0; k < side; ++k)
     for (int j = 0; j < side; ++j)
       for (int i = 0; i < side && l.x.size() < n_target; ++i) {
-        l.x.emplace_back((i + 0.5) * kSpacing + jit(rng), (j + 0.5) * kSpacing + jit(rng), (k + 0.5) * kSpacing + jit(rng));
+        l.x.emplace_back((i + 0.5) * kSpacing + jit(rng), (j + 0.5) * kSpacing + jit(rng),
+                         (k + 0.5) * kSpacing + jit(rng));
         l.r.push_back(0.5 * kSpacing * u(rng));
       }
   l.lo = Vec3::Zero();
@@ -56,8 +58,8 @@ Lattice lattice(std::size_t n_target) {
 
 void BM_ContactLaw(benchmark::State& state) {
   const fl::dem::ContactLaw law = state.range(0) == 0 ? fl::dem::ContactLaw{} : parity_law();
-  const fl::dem::PairConstants pc = fl::dem::make_pair_constants(kNaBH4.youngs_modulus(), kNaBH4.poisson,
-                                                                 kNaBH4.youngs_modulus(), kNaBH4.poisson, 0.5, 0.643, 0.284);
+  const fl::dem::PairConstants pc = fl::dem::make_pair_constants(
+      kNaBH4.youngs_modulus(), kNaBH4.poisson, kNaBH4.youngs_modulus(), kNaBH4.poisson, 0.5, 0.643, 0.284);
   constexpr int kPairs = 1024;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -105,36 +107,52 @@ void BM_NeighbourBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_NeighbourBuild)->Arg(12677)->Arg(100000)->Unit(benchmark::kMillisecond);
 
-void BM_Step(benchmark::State& state) {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
+/// The lattice of n spheres in a closed box of six planes (the floor turning slowly: a moving
+/// wall, like the drum's), warmed by 20 steps (neighbour list, history, buffers).
+std::unique_ptr<fl::dem::System> lattice_system(std::size_t n, int threads) {
   const Lattice l = lattice(n);
   fl::dem::SystemConfig cfg;
   cfg.domain.lo = l.lo - Vec3::Constant(2 * kSpacing);
   cfg.domain.hi = l.hi + Vec3::Constant(2 * kSpacing);
   cfg.law = parity_law();
   cfg.threads = threads;
-  fl::dem::System sys(cfg);
-  const int mp = sys.add_material(kNaBH4);
-  const int mw = sys.add_material({"steel", 7900.0, 77e9, 0.29});
-  sys.set_interaction(mp, mp, {0.5, 0.643, 0.284});
-  sys.set_interaction(mp, mw, {0.5, 0.5, 0.01});
-  // Closed box: six planes, the floor turning slowly (a moving wall, like the drum's).
+  auto sys = std::make_unique<fl::dem::System>(cfg);
+  const int mp = sys->add_material(kNaBH4);
+  const int mw = sys->add_material({"steel", 7900.0, 77e9, 0.29});
+  sys->set_interaction(mp, mp, {0.5, 0.643, 0.284});
+  sys->set_interaction(mp, mw, {0.5, 0.5, 0.01});
   for (int k = 0; k < 3; ++k) {
     Vec3 nrm = Vec3::Zero();
     nrm[k] = 1.0;
-    sys.add_wall(fl::dem::Wall::plane("lo" + std::to_string(k), l.lo, nrm, mw));
-    sys.add_wall(fl::dem::Wall::plane("hi" + std::to_string(k), l.hi, -nrm, mw));
+    sys->add_wall(fl::dem::Wall::plane("lo" + std::to_string(k), l.lo, nrm, mw));
+    sys->add_wall(fl::dem::Wall::plane("hi" + std::to_string(k), l.hi, -nrm, mw));
   }
-  for (std::size_t i = 0; i < l.x.size(); ++i) sys.add_particle(l.x[i], Vec3::Zero(), l.r[i], mp);
-  sys.set_timestep_fraction(0.6, 0.5 * 0.459 * 1.862e-3, mp);
-  for (int k = 0; k < 20; ++k) sys.step();  // warm: neighbour list, history, buffers
-  for (auto _ : state) sys.step();
+  for (std::size_t i = 0; i < l.x.size(); ++i) sys->add_particle(l.x[i], Vec3::Zero(), l.r[i], mp);
+  sys->set_timestep_fraction(0.6, 0.5 * 0.459 * 1.862e-3, mp);
+  for (int k = 0; k < 20; ++k) sys->step();
+  return sys;
+}
+
+/// One step per call (System::step: two parallel regions).
+void BM_Step(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto sys = lattice_system(n, static_cast<int>(state.range(1)));
+  for (auto _ : state) sys->step();
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
   state.counters["contacts_per_particle"] =
-      static_cast<double>(sys.last_stats().pair_contacts) / static_cast<double>(n);
+      static_cast<double>(sys->last_stats().pair_contacts) / static_cast<double>(n);
 }
 BENCHMARK(BM_Step)->Args({12677, 1})->Args({12677, 2})->Args({100000, 1})->Unit(benchmark::kMillisecond);
+
+/// 100 steps per call (System::advance: one parallel region per step, the same bits); items are
+/// particle-steps, so its items/s compare with BM_Step's directly.
+void BM_Advance100(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto sys = lattice_system(n, static_cast<int>(state.range(1)));
+  for (auto _ : state) sys->advance(100);
+  state.SetItemsProcessed(state.iterations() * 100 * static_cast<std::int64_t>(n));
+}
+BENCHMARK(BM_Advance100)->Args({12677, 1})->Args({12677, 2})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
