@@ -7,7 +7,10 @@
 #
 # Environment: STEPS (timed block, default 2000), WARMUP (200), PHYS_TIME (simulated seconds of
 # the physics check, default 0.6; 0 skips it), AVG_FROM (average the free surface from this
-# time on, default 0.3), FRAME_EVERY (0.01 s), PHYS_NP (threads/ranks of the physics check, 2), WORK (scratch folder, default BUILD_DIR/side_by_side).
+# time on, default 0.3), FRAME_EVERY (0.01 s), PHYS_NP (threads/ranks of the physics check, 2),
+# REPS (rounds of the four timings, default 1; medians reported), WORK (scratch folder, default
+# BUILD_DIR/side_by_side), OMP_WAIT_POLICY (default: libgomp's own on an idle machine, passive
+# when the load average is above 0.5 at the start).
 #
 # What is the same in both: the settled bed (bench_drum_side bed writes one state as a
 # LIGGGHTS dump, read by flowlayer, and as a read_data file, read by LIGGGHTS), the drum
@@ -28,13 +31,20 @@ PHYS_TIME=${PHYS_TIME:-0.6}
 AVG_FROM=${AVG_FROM:-0.3}
 FRAME_EVERY=${FRAME_EVERY:-0.01}
 PHYS_NP=${PHYS_NP:-2}  # threads / ranks of the physics check (1 on a loaded machine)
+REPS=${REPS:-1}        # rounds of the four timings (medians are reported; 3 on a noisy host)
 work=${WORK:-$(cd "$build" && pwd)/side_by_side}
 mkdir -p "$work"
 cd "$work"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-# Waiting threads / ranks sleep instead of spinning: on a shared 2-core machine a spinning
-# waiter steals the core its partner needs (measured: 6x slower OpenMP steps at load 8).
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1}
+# On a shared 2-core machine waiting threads / ranks must sleep instead of spinning: a spinning
+# waiter steals the core its partner needs (measured: 6x slower OpenMP steps at load 8). On an
+# idle machine libgomp's default (spin a while, then sleep) is faster: 2 threads 0.99-1.20e7 vs
+# 0.89-1.10e7 particle-steps/s with passive, 3 interleaved rounds (doc/performance.md, session 6).
+if [[ -z ${OMP_WAIT_POLICY:-} ]] && awk -v l="$(cut -d' ' -f1 /proc/loadavg)" 'BEGIN { exit !(l > 0.5) }'; then
+  export OMP_WAIT_POLICY=passive
+fi
+echo "== OpenMP wait policy: ${OMP_WAIT_POLICY:-libgomp default} (load $(cut -d' ' -f1 /proc/loadavg))"
+export OMPI_MCA_mpi_yield_when_idle=${OMPI_MCA_mpi_yield_when_idle:-1}
 # BED=DIR: use DIR/bed.dump + DIR/bed.data (e.g. a bed already flowing, from run --save).
 if [[ -n ${BED:-} ]]; then cp "$BED/bed.dump" "$BED/bed.data" "$work/"; fi
 
@@ -80,13 +90,23 @@ fl_time() {  # threads -> particle-steps/s
   sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s.*/\1/p' "fl_time_t$1.log" | head -1
 }
 
-echo "== timing $STEPS steps after $WARMUP warm-up steps (dt = $dt s, skin = $skin m), one code after the other"
-fl1=$(fl_time 1)
-read -r lig1 lig1_wall < <(lig_time 1)
-echo "LIGGGHTS 1 rank: ${lig1_wall} s, $lig1 particle-steps/s" >&2
-fl2=$(fl_time 2)
-read -r lig2 lig2_wall < <(lig_time 2)
-echo "LIGGGHTS 2 ranks: ${lig2_wall} s, $lig2 particle-steps/s" >&2
+echo "== timing $STEPS steps after $WARMUP warm-up steps (dt = $dt s, skin = $skin m), one code after the other, $REPS round(s)"
+# Each round runs the four timings in turn (flowlayer 1, LIGGGHTS 1, flowlayer 2, LIGGGHTS 2), so a
+# drift of the host's speed hits both codes alike within a round; the table gives each round and
+# the medians over the rounds.
+fl1s=() lig1s=() fl2s=() lig2s=()
+for ((round = 1; round <= REPS; ++round)); do
+  fl1s+=("$(fl_time 1)")
+  read -r lig lig_wall < <(lig_time 1)
+  lig1s+=("$lig")
+  echo "LIGGGHTS 1 rank: ${lig_wall} s, $lig particle-steps/s" >&2
+  fl2s+=("$(fl_time 2)")
+  read -r lig lig_wall < <(lig_time 2)
+  lig2s+=("$lig")
+  echo "LIGGGHTS 2 ranks: ${lig_wall} s, $lig particle-steps/s" >&2
+done
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]) }'; }
+fl1=$(median "${fl1s[@]}") lig1=$(median "${lig1s[@]}") fl2=$(median "${fl2s[@]}") lig2=$(median "${lig2s[@]}")
 
 if awk -v t="$PHYS_TIME" 'BEGIN { exit !(t > 0) }'; then
   echo "== physics check: ${PHYS_TIME} s at 60 rpm from rest, free surface averaged from t = $AVG_FROM s every $FRAME_EVERY s ($PHYS_NP threads / ranks)"
@@ -105,6 +125,13 @@ if awk -v t="$PHYS_TIME" 'BEGIN { exit !(t > 0) }'; then
 fi
 
 echo "== result ($(date -u +%Y-%m-%dT%H:%M:%SZ), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
+if ((REPS > 1)); then
+  for ((k = 0; k < REPS; ++k)); do
+    awk -v r=$((k + 1)) -v f1="${fl1s[k]}" -v l1="${lig1s[k]}" -v f2="${fl2s[k]}" -v l2="${lig2s[k]}" 'BEGIN {
+      printf "round %d: 1 thread %.4g vs %.4g (%.2f), 2 threads %.4g vs %.4g (%.2f), our 2-vs-1 %.2f\n", r, f1, l1, f1 / l1, f2, l2, f2 / l2, f2 / f1 }'
+  done
+  echo "medians over $REPS rounds:"
+fi
 awk -v f1="$fl1" -v l1="$lig1" -v f2="$fl2" -v l2="$lig2" 'BEGIN {
   printf "%-28s %14s %14s %8s\n", "", "flowlayer", "LIGGGHTS", "ratio"
   printf "%-28s %14.4g %14.4g %8.2f\n", "1 thread / 1 rank  [ps/s]", f1, l1, f1 / l1
