@@ -404,9 +404,10 @@ PairKernel select_pair_kernel(const ContactLaw& l) {
   return &pair_rows<kPeriodic, false, true, true, true, RM::C, RS::Paper>;
 }
 
-/// The opening half kick and drift of one particle, with the rebuild test (has it moved more
-/// than skin/2 since the list's build?). One definition for the separate pass and the pass
-/// fused into the force reduction, so both do the same arithmetic.
+/// Velocity Verlet per particle: the half kick v += dt/2 a (used for both half kicks of a step)
+/// and the drift with the rebuild test (has it moved more than skin/2 since the list's build?).
+/// One definition for the separate opening pass and the pass fused into the force reduction
+/// (closing kick, then the next step's opening kick and drift), so all do the same arithmetic.
 struct Drift {
   Vec3* x;
   Vec3* v;
@@ -423,9 +424,13 @@ struct Drift {
   const Vec3* xb;
   double lim2;
 
-  [[nodiscard]] int operator()(std::size_t i) const {
+  void kick(std::size_t i) const {
     v[i] += h * (f[i] / m[i] + g);
     w[i] += (h / inertia[i]) * t[i];
+  }
+  /// Opening half kick and drift; returns 1 if particle i is now beyond skin/2 of its build position.
+  [[nodiscard]] int operator()(std::size_t i) const {
+    kick(i);
     x[i] += dt * v[i];
     dom.wrap(x[i]);
     if (!list_ok) return 0;
@@ -624,8 +629,6 @@ bool System::compute_forces(bool kick, bool drift) {
   const std::uint32_t always = wall_always_;
   const auto ni = static_cast<std::int64_t>(n);
   const std::size_t* split = row_split_.data();
-  const double h = 0.5 * dt_;
-  const Vec3 gravity = cfg_.gravity;
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
   {
@@ -688,8 +691,7 @@ bool System::compute_forces(bool kick, bool drift) {
       p_.force[i] = f;
       p_.torque[i] = tq;
       if (kick) {
-        p_.velocity[i] += h * (p_.force[i] / p_.mass[i] + gravity);
-        p_.angular_velocity[i] += (h / p_.inertia[i]) * p_.torque[i];
+        drift_one.kick(i);
         if (drift) moved |= drift_one(i);
       }
     }
