@@ -284,8 +284,7 @@ int cmd_run(const std::map<std::string, std::string>& o) {
     while (s.time() < t_phys - 0.5 * s.dt()) {
       // Whole steps up to one short of the next frame (or the end), then single steps: the
       // frames fall on the same steps as with one step() call per step.
-      const double t_next = std::min(next, t_phys);
-      run_steps(std::max(1L, std::lround((t_next - s.time()) / s.dt()) - 1));
+      run_steps(std::max<long>(1, s.steps_until(std::min(next, t_phys)) - 1));
       if (s.time() >= next - 0.5 * s.dt()) {
         prof.add(to_frame(s));
         ++frames;

@@ -785,6 +785,12 @@ void System::run_until(double t) {
   advance(steps);
 }
 
+std::int64_t System::steps_until(double t) const {
+  const double k = std::ceil((t - 0.5 * dt_ - time_) / dt_);
+  if (!(k > 0.0)) return 0;
+  return k > 1e9 ? 1000000000 : static_cast<std::int64_t>(k);
+}
+
 void System::rebuild_neighbours_now(bool sort) {
   if (!prepared_) prepare();
   rebuild_neighbours(sort);

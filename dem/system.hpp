@@ -94,6 +94,9 @@ class System {
   void advance(std::int64_t n);
   /// Advance to time t (whole steps).
   void run_until(double t);
+  /// Whole steps until time() + dt/2 >= t first holds (the test a driver loop applies to its
+  /// events: frames, checkpoints, stops); 0 if it holds now, at most 1e9.
+  [[nodiscard]] std::int64_t steps_until(double t) const;
 
   // ---- access -------------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const { return p_; }

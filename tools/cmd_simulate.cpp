@@ -282,11 +282,8 @@ int run_drum(const SimulateOptions& options) {
     writer->append(snapshot(sys, meta));  // a run from a bed: its first frame is the bed
     next_frame += o.frame_interval;
   }
-  // Steps until `time + dt/2 >= t` first holds (the loop's own test of each event), at least 1.
-  const auto steps_to = [&](double t) -> long long {
-    const double k = std::ceil((t - 0.5 * sys.dt() - sys.time()) / sys.dt());
-    return k < 1.0 ? 1 : (k > 1e9 ? 1000000000LL : static_cast<long long>(k));
-  };
+  // Steps until the loop's own test of an event (`time + dt/2 >= t`) holds, at least 1.
+  const auto steps_to = [&](double t) { return std::max<long long>(1, sys.steps_until(t)); };
   long long since_progress = 256;
   while (sys.time() + 0.5 * sys.dt() < t_end) {
     maybe_save_bed();
