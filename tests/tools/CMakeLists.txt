@@ -9,7 +9,8 @@ target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
-gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30)
+# Waiting OpenMP threads sleep: ctest -j2 runs two tests on the 2 cores (tests/dem/engine_tests.cmake).
+gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 
 # The README's main job, short: every output present and well formed (needs gnuplot).
 add_test(NAME tools.main_job_smoke
