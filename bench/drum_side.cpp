@@ -251,9 +251,10 @@ int cmd_run(const std::map<std::string, std::string>& o) {
   run_steps(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   std::printf(
-      "flowlayer: %.0f particles, %ld steps (after %ld warm-up) of dt = %.4g s at %g rpm, %d thread(s): "
+      "flowlayer: %.0f particles, %ld steps (after %ld warm-up) of dt = %.4g s at %g rpm, %d thread(s), %s pair "
+      "kernel: "
       "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds, %zu listed pairs, %zu pair + %zu wall contacts)\n",
-      n, steps, warmup, s.dt(), p.rpm, threads, wall, n * static_cast<double>(steps) / wall,
+      n, steps, warmup, s.dt(), p.rpm, threads, s.pair_kernel(), wall, n * static_cast<double>(steps) / wall,
       s.neighbour_builds() - builds0, s.neighbour_pairs(), s.last_stats().pair_contacts, s.last_stats().wall_contacts);
   {
     // FNV-1a of the final positions, velocities and spins: equal hashes = bit-identical runs.

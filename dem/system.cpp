@@ -1,15 +1,20 @@
 #include "dem/system.hpp"
 
+#include "dem/pair_kernel_simd.hpp"
 #include "dem/timestep.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 
 namespace fl::dem {
 
@@ -19,6 +24,7 @@ System::System(SystemConfig config) : cfg_(std::move(config)) {
   if (!(cfg_.skin_fraction > 0.0 && std::isfinite(cfg_.skin_fraction)))
     throw std::invalid_argument("system: skin_fraction = " + std::to_string(cfg_.skin_fraction) + " (need > 0)");
   if (cfg_.threads < 0) throw std::invalid_argument("system: threads = " + std::to_string(cfg_.threads));
+  if (const char* e = std::getenv("FLOWLAYER_SIMD"); e != nullptr && std::strcmp(e, "0") == 0) cfg_.simd = false;
 }
 
 int System::add_material(const Material& m) {
@@ -389,17 +395,72 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
 
 using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, detail::ForceTorque*);
 
-/// The paper's law and the LIGGGHTS-parity law get specialised kernels; any other option set
-/// runs the generic one (same results, option branches at run time).
+// The AVX2 kernel reads the particle and pair arrays as flat doubles.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && alignof(Vec3) == alignof(double));
+static_assert(sizeof(ContactState) == 6 * sizeof(double) && std::is_standard_layout_v<ContactState>);
+static_assert(sizeof(detail::ForceTorque) == 6 * sizeof(double));
+static_assert(sizeof(detail::PairGeometry) == 3 * sizeof(double));
+static_assert(sizeof(PairConstants) == 5 * sizeof(double) && offsetof(PairConstants, mu_r) == 4 * sizeof(double));
+
+/// The AVX2 kernel for rows [r0, r1) (non-periodic domains; see pair_kernel_simd.hpp).
+template <simd::Law kLaw>
+KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_t r0, std::size_t r1,
+                            detail::ForceTorque* B) {
+  simd::PairRowsFlat f;
+  f.n = a.n;
+  f.pj = a.pj;
+  f.off = a.off;
+  f.dt = a.dt;
+  f.x = reinterpret_cast<const double*>(a.x);
+  f.v = reinterpret_cast<const double*>(a.v);
+  f.w = reinterpret_cast<const double*>(a.w);
+  f.rad = a.rad;
+  f.mat = a.mat;
+  f.pc = reinterpret_cast<const double*>(a.pc);
+  f.nm = a.nm;
+  f.geo = reinterpret_cast<const double*>(a.geo);
+  f.state = reinterpret_cast<double*>(a.state);
+  f.touch = a.touch;
+  f.lambda_r = law.lambda_r;
+  f.eta_r = law.eta_r;
+  const simd::KernelStats s = simd::pair_rows_avx2(kLaw, f, r0, r1, reinterpret_cast<double*>(B));
+  KernelResult res;
+  res.contacts = s.contacts;
+  if (s.q_max > 0.0) {
+    res.stiff.q = s.q_max;
+    res.stiff.i = static_cast<std::uint32_t>(std::upper_bound(a.off, a.off + a.n + 1, s.k_max) - a.off - 1);
+    res.stiff.j = a.pj[s.k_max];
+  }
+  return res;
+}
+
+/// The paper's law and the LIGGGHTS-parity law get specialised kernels (in a non-periodic
+/// domain the AVX2 one where the CPU has it and `simd` is on); any other option set runs the
+/// generic one (same results, option branches at run time).
+bool paper_law(const ContactLaw& l) {
+  return l.attractive_normal && l.tangential_damping && l.rolling == RollingModel::C && l.history_keep_magnitude &&
+         l.rolling_stiffness == RollingStiffness::Paper;
+}
+bool parity_law(const ContactLaw& l) {
+  return l.attractive_normal && l.tangential_damping && l.rolling == RollingModel::C && !l.history_keep_magnitude &&
+         l.rolling_stiffness == RollingStiffness::Epsd2;
+}
+bool use_vector_kernel(const ContactLaw& l, bool periodic, bool simd) {
+  return !periodic && simd && (paper_law(l) || parity_law(l)) && simd::simd_kernel_available();
+}
+
 template <bool kPeriodic>
-PairKernel select_pair_kernel(const ContactLaw& l) {
+PairKernel select_pair_kernel(const ContactLaw& l, bool simd) {
   using RM = RollingModel;
   using RS = RollingStiffness;
+  const bool vector = use_vector_kernel(l, kPeriodic, simd);
   if (l.attractive_normal && l.tangential_damping && l.rolling == RM::C) {
     if (l.history_keep_magnitude && l.rolling_stiffness == RS::Paper)
-      return &pair_rows<kPeriodic, true, true, true, true, RM::C, RS::Paper>;
+      return vector ? &pair_rows_simd<simd::Law::Paper>
+                    : &pair_rows<kPeriodic, true, true, true, true, RM::C, RS::Paper>;
     if (!l.history_keep_magnitude && l.rolling_stiffness == RS::Epsd2)
-      return &pair_rows<kPeriodic, true, true, true, false, RM::C, RS::Epsd2>;
+      return vector ? &pair_rows_simd<simd::Law::Epsd2>
+                    : &pair_rows<kPeriodic, true, true, true, false, RM::C, RS::Epsd2>;
   }
   return &pair_rows<kPeriodic, false, true, true, true, RM::C, RS::Paper>;
 }
@@ -610,7 +671,7 @@ bool System::compute_forces(bool kick, bool drift) {
 
   PairRows rows{n, pj, off, dom, dt, x, v, w, rad, mat, pair_constants_.data(), nm, pgeo, state, touch};
   const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
-  const auto kernel = periodic ? select_pair_kernel<true>(law) : select_pair_kernel<false>(law);
+  const auto kernel = periodic ? select_pair_kernel<true>(law, cfg_.simd) : select_pair_kernel<false>(law, cfg_.simd);
 
   if (thread_stiff_.size() < 2 * static_cast<std::size_t>(nthreads))
     thread_stiff_.resize(2 * static_cast<std::size_t>(nthreads));
@@ -711,6 +772,11 @@ bool System::compute_forces(bool kick, bool drift) {
     }
   }
   return moved != 0 || (drift && !drift_one.list_ok);
+}
+
+const char* System::pair_kernel() const {
+  const Domain& d = cfg_.domain;
+  return use_vector_kernel(cfg_.law, d.periodic[0] || d.periodic[1] || d.periodic[2], cfg_.simd) ? "avx2" : "scalar";
 }
 
 std::string System::describe_resolution() const {

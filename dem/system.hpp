@@ -31,6 +31,10 @@ struct SystemConfig {
   /// check_stable() fails when a particle moves faster [m/s] (a setup sets a bound well above
   /// its physical speeds; an ejected particle is the signature of a time step too coarse).
   double max_speed = HUGE_VAL;
+  /// Use the AVX2 pair kernel where the CPU has it (four contacts per instruction, the same
+  /// bits as the scalar kernel; dem/pair_kernel_simd.hpp). The environment variable
+  /// FLOWLAYER_SIMD=0 turns it off for every System of a process (for A/B timings).
+  bool simd = true;
 };
 
 namespace detail {
@@ -126,6 +130,11 @@ class System {
   /// "stiffest contact so far: omega_n dt = ... at t = ... (particle ... on wall '...'), stable
   /// below about ..." for messages.
   [[nodiscard]] std::string describe_resolution() const;
+  /// The pair kernel the force loop runs: "avx2" (four contacts per instruction) or "scalar";
+  /// both give the same bits (see SystemConfig::simd).
+  [[nodiscard]] const char* pair_kernel() const;
+  /// Switch the AVX2 pair kernel on or off (SystemConfig::simd) between steps.
+  void set_simd(bool on) { cfg_.simd = on; }
   [[nodiscard]] std::size_t neighbour_builds() const { return nlist_.builds(); }
   [[nodiscard]] std::size_t neighbour_pairs() const { return nlist_.pair_count(); }
   [[nodiscard]] double kinetic_energy() const;

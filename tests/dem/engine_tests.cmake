@@ -5,6 +5,7 @@ add_executable(test_engine
   ${CMAKE_CURRENT_SOURCE_DIR}/test_factory.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/test_state.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/test_resolution.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_simd_kernel.cpp
 )
 target_link_libraries(test_engine PRIVATE flowlayer_dem GTest::gtest_main flowlayer_warnings)
 # `ctest -j2` runs two tests at once on the 2-core machines; two 2-thread tests together with

@@ -1,0 +1,356 @@
+// flowlayer DEM — the AVX2 pair kernel (see pair_kernel_simd.hpp). Built with -mavx2
+// -mno-fma -ffp-contract=off (dem/CMakeLists.txt): every lane does the scalar kernel's IEEE
+// operations in its order. Nothing here is an inline function shared with other translation
+// units (no Eigen, no standard-library templates): all helpers have internal linkage.
+#include "dem/pair_kernel_simd.hpp"
+
+#if defined(FLOWLAYER_HAVE_AVX2_KERNEL)
+#include <immintrin.h>
+
+#include <cstring>
+
+namespace fl::dem::simd {
+namespace {
+
+// ---- four lanes of doubles -----------------------------------------------------------------
+struct D {
+  __m256d v;
+};
+using Mask = __m256d;
+
+[[gnu::always_inline]] inline D operator+(D a, D b) { return {_mm256_add_pd(a.v, b.v)}; }
+[[gnu::always_inline]] inline D operator-(D a, D b) { return {_mm256_sub_pd(a.v, b.v)}; }
+[[gnu::always_inline]] inline D operator*(D a, D b) { return {_mm256_mul_pd(a.v, b.v)}; }
+[[gnu::always_inline]] inline D operator/(D a, D b) { return {_mm256_div_pd(a.v, b.v)}; }
+[[gnu::always_inline]] inline D operator-(D a) { return {_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))}; }
+[[gnu::always_inline]] inline D sqrt4(D a) { return {_mm256_sqrt_pd(a.v)}; }
+[[gnu::always_inline]] inline D bc(double s) { return {_mm256_set1_pd(s)}; }
+[[gnu::always_inline]] inline Mask gt(D a, D b) { return _mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ); }
+/// m ? a : b per lane.
+[[gnu::always_inline]] inline D sel(Mask m, D a, D b) { return {_mm256_blendv_pd(b.v, a.v, m)}; }
+
+struct V {  ///< three components, four lanes each
+  D x, y, z;
+};
+[[gnu::always_inline]] inline V operator+(const V& a, const V& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+[[gnu::always_inline]] inline V operator-(const V& a, const V& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+[[gnu::always_inline]] inline V operator*(D s, const V& a) { return {s * a.x, s * a.y, s * a.z}; }
+[[gnu::always_inline]] inline V operator-(const V& a) { return {-a.x, -a.y, -a.z}; }
+/// Eigen's order for a 3-vector: (x + y) + z.
+[[gnu::always_inline]] inline D dot(const V& a, const V& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+[[gnu::always_inline]] inline V cross(const V& a, const V& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+[[gnu::always_inline]] inline V sel(Mask m, const V& a, const V& b) {
+  return {sel(m, a.x, b.x), sel(m, a.y, b.y), sel(m, a.z, b.z)};
+}
+[[gnu::always_inline]] inline V bc3(const double* p) { return {bc(p[0]), bc(p[1]), bc(p[2])}; }
+
+// ---- moving rows of four lanes in and out ----------------------------------------------------
+/// Transpose a 4x4 block of doubles: rows r0..r3 in, columns out (its own inverse).
+[[gnu::always_inline]] inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // a0 a1 c0 c1
+  const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // b0 b1 d0 d1
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3);  // a2 a3 c2 c3
+  const __m256d t3 = _mm256_unpackhi_pd(r2, r3);  // b2 b3 d2 d3
+  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+/// Three consecutive doubles (the fourth lane zero; never reads past them).
+[[gnu::always_inline]] inline __m256d load3(const double* p) {
+  return _mm256_maskload_pd(p, _mm256_set_epi64x(0, -1, -1, -1));
+}
+
+/// Vec3 number idx[l] of `base` into lane l.
+[[gnu::always_inline]] inline V gather3(const double* base, const std::uint32_t* idx) {
+  __m256d r0 = load3(base + 3 * static_cast<std::size_t>(idx[0]));
+  __m256d r1 = load3(base + 3 * static_cast<std::size_t>(idx[1]));
+  __m256d r2 = load3(base + 3 * static_cast<std::size_t>(idx[2]));
+  __m256d r3 = load3(base + 3 * static_cast<std::size_t>(idx[3]));
+  transpose4(r0, r1, r2, r3);
+  return {{r0}, {r1}, {r2}};
+}
+
+[[gnu::always_inline]] inline D gather1(const double* base, const std::uint32_t* idx, std::size_t stride,
+                                        std::size_t field) {
+  return {_mm256_set_pd(base[stride * idx[3] + field], base[stride * idx[2] + field], base[stride * idx[1] + field],
+                        base[stride * idx[0] + field])};
+}
+
+/// Six doubles per entry (x y z | u v w: ContactState, ForceTorque) as two vectors of lanes.
+struct Six {
+  V a, b;
+};
+[[gnu::always_inline]] inline Six load6(const double* base, const std::uint32_t* idx) {
+  const double* p0 = base + 6 * static_cast<std::size_t>(idx[0]);
+  const double* p1 = base + 6 * static_cast<std::size_t>(idx[1]);
+  const double* p2 = base + 6 * static_cast<std::size_t>(idx[2]);
+  const double* p3 = base + 6 * static_cast<std::size_t>(idx[3]);
+  __m256d r0 = _mm256_loadu_pd(p0), r1 = _mm256_loadu_pd(p1), r2 = _mm256_loadu_pd(p2), r3 = _mm256_loadu_pd(p3);
+  transpose4(r0, r1, r2, r3);  // columns: a.x a.y a.z b.x
+  const __m256d q02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p0 + 4)), _mm_loadu_pd(p2 + 4), 1);
+  const __m256d q13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p1 + 4)), _mm_loadu_pd(p3 + 4), 1);
+  return {{{r0}, {r1}, {r2}}, {{r3}, {_mm256_unpacklo_pd(q02, q13)}, {_mm256_unpackhi_pd(q02, q13)}}};
+}
+/// The first `count` lanes of s back to their entries (the same layout as load6).
+[[gnu::always_inline]] inline void store6(double* base, const std::uint32_t* idx, const Six& s, unsigned count) {
+  __m256d r0 = s.a.x.v, r1 = s.a.y.v, r2 = s.a.z.v, r3 = s.b.x.v;
+  transpose4(r0, r1, r2, r3);
+  const __m256d q02 = _mm256_unpacklo_pd(s.b.y.v, s.b.z.v);  // y0 z0 y2 z2
+  const __m256d q13 = _mm256_unpackhi_pd(s.b.y.v, s.b.z.v);  // y1 z1 y3 z3
+  const __m256d rows[4] = {r0, r1, r2, r3};
+  const __m128d tails[4] = {_mm256_castpd256_pd128(q02), _mm256_castpd256_pd128(q13), _mm256_extractf128_pd(q02, 1),
+                            _mm256_extractf128_pd(q13, 1)};
+  for (unsigned l = 0; l < count; ++l) {
+    double* p = base + 6 * static_cast<std::size_t>(idx[l]);
+    _mm256_storeu_pd(p, rows[l]);
+    _mm_storeu_pd(p + 4, tails[l]);
+  }
+}
+
+// ---- the law -------------------------------------------------------------------------------
+struct Constants {  ///< PairConstants per lane
+  D E, G, beta, mu_s, mu_r;
+};
+
+struct Scalars {  ///< what every lane shares
+  D dt, lambda_r, two_eta;
+  Constants single;  ///< the pair constants when there is one material
+};
+
+/// The law for four contacts (pairs kk[l] = (ii[l], jj[l]); lanes from `count` on are copies,
+/// computed and dropped), their histories stored, their forces and torques added to B lane
+/// by lane: in the list's order, as the scalar kernel adds them.
+template <bool kEpsd2>
+[[gnu::always_inline]] inline void law4(const PairRowsFlat& a, const Scalars& sc, const std::uint32_t* kk,
+                                        const std::uint32_t* il, const std::uint32_t* jl, unsigned count, double* B,
+                                        KernelStats& out) {
+  constexpr double two_sqrt_5_6 = 1.8257418583505538;  // 2 sqrt(5/6), as contact.hpp
+  const D zero = bc(0.0), half = bc(0.5);
+  const D dt = sc.dt;
+  // Geometry: n from j to i, overlap, lever arms, relative velocities at the contact.
+  const V xi = gather3(a.x, il), xj = gather3(a.x, jl);
+  const V d = xi - xj;
+  const D dist2 = dot(d, d);
+  const D ri = gather1(a.rad, il, 1, 0), rj = gather1(a.rad, jl, 1, 0);
+  const D rsum = ri + rj;
+  const D dist = sqrt4(dist2);
+  const V n{d.x / dist, d.y / dist, d.z / dist};
+  const D delta = rsum - dist;
+  const D R = gather1(a.geo, kk, 3, 0), Ms = gather1(a.geo, kk, 3, 1), Ir = gather1(a.geo, kk, 3, 2);
+  const D arm_i = ri - half * delta;
+  const D arm_j = rj - half * delta;
+  const V vi = gather3(a.v, il), vj = gather3(a.v, jl);
+  const V wi = gather3(a.w, il), wj = gather3(a.w, jl);
+  const V v_rel = (vi - vj) - cross(arm_i * wi + arm_j * wj, n);
+  const V w_rel = wi - wj;
+  Constants c = sc.single;
+  if (a.nm != 1) {
+    std::uint32_t ml[4];
+    for (int l = 0; l < 4; ++l)
+      ml[l] = static_cast<std::uint32_t>(a.mat[il[l]]) * static_cast<std::uint32_t>(a.nm) +
+              static_cast<std::uint32_t>(a.mat[jl[l]]);
+    c = {gather1(a.pc, ml, 5, 0), gather1(a.pc, ml, 5, 1), gather1(a.pc, ml, 5, 2), gather1(a.pc, ml, 5, 3),
+         gather1(a.pc, ml, 5, 4)};
+  }
+  const Six st = load6(a.state, kk);
+
+  // Normal: eqs. 2, 8, 3.
+  const D sqrt_Rd = sqrt4(R * delta);
+  const D k_n = (bc(2.0) * c.E) * sqrt_Rd;
+  const D fn_elastic = ((bc(4.0 / 3.0) * c.E) * sqrt_Rd) * delta;
+  const D v_n = dot(v_rel, n);
+  const D damp = bc(two_sqrt_5_6) * c.beta;
+  const D fn = fn_elastic - (damp * sqrt4(k_n * Ms)) * v_n;
+  const D fn_pos = sel(gt(fn, zero), fn, zero);
+
+  // Tangential: eqs. 9, 5, 6.
+  const D k_t = (bc(8.0) * c.G) * sqrt_Rd;
+  const V v_t = v_rel - v_n * n;
+  const V s0 = st.a;
+  const D s_old2 = dot(s0, s0);
+  const V s_proj = s0 - dot(s0, n) * n;
+  V s1;
+  if constexpr (kEpsd2) {
+    s1 = sel(gt(s_old2, zero), s_proj, s0);
+  } else {
+    const D s_new2 = dot(s_proj, s_proj);
+    const V s_kept = sel(gt(s_new2, zero), sqrt4(s_old2 / s_new2) * s_proj, s_proj);
+    s1 = sel(gt(s_old2, zero), s_kept, s0);
+  }
+  const V s2 = s1 + dt * v_t;
+  const V f_spring = (-k_t) * s2;
+  const D f_cap = c.mu_s * fn_pos;
+  const D f_cap2 = f_cap * f_cap;
+  const D f_spring2 = dot(f_spring, f_spring);
+  const Mask sliding = gt(f_spring2, f_cap2);
+  // Sliding: on the cap, history truncated; sticking: damped, scaled onto the cap if over.
+  const V f_slide = (f_cap / sqrt4(f_spring2)) * f_spring;
+  const V s_slide{(-f_slide.x) / k_t, (-f_slide.y) / k_t, (-f_slide.z) / k_t};
+  const V f_damped = f_spring - (damp * sqrt4(k_t * Ms)) * v_t;
+  const D f_tot2 = dot(f_damped, f_damped);
+  const V f_stick = sel(gt(f_tot2, f_cap2), (f_cap / sqrt4(f_tot2)) * f_damped, f_damped);
+  const V f_t = sel(sliding, f_slide, f_stick);
+  const V shear = sel(sliding, s_slide, s2);
+
+  const V force{fn * n.x + f_t.x, fn * n.y + f_t.y, fn * n.z + f_t.z};
+  V torque_i = cross((-arm_i) * n, f_t);
+  V torque_j = cross((-arm_j) * n, f_t);
+
+  // Rolling resistance, model C (eqs. 10-13), where mu_r > 0.
+  const Mask rolling = gt(c.mu_r, zero);
+  const V w_r = w_rel - dot(w_rel, n) * n;
+  const D m_max = (c.mu_r * R) * fn_pos;
+  D k_r;
+  if constexpr (kEpsd2) {
+    k_r = (k_t * R) * R;
+  } else {
+    k_r = ((((sc.lambda_r * k_n) * c.mu_r) * c.mu_r) * R) * R;
+  }
+  const V m0 = st.b;
+  V m_k = m0 - dot(m0, n) * n;
+  m_k = m_k - (k_r * dt) * w_r;
+  const D mk2 = dot(m_k, m_k);
+  const Mask at_limit = gt(mk2, m_max * m_max);
+  const V m_capped = (m_max / sqrt4(mk2)) * m_k;
+  V m_free = m_k;
+  if constexpr (!kEpsd2) m_free = m_k - (sc.two_eta * sqrt4(Ir * k_r)) * w_r;
+  const V m_r = sel(at_limit, m_capped, m_free);
+  const V roll = sel(rolling, sel(at_limit, m_capped, m_k), m0);
+  torque_i = sel(rolling, torque_i + m_r, torque_i);
+  torque_j = sel(rolling, torque_j - m_r, torque_j);
+
+  store6(a.state, kk, Six{shear, roll}, count);
+
+  // The stiffest contact, lane by lane in the list's order (as the scalar kernel).
+  alignas(32) double kn_l[4], ms_l[4];
+  _mm256_store_pd(kn_l, k_n.v);
+  _mm256_store_pd(ms_l, Ms.v);
+  for (unsigned l = 0; l < count; ++l) {
+    if (kn_l[l] > out.q_max * ms_l[l]) {
+      out.q_max = kn_l[l] / ms_l[l];
+      out.k_max = kk[l];
+    }
+  }
+  // Sums in the list's order: i gets +force, +torque_i; j gets -force, +torque_j (b - f is
+  // b + (-f) in IEEE arithmetic: the scalar kernel's B[j].f -= force).
+  __m256d fi_rows[4] = {force.x.v, force.y.v, force.z.v, torque_i.x.v};
+  transpose4(fi_rows[0], fi_rows[1], fi_rows[2], fi_rows[3]);
+  const __m256d ti02 = _mm256_unpacklo_pd(torque_i.y.v, torque_i.z.v);
+  const __m256d ti13 = _mm256_unpackhi_pd(torque_i.y.v, torque_i.z.v);
+  const __m128d ti_tail[4] = {_mm256_castpd256_pd128(ti02), _mm256_castpd256_pd128(ti13),
+                              _mm256_extractf128_pd(ti02, 1), _mm256_extractf128_pd(ti13, 1)};
+  __m256d fj_rows[4] = {(-force.x).v, (-force.y).v, (-force.z).v, torque_j.x.v};
+  transpose4(fj_rows[0], fj_rows[1], fj_rows[2], fj_rows[3]);
+  const __m256d tj02 = _mm256_unpacklo_pd(torque_j.y.v, torque_j.z.v);
+  const __m256d tj13 = _mm256_unpackhi_pd(torque_j.y.v, torque_j.z.v);
+  const __m128d tj_tail[4] = {_mm256_castpd256_pd128(tj02), _mm256_castpd256_pd128(tj13),
+                              _mm256_extractf128_pd(tj02, 1), _mm256_extractf128_pd(tj13, 1)};
+  for (unsigned l = 0; l < count; ++l) {
+    double* Bi = B + 6 * static_cast<std::size_t>(il[l]);
+    _mm256_storeu_pd(Bi, _mm256_add_pd(_mm256_loadu_pd(Bi), fi_rows[l]));
+    _mm_storeu_pd(Bi + 4, _mm_add_pd(_mm_loadu_pd(Bi + 4), ti_tail[l]));
+    double* Bj = B + 6 * static_cast<std::size_t>(jl[l]);
+    _mm256_storeu_pd(Bj, _mm256_add_pd(_mm256_loadu_pd(Bj), fj_rows[l]));
+    _mm_storeu_pd(Bj + 4, _mm_add_pd(_mm_loadu_pd(Bj + 4), tj_tail[l]));
+  }
+}
+
+/// The rows of one thread: the contact test of every listed pair as the scalar kernel (same
+/// arithmetic, same history reset), the pairs in contact queued across rows in the list's
+/// order, the law four queued contacts at a time.
+template <bool kEpsd2>
+KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B) {
+  const std::uint32_t* pj = a.pj;
+  const std::uint32_t* off = a.off;
+  const double* x = a.x;
+  const double* rad = a.rad;
+  std::uint8_t* touch = a.touch;
+  double* state = a.state;
+  KernelStats out;
+  if (a.n > r0) std::memset(B + 6 * r0, 0, 6 * (a.n - r0) * sizeof(double));
+  Scalars sc{bc(a.dt), bc(a.lambda_r), bc(2.0 * a.eta_r), {}};
+  if (a.nm == 1) sc.single = {bc(a.pc[0]), bc(a.pc[1]), bc(a.pc[2]), bc(a.pc[3]), bc(a.pc[4])};
+
+  constexpr std::uint32_t kChunk = 64;          // listed pairs tested between queue checks
+  constexpr std::uint32_t kQueue = 2 * kChunk;  // queued contacts (>= kChunk + 3, and + 4 of padding)
+  alignas(32) std::uint32_t qk[kQueue + 4], qi[kQueue + 4], qj[kQueue + 4];
+  std::uint32_t m = 0;
+  // The law over the queue's whole groups of four (with `all`, also the last, padded one);
+  // what is left moves to the queue's front.
+  const auto drain = [&](bool all) {
+    std::uint32_t h = 0;
+    for (; h + 4 <= m; h += 4) law4<kEpsd2>(a, sc, qk + h, qi + h, qj + h, 4, B, out);
+    if (all && h < m) {
+      const std::uint32_t count = m - h;
+      for (std::uint32_t q = m; q < h + 4; ++q) {
+        qk[q] = qk[m - 1];
+        qi[q] = qi[m - 1];
+        qj[q] = qj[m - 1];
+      }
+      law4<kEpsd2>(a, sc, qk + h, qi + h, qj + h, count, B, out);
+      h = m;
+    }
+    for (std::uint32_t q = h; q < m; ++q) {
+      qk[q - h] = qk[q];
+      qi[q - h] = qi[q];
+      qj[q - h] = qj[q];
+    }
+    m -= h;
+  };
+  for (std::size_t i = r0; i < r1; ++i) {
+    const std::uint32_t k0 = off[i], k1 = off[i + 1];
+    if (k0 == k1) continue;
+    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+    const double ri = rad[i];
+    const auto iu = static_cast<std::uint32_t>(i);
+    for (std::uint32_t kc = k0; kc < k1; kc += kChunk) {
+      const std::uint32_t ke = k1 - kc < kChunk ? k1 : kc + kChunk;
+      if (m + (ke - kc) > kQueue) drain(false);
+      std::uint32_t found = 0;
+      for (std::uint32_t k = kc; k < ke; ++k) {
+        const std::uint32_t j = pj[k];
+        const double* xj = x + 3 * static_cast<std::size_t>(j);
+        const double d0 = xi0 - xj[0], d1 = xi1 - xj[1], d2 = xi2 - xj[2];
+        const double rsum = ri + rad[j];
+        const double dist2 = (d0 * d0 + d1 * d1) + d2 * d2;
+        const bool in = dist2 < rsum * rsum;
+        if (touch[k] && !in) {
+          double* s = state + 6 * static_cast<std::size_t>(k);
+          for (int q = 0; q < 6; ++q) s[q] = 0.0;
+        }
+        touch[k] = in ? 1 : 0;
+        qk[m + found] = k;
+        qi[m + found] = iu;
+        qj[m + found] = j;
+        found += in ? 1u : 0u;
+      }
+      m += found;
+      out.contacts += found;
+    }
+  }
+  drain(true);
+  return out;
+}
+
+}  // namespace
+
+bool simd_kernel_available() { return __builtin_cpu_supports("avx2") != 0; }
+
+KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B) {
+  return law == Law::Epsd2 ? rows<true>(a, r0, r1, B) : rows<false>(a, r0, r1, B);
+}
+
+}  // namespace fl::dem::simd
+
+#else  // no AVX2 kernel in this build
+
+namespace fl::dem::simd {
+bool simd_kernel_available() { return false; }
+KernelStats pair_rows_avx2(Law, const PairRowsFlat&, std::size_t, std::size_t, double*) { return {}; }
+}  // namespace fl::dem::simd
+
+#endif

@@ -1,0 +1,137 @@
+// The AVX2 pair kernel against the scalar one: the same bits for positions, velocities, spins
+// and contact histories, with the paper's law in the rotating drum (1 and 2 threads, across
+// neighbour rebuilds) and with the LIGGGHTS-parity law in a two-material heap where one
+// material pair has no rolling friction and fast impacts make contacts slide. The reference
+// is the scalar kernel, the one the contact-law tests check against analytical solutions.
+#include "dem/pair_kernel_simd.hpp"
+#include "dem/setups/drum.hpp"
+#include "dem/state.hpp"
+#include "dem/system.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace fl::dem;
+
+namespace {
+
+std::vector<double> flatten(const System& s) {
+  std::vector<double> out;
+  const auto& p = s.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out.push_back(static_cast<double>(p.id[i]));
+    for (int k = 0; k < 3; ++k) out.push_back(p.position[i][k]);
+    for (int k = 0; k < 3; ++k) out.push_back(p.velocity[i][k]);
+    for (int k = 0; k < 3; ++k) out.push_back(p.angular_velocity[i][k]);
+  }
+  for (const auto& c : s.pair_history()) {
+    out.push_back(static_cast<double>(c.id_a));
+    out.push_back(static_cast<double>(c.id_b));
+    for (int k = 0; k < 3; ++k) out.push_back(c.state.shear[k]);
+    for (int k = 0; k < 3; ++k) out.push_back(c.state.roll_torque[k]);
+  }
+  out.push_back(s.time());
+  return out;
+}
+
+/// Index of the first differing double, or -1 when the two are bit-identical.
+long first_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::memcmp(&a[k], &b[k], sizeof(double)) != 0) return static_cast<long>(k);
+  return -1;
+}
+
+void check_drum(int threads) {
+  if (!simd::simd_kernel_available()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+  DrumParams p;
+  p.fill_mass = 0.0045;  // ~2100 particles: two threads when asked
+  p.fill_rate = 0.1;
+  p.fill_time = p.fill_mass / p.fill_rate;
+  p.settle_time = 0.1;
+  p.rotation_time = 0.03;
+  p.particle.shear_modulus = 3.3e6;
+  p.threads = threads;
+  p.seed = 11;
+  DrumSim a = build_drum(p);
+  while (a.system->time() < 0.15) {  // filled, landed, rotating from 0.145 s
+    if (!a.factory->done()) a.factory->insert_due(*a.system);
+    a.system->step();
+  }
+  const SystemState state = a.system->checkpoint();
+  DrumSim v = build_drum(p);
+  DrumSim s = build_drum(p);
+  v.system->restore(state, true);
+  s.system->restore(state, true);
+  s.system->set_simd(false);
+  EXPECT_STREQ(v.system->pair_kernel(), "avx2");
+  EXPECT_STREQ(s.system->pair_kernel(), "scalar");
+  const std::size_t builds0 = v.system->neighbour_builds();
+  v.system->advance(600);
+  s.system->advance(600);
+  ASSERT_GT(v.system->neighbour_builds(), builds0 + 1) << "the interval must cross neighbour rebuilds";
+  ASSERT_GT(v.system->last_stats().pair_contacts, 1000u);
+  EXPECT_EQ(first_difference(flatten(*v.system), flatten(*s.system)), -1)
+      << "the AVX2 kernel differs from the scalar one (threads = " << threads << ")";
+}
+
+}  // namespace
+
+TEST(SimdKernel, DrumWithThePapersLawIsBitIdenticalToTheScalarKernelWithOneThread) { check_drum(1); }
+
+TEST(SimdKernel, DrumWithThePapersLawIsBitIdenticalToTheScalarKernelWithTwoThreads) { check_drum(2); }
+
+TEST(SimdKernel, ParityLawTwoMaterialsSlidingAndNoRollingFrictionAreBitIdentical) {
+  if (!simd::simd_kernel_available()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+  const auto build = [](bool simd) {
+    SystemConfig cfg;
+    cfg.domain.lo = Vec3(-0.03, -0.03, -0.005);
+    cfg.domain.hi = Vec3(0.03, 0.03, 0.08);
+    cfg.law.history_keep_magnitude = false;  // LIGGGHTS' tangential history and epsd2
+    cfg.law.rolling_stiffness = RollingStiffness::Epsd2;
+    cfg.simd = simd;
+    cfg.threads = 1;
+    auto sys = std::make_unique<System>(cfg);
+    const int a = sys->add_material(Material{"A", 1047.0, 3.3e6, 0.227});
+    const int b = sys->add_material(Material{"B", 2500.0, 10e6, 0.3});
+    const int wall = sys->add_material(Material{"steel", 7900.0, 77e9, 0.29});
+    sys->set_interaction(a, a, Interaction{0.5, 0.5, 0.3});
+    sys->set_interaction(a, b, Interaction{0.4, 0.2, 0.0});  // no rolling friction: the law's mu_r = 0 lanes
+    sys->set_interaction(b, b, Interaction{0.7, 0.1, 0.1});  // low friction: contacts slide
+    for (const int m : {a, b}) sys->set_interaction(m, wall, Interaction{0.5, 0.4, 0.2});
+    sys->add_wall(Wall::plane("floor", Vec3::Zero(), Vec3::UnitZ(), wall));
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    // A jittered lattice (2 mm pitch, no overlaps) of mixed sizes thrown at the floor: impacts
+    // at ~1 m/s, spinning particles.
+    int k = 0;
+    for (int iz = 0; iz < 5; ++iz)
+      for (int iy = 0; iy < 15; ++iy)
+        for (int ix = 0; ix < 15; ++ix, ++k) {
+          const Vec3 x(-0.014 + 0.002 * ix + 1e-4 * u(rng), -0.014 + 0.002 * iy + 1e-4 * u(rng),
+                       0.002 + 0.002 * iz + 1e-4 * u(rng));
+          const double r = 0.0006 + 0.00015 * (1.0 + u(rng));
+          sys->add_particle(x, Vec3(0.3 * u(rng), 0.3 * u(rng), -1.0 + 0.3 * u(rng)), r, k % 3 == 0 ? b : a);
+        }
+    auto& w = sys->particles_mutable().angular_velocity;
+    for (auto& wi : w) wi = Vec3(200.0 * u(rng), 200.0 * u(rng), 200.0 * u(rng));
+    sys->set_timestep_fraction(0.3, 0.0006, a);
+    return sys;
+  };
+  auto v = build(true);
+  auto s = build(false);
+  EXPECT_STREQ(v->pair_kernel(), "avx2");
+  EXPECT_STREQ(s->pair_kernel(), "scalar");
+  std::size_t most = 0;
+  for (int block = 0; block < 60; ++block) {  // 0.06 s: the lattice lands and heaps
+    v->run_until(v->time() + 1e-3);
+    s->run_until(s->time() + 1e-3);
+    most = std::max(most, v->last_stats().pair_contacts);
+  }
+  ASSERT_GT(most, 600u) << "the heap must have formed (1125 particles)";
+  EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1) << "the AVX2 kernel differs from the scalar one";
+}
