@@ -259,13 +259,30 @@ template <bool kEpsd2>
   }
 }
 
-/// The rows of one thread: the contact test of every listed pair as the scalar kernel (same
-/// arithmetic, same history reset), the pairs in contact queued across rows in the list's
-/// order, the law four queued contacts at a time.
+/// For a 4-bit mask: the byte shuffle that packs the 32-bit lanes whose bit is set to the front.
+struct PackTable {
+  alignas(16) std::uint8_t shuffle[16][16];
+  PackTable() {
+    for (int mask = 0; mask < 16; ++mask) {
+      int out = 0;
+      for (int l = 0; l < 4; ++l) {
+        if (!(mask & (1 << l))) continue;
+        for (int b = 0; b < 4; ++b) shuffle[mask][4 * out + b] = static_cast<std::uint8_t>(4 * l + b);
+        ++out;
+      }
+      for (int b = 4 * out; b < 16; ++b) shuffle[mask][b] = 0x80;  // zero the rest
+    }
+  }
+};
+const PackTable kPack;
+
+/// The rows of one thread. First the contact test of every listed pair, four pairs at a time
+/// over the flat list (the scalar kernel's arithmetic and history reset); the pairs in contact
+/// are queued in the list's order, then the law runs four queued contacts at a time.
 template <bool kEpsd2>
 KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B) {
+  const std::uint32_t* pi = a.pi;
   const std::uint32_t* pj = a.pj;
-  const std::uint32_t* off = a.off;
   const double* x = a.x;
   const double* rad = a.rad;
   std::uint8_t* touch = a.touch;
@@ -275,8 +292,7 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* 
   Scalars sc{bc(a.dt), bc(a.lambda_r), bc(2.0 * a.eta_r), {}};
   if (a.nm == 1) sc.single = {bc(a.pc[0]), bc(a.pc[1]), bc(a.pc[2]), bc(a.pc[3]), bc(a.pc[4])};
 
-  constexpr std::uint32_t kChunk = 64;          // listed pairs tested between queue checks
-  constexpr std::uint32_t kQueue = 2 * kChunk;  // queued contacts (>= kChunk + 3, and + 4 of padding)
+  constexpr std::uint32_t kQueue = 128;  // queued contacts (a multiple of 4)
   alignas(32) std::uint32_t qk[kQueue + 4], qi[kQueue + 4], qj[kQueue + 4];
   std::uint32_t m = 0;
   // The law over the queue's whole groups of four (with `all`, also the last, padded one);
@@ -301,35 +317,55 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* 
     }
     m -= h;
   };
-  for (std::size_t i = r0; i < r1; ++i) {
-    const std::uint32_t k0 = off[i], k1 = off[i + 1];
-    if (k0 == k1) continue;
-    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
-    const double ri = rad[i];
-    const auto iu = static_cast<std::uint32_t>(i);
-    for (std::uint32_t kc = k0; kc < k1; kc += kChunk) {
-      const std::uint32_t ke = k1 - kc < kChunk ? k1 : kc + kChunk;
-      if (m + (ke - kc) > kQueue) drain(false);
-      std::uint32_t found = 0;
-      for (std::uint32_t k = kc; k < ke; ++k) {
-        const std::uint32_t j = pj[k];
-        const double* xj = x + 3 * static_cast<std::size_t>(j);
-        const double d0 = xi0 - xj[0], d1 = xi1 - xj[1], d2 = xi2 - xj[2];
-        const double rsum = ri + rad[j];
-        const double dist2 = (d0 * d0 + d1 * d1) + d2 * d2;
-        const bool in = dist2 < rsum * rsum;
-        if (touch[k] && !in) {
-          double* s = state + 6 * static_cast<std::size_t>(k);
-          for (int q = 0; q < 6; ++q) s[q] = 0.0;
-        }
-        touch[k] = in ? 1 : 0;
-        qk[m + found] = k;
-        qi[m + found] = iu;
-        qj[m + found] = j;
-        found += in ? 1u : 0u;
-      }
-      m += found;
-      out.contacts += found;
+  // A contact that ended drops its history (all six doubles zero).
+  const auto reset = [&](std::uint32_t k) {
+    double* st = state + 6 * static_cast<std::size_t>(k);
+    _mm256_storeu_pd(st, _mm256_setzero_pd());
+    _mm_storeu_pd(st + 4, _mm_setzero_pd());
+  };
+  const std::uint32_t kb = a.off[r0], ke = a.off[r1];
+  std::uint32_t k = kb;
+  for (; k + 4 <= ke; k += 4) {
+    if (m + 4 > kQueue) drain(false);
+    const V d = gather3(x, pi + k) - gather3(x, pj + k);
+    const D dist2 = dot(d, d);
+    const D rsum = gather1(rad, pi + k, 1, 0) + gather1(rad, pj + k, 1, 0);
+    const auto in = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(dist2.v, (rsum * rsum).v, _CMP_LT_OQ)));
+    std::uint32_t t4;  // the four touch flags (0 or 1 each)
+    std::memcpy(&t4, touch + k, 4);
+    const unsigned was = (t4 & 1u) | ((t4 >> 7) & 2u) | ((t4 >> 14) & 4u) | ((t4 >> 21) & 8u);
+    for (unsigned ended = was & ~in; ended != 0u; ended &= ended - 1u)
+      reset(k + static_cast<std::uint32_t>(__builtin_ctz(ended)));
+    const std::uint32_t t_new = (in & 1u) | ((in & 2u) << 7) | ((in & 4u) << 14) | ((in & 8u) << 21);
+    std::memcpy(touch + k, &t_new, 4);
+    const __m128i pack = _mm_load_si128(reinterpret_cast<const __m128i*>(kPack.shuffle[in]));
+    const __m128i kv = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), _mm_setr_epi32(0, 1, 2, 3));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(qk + m), _mm_shuffle_epi8(kv, pack));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(qi + m),
+                     _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(pi + k)), pack));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(qj + m),
+                     _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(pj + k)), pack));
+    const auto found = static_cast<std::uint32_t>(__builtin_popcount(in));
+    m += found;
+    out.contacts += found;
+  }
+  for (; k < ke; ++k) {  // the last listed pairs, one by one
+    if (m + 1 > kQueue) drain(false);
+    const std::uint32_t i = pi[k], j = pj[k];
+    const double* xi = x + 3 * static_cast<std::size_t>(i);
+    const double* xj = x + 3 * static_cast<std::size_t>(j);
+    const double d0 = xi[0] - xj[0], d1 = xi[1] - xj[1], d2 = xi[2] - xj[2];
+    const double rsum = rad[i] + rad[j];
+    const double dist2 = (d0 * d0 + d1 * d1) + d2 * d2;
+    const bool in = dist2 < rsum * rsum;
+    if (touch[k] && !in) reset(k);
+    touch[k] = in ? 1 : 0;
+    if (in) {
+      qk[m] = k;
+      qi[m] = i;
+      qj[m] = j;
+      ++m;
+      ++out.contacts;
     }
   }
   drain(true);

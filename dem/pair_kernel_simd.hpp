@@ -18,6 +18,7 @@ namespace fl::dem::simd {
 /// The rows of the half neighbour list, as flat arrays (non-periodic domains only).
 struct PairRowsFlat {
   std::size_t n = 0;                   ///< particles
+  const std::uint32_t* pi = nullptr;   ///< particle i of each listed pair (its row)
   const std::uint32_t* pj = nullptr;   ///< partner j of each listed pair
   const std::uint32_t* off = nullptr;  ///< row i's pairs are [off[i], off[i+1])
   double dt = 0.0;

@@ -264,6 +264,7 @@ bool wall_surface_is_static(const Wall& w) {
 /// Everything the pair loop reads (and the history it updates).
 struct PairRows {
   std::size_t n;
+  const std::uint32_t* pi;
   const std::uint32_t* pj;
   const std::uint32_t* off;
   Domain dom;
@@ -408,6 +409,7 @@ KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_
                             detail::ForceTorque* B) {
   simd::PairRowsFlat f;
   f.n = a.n;
+  f.pi = a.pi;
   f.pj = a.pj;
   f.off = a.off;
   f.dt = a.dt;
@@ -492,6 +494,20 @@ struct Drift {
   /// Opening half kick and drift; returns 1 if particle i is now beyond skin/2 of its build position.
   [[nodiscard]] int operator()(std::size_t i) const {
     kick(i);
+    return move(i);
+  }
+  /// The closing half kick of a step and the next step's opening half kick and drift: the two
+  /// kicks add the same increments (computed once: the same bits as two kick() calls).
+  [[nodiscard]] int kick_kick_drift(std::size_t i) const {
+    const Vec3 dv = h * (f[i] / m[i] + g);
+    const Vec3 dw = (h / inertia[i]) * t[i];
+    v[i] = (v[i] + dv) + dv;
+    w[i] = (w[i] + dw) + dw;
+    return move(i);
+  }
+
+ private:
+  [[nodiscard]] int move(std::size_t i) const {
     x[i] += dt * v[i];
     dom.wrap(x[i]);
     if (!list_ok) return 0;
@@ -669,7 +685,8 @@ bool System::compute_forces(bool kick, bool drift) {
     if (buf.size() < n) buf.resize(n);
   }
 
-  PairRows rows{n, pj, off, dom, dt, x, v, w, rad, mat, pair_constants_.data(), nm, pgeo, state, touch};
+  PairRows rows{n,   nlist_.pair_i().data(), pj, off,  dom,   dt,   x, v, w, rad,
+                mat, pair_constants_.data(), nm, pgeo, state, touch};
   const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
   const auto kernel = periodic ? select_pair_kernel<true>(law, cfg_.simd) : select_pair_kernel<false>(law, cfg_.simd);
 
@@ -752,8 +769,11 @@ bool System::compute_forces(bool kick, bool drift) {
       p_.force[i] = f;
       p_.torque[i] = tq;
       if (kick) {
-        drift_one.kick(i);
-        if (drift) moved |= drift_one(i);
+        if (drift) {
+          moved |= drift_one.kick_kick_drift(i);
+        } else {
+          drift_one.kick(i);
+        }
       }
     }
   }
