@@ -51,8 +51,9 @@ enum class Law {
 /// True if this build has the AVX2 kernel and the CPU runs it.
 bool simd_kernel_available();
 
-/// Rows [r0, r1) into the force/torque buffer B (6 doubles per particle: f xyz, t xyz), zeroed
-/// from row r0 on. Only call when simd_kernel_available().
-KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B);
+/// Rows [r0, r1) into the force/torque buffer B (6 doubles per particle: f xyz, t xyz), which
+/// they touch only in [r0, b_end) (zeroed first). Only call when simd_kernel_available().
+KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end,
+                           double* B);
 
 }  // namespace fl::dem::simd

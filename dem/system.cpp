@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -290,7 +291,7 @@ struct KernelResult {
 template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll,
           RollingStiffness kStiff>
 [[gnu::flatten]] KernelResult pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0,
-                                        std::size_t r1, detail::ForceTorque* B) {
+                                        std::size_t r1, std::size_t b_end, detail::ForceTorque* B) {
   ContactLaw law = runtime_law;
   if constexpr (kFixed) {
     law.attractive_normal = kAttractive;
@@ -311,7 +312,7 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
   std::size_t contacts = 0;
   double q_max = 0.0;
   std::uint32_t k_max = 0;
-  for (std::size_t i = r0; i < a.n; ++i) {
+  for (std::size_t i = r0; i < b_end; ++i) {
     B[i].f.setZero();
     B[i].t.setZero();
   }
@@ -394,7 +395,9 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
   return res;
 }
 
-using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, detail::ForceTorque*);
+/// Rows [r0, r1) into buffer B, which they touch only in [r0, b_end) (zeroed first).
+using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, std::size_t,
+                                    detail::ForceTorque*);
 
 // The AVX2 kernel reads the particle and pair arrays as flat doubles.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && alignof(Vec3) == alignof(double));
@@ -405,7 +408,7 @@ static_assert(sizeof(PairConstants) == 5 * sizeof(double) && offsetof(PairConsta
 
 /// The AVX2 kernel for rows [r0, r1) (non-periodic domains; see pair_kernel_simd.hpp).
 template <simd::Law kLaw>
-KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_t r0, std::size_t r1,
+KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_t r0, std::size_t r1, std::size_t b_end,
                             detail::ForceTorque* B) {
   simd::PairRowsFlat f;
   f.n = a.n;
@@ -425,7 +428,7 @@ KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_
   f.touch = a.touch;
   f.lambda_r = law.lambda_r;
   f.eta_r = law.eta_r;
-  const simd::KernelStats s = simd::pair_rows_avx2(kLaw, f, r0, r1, reinterpret_cast<double*>(B));
+  const simd::KernelStats s = simd::pair_rows_avx2(kLaw, f, r0, r1, b_end, reinterpret_cast<double*>(B));
   KernelResult res;
   res.contacts = s.contacts;
   if (s.q_max > 0.0) {
@@ -623,6 +626,7 @@ void System::update_row_split(int nthreads) {
   const auto nt = static_cast<std::size_t>(nthreads);
   row_split_.assign(nt + 1, n);
   row_split_[0] = 0;
+  row_reach_.assign(nt, n);
   if (nt < 2 || n == 0) return;
   if (nlist_.offsets().size() != n + 1) return;  // no list for these particles yet: thread 0 takes every row
   const std::uint32_t* off = nlist_.offsets().data();
@@ -652,6 +656,42 @@ void System::update_row_split(int nthreads) {
         static_cast<std::size_t>(std::lower_bound(row_work_.begin(), row_work_.end(), target) - row_work_.begin());
     row_split_[t] = std::clamp(r, row_split_[t - 1], n);
   }
+  // How far each thread's buffer is written: its rows and their partners j (the buffer is
+  // zeroed and reduced only up to there, not to n).
+  for (std::size_t t = 0; t < nt; ++t) {
+    std::size_t reach = row_split_[t + 1];
+    for (std::uint32_t k = off[row_split_[t]]; k < off[row_split_[t + 1]]; ++k)
+      reach = std::max(reach, static_cast<std::size_t>(pj[k]) + 1);
+    row_reach_[t] = reach;
+  }
+}
+
+void System::update_pass_split(int nthreads) {
+  // The per-particle pass (buffer reduction, wall contacts, kicks, drift) split into contiguous
+  // blocks of about equal work: a particle counts kParticleWork plus kWallWork for each wall in
+  // its reach (wall contacts sit in the low, bottom-of-the-drum indices). Which thread runs a
+  // particle does not change its arithmetic.
+  constexpr std::uint64_t kParticleWork = 2, kWallWork = 3;
+  const std::size_t n = p_.size();
+  const auto nt = static_cast<std::size_t>(nthreads);
+  pass_split_.assign(nt + 1, n);
+  pass_split_[0] = 0;
+  if (nt < 2 || n == 0) return;
+  const bool masks = wall_mask_.size() == n;
+  std::uint64_t total = 0;
+  pass_work_.resize(n + 1);
+  pass_work_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t mask = (masks ? wall_mask_[i] : 0u) | wall_always_;
+    total += kParticleWork + kWallWork * static_cast<std::uint64_t>(std::popcount(mask));
+    pass_work_[i + 1] = total;
+  }
+  for (std::size_t t = 1; t < nt; ++t) {
+    const std::uint64_t target = total * t / nt;
+    const auto r =
+        static_cast<std::size_t>(std::lower_bound(pass_work_.begin(), pass_work_.end(), target) - pass_work_.begin());
+    pass_split_[t] = std::clamp(r, pass_split_[t - 1], n);
+  }
 }
 
 bool System::compute_forces(bool kick, bool drift) {
@@ -675,7 +715,10 @@ bool System::compute_forces(bool kick, bool drift) {
   ContactState* state = pair_state_.data();
   std::uint8_t* touch = pair_touch_.data();
   std::size_t pair_contacts = 0;
+  const bool walls_were_dirty = walls_dirty_;
   if (walls_dirty_) update_wall_candidates();
+  if (walls_were_dirty || pass_split_.size() != static_cast<std::size_t>(nthreads) + 1 || pass_split_.back() != n)
+    update_pass_split(nthreads);
   if (pair_geom_dirty_ || row_split_.size() != static_cast<std::size_t>(nthreads) + 1 || row_split_.back() != n)
     update_row_split(nthreads);
   if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
@@ -705,24 +748,33 @@ bool System::compute_forces(bool kick, bool drift) {
   WallSlot* slots = wall_slots_.data();
   const std::uint32_t* wmask = wall_mask_.data();
   const std::uint32_t always = wall_always_;
-  const auto ni = static_cast<std::int64_t>(n);
   const std::size_t* split = row_split_.data();
+  const std::size_t* reach = row_reach_.data();
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
-#pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts)
+#pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts, wall_contacts) reduction(| : moved)
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    const KernelResult r = kernel(rows, law, row_split_[tid], row_split_[tid + 1], thread_ft_[tid].data());
+    const KernelResult r =
+        kernel(rows, law, row_split_[tid], row_split_[tid + 1], row_reach_[tid], thread_ft_[tid].data());
     pair_contacts += r.contacts;
     stiff[2 * tid] = r.stiff;
 #pragma omp barrier
-#pragma omp for schedule(static) reduction(+ : wall_contacts) reduction(| : moved)
-    for (std::int64_t ii = 0; ii < ni; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      Vec3 f = thread_ft_[0][i].f, tq = thread_ft_[0][i].t;
-      for (int t = 1; t < nthreads; ++t) {
-        if (i < split[t]) continue;  // thread t never wrote below its first row
-        f += thread_ft_[static_cast<std::size_t>(t)][i].f;
-        tq += thread_ft_[static_cast<std::size_t>(t)][i].t;
+    for (std::size_t i = pass_split_[tid]; i < pass_split_[tid + 1]; ++i) {
+      // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
+      // owns row i always did).
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      bool first = true;
+      for (int t = 0; t < nthreads; ++t) {
+        if (i < split[t] || i >= reach[t]) continue;
+        const ForceTorque& b = thread_ft_[static_cast<std::size_t>(t)][i];
+        if (first) {
+          f = b.f;
+          tq = b.t;
+          first = false;
+        } else {
+          f += b.f;
+          tq += b.t;
+        }
       }
       const std::uint32_t mask = wmask[i] | always;
       if (mask != 0u || nwalls > 32) {

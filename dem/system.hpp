@@ -207,6 +207,10 @@ class System {
   std::vector<std::size_t> row_split_;               // thread t owns rows [row_split_[t], row_split_[t+1])
   std::vector<std::uint64_t> row_work_;              // prefix of the rows' estimated work (update_row_split)
   void update_row_split(int nthreads);
+  std::vector<std::size_t> row_reach_;    // thread t's buffer is written only in [row_split_[t], row_reach_[t])
+  std::vector<std::size_t> pass_split_;   // thread t runs the per-particle pass over [pass_split_[t], pass_split_[t+1])
+  std::vector<std::uint64_t> pass_work_;  // prefix of the particles' estimated pass work (update_pass_split)
+  void update_pass_split(int nthreads);
   std::vector<std::uint32_t> wall_mask_;  // per particle: bit w = test wall w (w < 32)
   std::uint32_t wall_always_ = 0;         // walls tested against every particle
   bool walls_dirty_ = true;
