@@ -470,6 +470,28 @@ PairKernel select_pair_kernel(const ContactLaw& l, bool simd) {
   return &pair_rows<kPeriodic, false, true, true, true, RM::C, RS::Paper>;
 }
 
+/// The law for wall contacts, with the options of the paper's and the parity law fixed at compile
+/// time (as the pair kernels: the option branches fold away, the arithmetic is the same).
+using WallLaw = ContactForces (*)(const ContactLaw&, const PairConstants&, const ContactGeometry&, const Vec3&,
+                                  const Vec3&, double, ContactState&);
+template <bool kKeep, RollingStiffness kStiff>
+[[gnu::flatten]] ContactForces wall_law(const ContactLaw& runtime_law, const PairConstants& pc,
+                                        const ContactGeometry& g, const Vec3& v_rel, const Vec3& w_rel, double dt,
+                                        ContactState& st) {
+  ContactLaw law = runtime_law;
+  law.attractive_normal = true;
+  law.tangential_damping = true;
+  law.history_keep_magnitude = kKeep;
+  law.rolling = RollingModel::C;
+  law.rolling_stiffness = kStiff;
+  return hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
+}
+WallLaw select_wall_law(const ContactLaw& l) {
+  if (paper_law(l)) return &wall_law<true, RollingStiffness::Paper>;
+  if (parity_law(l)) return &wall_law<false, RollingStiffness::Epsd2>;
+  return &hertz_mindlin;
+}
+
 /// Velocity Verlet per particle: the half kick v += dt/2 a (used for both half kicks of a step)
 /// and the drift with the rebuild test (has it moved more than skin/2 since the list's build?).
 /// One definition for the separate opening pass and the pass fused into the force reduction
@@ -744,6 +766,7 @@ bool System::compute_forces(bool kick, bool drift) {
   std::size_t wall_contacts = 0;
   int moved = 0;
   const Drift drift_one = make_drift(p_, cfg_, nlist_, dt_);
+  const WallLaw wall_contact_law = select_wall_law(law);
   const auto nwalls = static_cast<int>(walls_.size());
   WallSlot* slots = wall_slots_.data();
   const std::uint32_t* wmask = wall_mask_.data();
@@ -759,7 +782,8 @@ bool System::compute_forces(bool kick, bool drift) {
     pair_contacts += r.contacts;
     stiff[2 * tid] = r.stiff;
 #pragma omp barrier
-    for (std::size_t i = pass_split_[tid]; i < pass_split_[tid + 1]; ++i) {
+    const std::size_t pass_end = pass_split_[tid + 1];
+    for (std::size_t i = pass_split_[tid]; i < pass_end; ++i) {
       // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
       // owns row i always did).
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
@@ -811,7 +835,7 @@ bool System::compute_forces(bool kick, bool drift) {
           const Vec3 w_rel = w[i] - wall.angular_velocity();
           const PairConstants& pc =
               pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
-          const ContactForces out = hertz_mindlin(law, pc, g, v_rel, w_rel, dt, st);
+          const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
           if (out.k_n > my_stiff.q * mass[i])
             my_stiff = detail::Stiffest{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
           f += out.force_i;
