@@ -154,9 +154,6 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
       const int cy = static_cast<int>((ca / nc[0]) % nc[1]);
       const int cz = static_cast<int>(ca / (static_cast<std::uint32_t>(nc[0]) * nc[1]));
       const std::size_t row_a = static_cast<std::size_t>(cz) * nc[1] + cy;
-      const Axis ax = axis_cells(cx, 0, xa.x() - domain.lo.x() - cx * csize[0]);
-      const Axis ay = axis_cells(cy, 1, xa.y() - domain.lo.y() - cy * csize[1]);
-      const Axis az = axis_cells(cz, 2, xa.z() - domain.lo.z() - cz * csize[2]);
       // Candidates in sorted positions [q, q_end): the pair test, kept as (lower index, higher).
       const auto scan = [&](std::size_t q, std::size_t q_end) {
         for (; q < q_end; ++q) {
@@ -172,6 +169,48 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
           }
         }
       };
+      if (!periodic) {
+        // No periodic axis: the cells of the +-reach stencil are found by index arithmetic,
+        // and along x the kept cells of a row are one run around a's column (the gaps grow
+        // away from it), found from its two ends. The same cells as the general path below.
+        const double f[3] = {xa.x() - domain.lo.x() - cx * csize[0], xa.y() - domain.lo.y() - cy * csize[1],
+                             xa.z() - domain.lo.z() - cz * csize[2]};
+        const int cc[3] = {cx, cy, cz};
+        // gap2[k][dc + 3]: the squared gap along axis k to the cells at offset dc (|dc| <= 3).
+        double gap2[3][7];
+        for (int k = 0; k < 3; ++k) {
+          for (int dc = -3; dc <= 3; ++dc) {
+            double gap = 0.0;
+            if (dc < 0) gap = f[k] + (-dc - 1) * csize[k];
+            if (dc > 0) gap = (csize[k] - f[k]) + (dc - 1) * csize[k];
+            gap = std::max(0.0, gap);
+            gap2[k][dc + 3] = gap * gap;
+          }
+        }
+        const int z0 = std::max(0, cz - reach[2]), z1 = std::min(nc[2] - 1, cz + reach[2]);
+        const int y0 = std::max(0, cy - reach[1]), y1 = std::min(nc[1] - 1, cy + reach[1]);
+        for (int zc = z0; zc <= z1; ++zc) {
+          const double gz2 = gap2[2][zc - cz + 3];
+          if (gz2 >= reach2) continue;
+          for (int yc = y0; yc <= y1; ++yc) {
+            const std::size_t row = static_cast<std::size_t>(zc) * nc[1] + yc;
+            if (row < row_a) continue;  // the cells of this row come before a's cell
+            const double gyz2 = gz2 + gap2[1][yc - cy + 3];
+            if (gyz2 >= reach2) continue;
+            int lo = -std::min(reach[0], cc[0]), hi = std::min(reach[0], nc[0] - 1 - cc[0]);
+            while (lo < 0 && gyz2 + gap2[0][lo + 3] >= reach2) ++lo;
+            while (hi > 0 && gyz2 + gap2[0][hi + 3] >= reach2) --hi;
+            const std::size_t base = row * nc[0];
+            std::size_t q = cs[base + static_cast<std::size_t>(cx + lo)];
+            if (row == row_a) q = qa + 1;  // a's cell from after a, then the cells after it
+            scan(q, cs[base + static_cast<std::size_t>(cx + hi) + 1]);
+          }
+        }
+        continue;
+      }
+      const Axis ax = axis_cells(cx, 0, xa.x() - domain.lo.x() - cx * csize[0]);
+      const Axis ay = axis_cells(cy, 1, xa.y() - domain.lo.y() - cy * csize[1]);
+      const Axis az = axis_cells(cz, 2, xa.z() - domain.lo.z() - cz * csize[2]);
       for (int za = 0; za < az.m; ++za) {
         const double gz2 = az.gap[static_cast<std::size_t>(za)] * az.gap[static_cast<std::size_t>(za)];
         if (gz2 >= reach2) continue;
