@@ -19,6 +19,19 @@
 
 namespace fl::dem {
 
+namespace {
+/// Effective radius, mass and rolling inertia of pair (i, j): fixed while the list lives.
+detail::PairGeometry pair_geometry(const double* rad, const double* mass, const double* inert, std::size_t i,
+                                   std::size_t j) {
+  detail::PairGeometry g{};
+  const double rsum = rad[i] + rad[j];
+  g.R_star = rad[i] * rad[j] / rsum;
+  g.m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
+  g.I_r = 1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
+  return g;
+}
+}  // namespace
+
 System::System(SystemConfig config) : cfg_(std::move(config)) {
   cfg_.domain.validate();
   cfg_.law.validate();
@@ -159,13 +172,61 @@ void System::transfer_history(const std::vector<std::uint32_t>& old_i, const std
   }
 }
 
+void System::merge_rows(const std::vector<std::uint32_t>& old_off, const std::vector<std::uint32_t>& old_j,
+                        const std::vector<ContactState>& old_state, const std::vector<PairGeometry>& old_geo) {
+  // The particles kept their indices, so row i of the new list and row i of the old one hold
+  // the same particle's pairs, both sorted by j: one merge per row carries each live history
+  // (what transfer_history's search would find: the same slot, the same values) and the
+  // geometry of pairs listed before (the same values update_pair_geometry computes).
+  const std::size_t n = p_.size();
+  const std::size_t npairs = nlist_.pair_count();
+  pair_state_.resize(npairs);
+  pair_touch_.resize(npairs);
+  pair_geom_.resize(npairs);
+  const std::uint32_t* off = nlist_.offsets().data();
+  const std::uint32_t* pj = nlist_.pair_j().data();
+  const bool have_geo = old_geo.size() == old_j.size();
+  const double* rad = p_.radius.data();
+  const double* mass = p_.mass.data();
+  const double* inert = p_.inertia.data();
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(active_threads()) schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    std::uint32_t ko = old_off[i];
+    const std::uint32_t ko_end = old_off[i + 1];
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::uint32_t j = pj[k];
+      while (ko < ko_end && old_j[ko] < j) ++ko;
+      const bool listed = ko < ko_end && old_j[ko] == j;
+      const ContactState* s = listed ? &old_state[ko] : nullptr;
+      if (s != nullptr && !(s->shear.isZero(0.0) && s->roll_torque.isZero(0.0))) {
+        pair_state_[k] = *s;
+        pair_touch_[k] = 1;
+      } else {
+        pair_state_[k] = ContactState{};
+        pair_touch_[k] = 0;
+      }
+      if (listed && have_geo) {
+        pair_geom_[k] = old_geo[ko];
+      } else {
+        pair_geom_[k] = pair_geometry(rad, mass, inert, i, j);
+      }
+    }
+  }
+  walls_dirty_ = true;  // new reference positions for the wall reach test
+  pair_geom_dirty_ = false;
+}
+
 void System::rebuild_neighbours(bool force_sort) {
   const double r_min = p_.size() ? *std::min_element(p_.radius.begin(), p_.radius.end()) : 0.0;
   const double skin = cfg_.skin_fraction * 2.0 * r_min;
   // Keep the old list's live contacts for the transfer.
-  std::vector<std::uint32_t> old_i = nlist_.pair_i(), old_j = nlist_.pair_j();
+  std::vector<std::uint32_t> old_i = nlist_.pair_i(), old_j = nlist_.pair_j(), old_off = nlist_.offsets();
   std::vector<ContactState> old_state = std::move(pair_state_);
   if (old_state.size() != old_i.size()) old_state.assign(old_i.size(), ContactState{});
+  std::vector<PairGeometry> old_geo = std::move(pair_geom_);
+  if (pair_geom_dirty_ || old_geo.size() != old_i.size()) old_geo.clear();
 
   nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
   const bool sort_now = force_sort || (cfg_.sort_every_builds > 0 &&
@@ -185,9 +246,12 @@ void System::rebuild_neighbours(bool force_sort) {
     wall_slots_.swap(slots);
     nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
     transfer_history(old_i, old_j, old_state, &inverse);
+  } else if (old_off.size() == p_.size() + 1) {
+    merge_rows(old_off, old_j, old_state, old_geo);
   } else {
     transfer_history(old_i, old_j, old_state, nullptr);
   }
+  row_split_dirty_ = true;
   force_rebuild_ = false;
 }
 
@@ -625,12 +689,7 @@ void System::update_pair_geometry() {
 #pragma omp parallel for num_threads(active_threads()) schedule(static)
   for (std::int64_t kk = 0; kk < np; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
-    const std::uint32_t i = pi[k], j = pj[k];
-    const double rsum = rad[i] + rad[j];
-    pair_geom_[k].R_star = rad[i] * rad[j] / rsum;
-    pair_geom_[k].m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
-    pair_geom_[k].I_r =
-        1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
+    pair_geom_[k] = pair_geometry(rad, mass, inert, pi[k], pj[k]);
   }
   pair_geom_dirty_ = false;
 }
@@ -741,8 +800,11 @@ bool System::compute_forces(bool kick, bool drift) {
   if (walls_dirty_) update_wall_candidates();
   if (walls_were_dirty || pass_split_.size() != static_cast<std::size_t>(nthreads) + 1 || pass_split_.back() != n)
     update_pass_split(nthreads);
-  if (pair_geom_dirty_ || row_split_.size() != static_cast<std::size_t>(nthreads) + 1 || row_split_.back() != n)
+  if (pair_geom_dirty_ || row_split_dirty_ || row_split_.size() != static_cast<std::size_t>(nthreads) + 1 ||
+      row_split_.back() != n) {
     update_row_split(nthreads);
+    row_split_dirty_ = false;
+  }
   if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
   const PairGeometry* pgeo = pair_geom_.data();
   for (int t = 0; t < nthreads; ++t) {

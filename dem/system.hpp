@@ -196,7 +196,12 @@ class System {
   using PairGeometry = detail::PairGeometry;
   std::vector<PairGeometry> pair_geom_;  // parallel to the neighbour list
   bool pair_geom_dirty_ = true;
+  bool row_split_dirty_ = true;
   void update_pair_geometry();
+  /// After a rebuild that kept the particle order: histories, touch flags and geometry carried
+  /// row by row from the old list (see system.cpp).
+  void merge_rows(const std::vector<std::uint32_t>& old_off, const std::vector<std::uint32_t>& old_j,
+                  const std::vector<ContactState>& old_state, const std::vector<PairGeometry>& old_geo);
   struct WallSlot {
     std::int32_t wall = -1;
     ContactState state;
