@@ -51,6 +51,9 @@ add_compile_options(-fno-math-errno)
 if(FLOWLAYER_NATIVE)
   # FMA contraction and AVX change the last bits of the results (doc/performance.md, session 5).
   add_compile_options(-march=native)
+  # (the AVX2 pair kernel keeps its no-FMA flags, so it no longer matches the scalar kernel bit
+  # for bit in this build: tests/dem/test_simd_kernel.cpp skips)
+  add_compile_definitions(FLOWLAYER_NATIVE_BUILD)
 endif()
 
 add_library(flowlayer_warnings INTERFACE)

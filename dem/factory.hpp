@@ -69,6 +69,8 @@ class Factory {
   std::size_t insert_due(System& sys);
   /// True once the total mass has been inserted.
   [[nodiscard]] bool done() const { return st_.done; }
+  /// Time of the next insertion event: insert_due() inserts nothing while time + 1e-12 is below it.
+  [[nodiscard]] double next_event() const { return st_.next_event; }
   [[nodiscard]] double inserted_mass() const { return st_.inserted_mass; }
   [[nodiscard]] std::size_t inserted_count() const { return st_.inserted_count; }
   [[nodiscard]] const std::vector<double>& inserted_mass_per_class() const { return st_.class_mass; }

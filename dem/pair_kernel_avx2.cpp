@@ -260,21 +260,25 @@ template <bool kEpsd2>
 }
 
 /// For a 4-bit mask: the byte shuffle that packs the 32-bit lanes whose bit is set to the front.
+/// Built at compile time: no code of this translation unit (built for AVX2) runs before the
+/// CPU check, not even a static initialiser.
 struct PackTable {
-  alignas(16) std::uint8_t shuffle[16][16];
-  PackTable() {
-    for (int mask = 0; mask < 16; ++mask) {
-      int out = 0;
-      for (int l = 0; l < 4; ++l) {
-        if (!(mask & (1 << l))) continue;
-        for (int b = 0; b < 4; ++b) shuffle[mask][4 * out + b] = static_cast<std::uint8_t>(4 * l + b);
-        ++out;
-      }
-      for (int b = 4 * out; b < 16; ++b) shuffle[mask][b] = 0x80;  // zero the rest
-    }
-  }
+  alignas(16) std::uint8_t shuffle[16][16] = {};
 };
-const PackTable kPack;
+constexpr PackTable make_pack_table() {
+  PackTable t;
+  for (int mask = 0; mask < 16; ++mask) {
+    int out = 0;
+    for (int l = 0; l < 4; ++l) {
+      if (!(mask & (1 << l))) continue;
+      for (int b = 0; b < 4; ++b) t.shuffle[mask][4 * out + b] = static_cast<std::uint8_t>(4 * l + b);
+      ++out;
+    }
+    for (int b = 4 * out; b < 16; ++b) t.shuffle[mask][b] = 0x80;  // zero the rest
+  }
+  return t;
+}
+constexpr PackTable kPack = make_pack_table();
 
 /// The rows of one thread. First the contact test of every listed pair, four pairs at a time
 /// over the flat list (the scalar kernel's arithmetic and history reset); the pairs in contact
@@ -374,8 +378,6 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
 
 }  // namespace
 
-bool simd_kernel_available() { return __builtin_cpu_supports("avx2") != 0; }
-
 KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end,
                            double* B) {
   return law == Law::Epsd2 ? rows<true>(a, r0, r1, b_end, B) : rows<false>(a, r0, r1, b_end, B);
@@ -386,7 +388,6 @@ KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::
 #else  // no AVX2 kernel in this build
 
 namespace fl::dem::simd {
-bool simd_kernel_available() { return false; }
 KernelStats pair_rows_avx2(Law, const PairRowsFlat&, std::size_t, std::size_t, std::size_t, double*) { return {}; }
 }  // namespace fl::dem::simd
 

@@ -19,6 +19,16 @@
 
 namespace fl::dem {
 
+// Here, in a portable translation unit, not in the one built for AVX2: this runs on any CPU.
+bool simd::simd_kernel_available() {
+#if defined(FLOWLAYER_HAVE_AVX2_KERNEL)
+  static const bool available = __builtin_cpu_supports("avx2") != 0;
+  return available;
+#else
+  return false;
+#endif
+}
+
 namespace {
 /// Effective radius, mass and rolling inertia of pair (i, j): fixed while the list lives.
 detail::PairGeometry pair_geometry(const double* rad, const double* mass, const double* inert, std::size_t i,

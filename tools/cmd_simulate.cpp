@@ -294,15 +294,14 @@ int run_drum(const SimulateOptions& options) {
     // Between events the steps run as one System::advance (the same bits as single steps):
     // up to one step short of the nearest event (frame, checkpoint, bed, stop, end), so every
     // event falls on the step it fell on before, and at most 256 steps (progress, Ctrl-C).
-    // While particles are being inserted, one step at a time.
-    long long k = 1;
-    if (sim.factory->done()) {
-      k = std::min({256LL, steps_to(next_frame), steps_to(next_checkpoint), steps_to(stop_at), steps_to(t_end),
-                    bed_saved ? 256LL : steps_to(p.rotation_start())});
-      k = std::max(1LL, k - 1);
-    } else {
-      sim.factory->insert_due(sys);
-    }
+    // While particles are being inserted, the next insertion event is one of the events
+    // (insert_due's own test, time + 1e-12 >= event, cannot hold one step short of it).
+    const bool filling = !sim.factory->done();
+    if (filling) sim.factory->insert_due(sys);
+    long long k = std::min({256LL, steps_to(next_frame), steps_to(next_checkpoint), steps_to(stop_at), steps_to(t_end),
+                            bed_saved ? 256LL : steps_to(p.rotation_start()),
+                            filling ? steps_to(sim.factory->next_event()) : 256LL});
+    k = std::max(1LL, k - 1);
     sys.advance(k);
     particle_steps += k * static_cast<long long>(sys.particles().size());
     if (sys.time() + 0.5 * sys.dt() >= next_frame && sys.particles().size() > 0) {

@@ -19,6 +19,16 @@ using namespace fl::dem;
 
 namespace {
 
+/// Why the two kernels cannot be compared bit for bit here, or nullptr.
+const char* kernels_not_comparable() {
+  if (!simd::simd_kernel_available()) return "this CPU has no AVX2: only the scalar kernel runs";
+#if defined(FLOWLAYER_NATIVE_BUILD)
+  return "FLOWLAYER_NATIVE build: the scalar kernel uses FMA, the AVX2 one does not";
+#else
+  return nullptr;
+#endif
+}
+
 std::vector<double> flatten(const System& s) {
   std::vector<double> out;
   const auto& p = s.particles();
@@ -47,7 +57,7 @@ long first_difference(const std::vector<double>& a, const std::vector<double>& b
 }
 
 void check_drum(int threads) {
-  if (!simd::simd_kernel_available()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+  if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
   DrumParams p;
   p.fill_mass = 0.0045;  // ~2100 particles: two threads when asked
   p.fill_rate = 0.1;
@@ -86,7 +96,7 @@ TEST(SimdKernel, DrumWithThePapersLawIsBitIdenticalToTheScalarKernelWithOneThrea
 TEST(SimdKernel, DrumWithThePapersLawIsBitIdenticalToTheScalarKernelWithTwoThreads) { check_drum(2); }
 
 TEST(SimdKernel, ParityLawTwoMaterialsSlidingAndNoRollingFrictionAreBitIdentical) {
-  if (!simd::simd_kernel_available()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+  if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
   const auto build = [](bool simd) {
     SystemConfig cfg;
     cfg.domain.lo = Vec3(-0.03, -0.03, -0.005);
