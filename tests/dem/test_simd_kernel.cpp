@@ -4,15 +4,15 @@
 // material pair has no rolling friction and fast impacts make contacts slide. The reference
 // is the scalar kernel, the one the contact-law tests check against analytical solutions.
 #include "dem/pair_kernel_simd.hpp"
-#include "dem/setups/drum.hpp"
 #include "dem/state.hpp"
 #include "dem/system.hpp"
+#include "drum_helpers.hpp"
 
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <algorithm>
+#include <memory>
 #include <random>
-#include <string>
 #include <vector>
 
 using namespace fl::dem;
@@ -29,44 +29,12 @@ const char* kernels_not_comparable() {
 #endif
 }
 
-std::vector<double> flatten(const System& s) {
-  std::vector<double> out;
-  const auto& p = s.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    out.push_back(static_cast<double>(p.id[i]));
-    for (int k = 0; k < 3; ++k) out.push_back(p.position[i][k]);
-    for (int k = 0; k < 3; ++k) out.push_back(p.velocity[i][k]);
-    for (int k = 0; k < 3; ++k) out.push_back(p.angular_velocity[i][k]);
-  }
-  for (const auto& c : s.pair_history()) {
-    out.push_back(static_cast<double>(c.id_a));
-    out.push_back(static_cast<double>(c.id_b));
-    for (int k = 0; k < 3; ++k) out.push_back(c.state.shear[k]);
-    for (int k = 0; k < 3; ++k) out.push_back(c.state.roll_torque[k]);
-  }
-  out.push_back(s.time());
-  return out;
-}
-
-/// Index of the first differing double, or -1 when the two are bit-identical.
-long first_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size()) return 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    if (std::memcmp(&a[k], &b[k], sizeof(double)) != 0) return static_cast<long>(k);
-  return -1;
-}
+using test::first_difference;
+std::vector<double> flatten(const System& s) { return test::flatten(s, true, true); }
 
 void check_drum(int threads) {
   if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
-  DrumParams p;
-  p.fill_mass = 0.0045;  // ~2100 particles: two threads when asked
-  p.fill_rate = 0.1;
-  p.fill_time = p.fill_mass / p.fill_rate;
-  p.settle_time = 0.1;
-  p.rotation_time = 0.03;
-  p.particle.shear_modulus = 3.3e6;
-  p.threads = threads;
-  p.seed = 11;
+  const DrumParams p = test::small_drum(threads, 0.0045, 0.1, 0.03, 11);  // rotating from 0.145 s
   DrumSim a = build_drum(p);
   while (a.system->time() < 0.15) {  // filled, landed, rotating from 0.145 s
     if (!a.factory->done()) a.factory->insert_due(*a.system);

@@ -1,7 +1,7 @@
 // Checkpoint and restore: a run restored from a mid-run state (mid-fill, rotating walls,
 // live pair and wall histories) continues bit-for-bit like the run that wrote it.
-#include "dem/setups/drum.hpp"
 #include "dem/state.hpp"
+#include "drum_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,18 +13,7 @@ using namespace fl::dem;
 
 namespace {
 
-DrumParams small_drum(int threads) {
-  DrumParams p;
-  p.fill_mass = 0.0045;  // ~2100 particles: the force loop uses two threads when asked
-  p.fill_rate = 0.1;     // 0.045 s fill
-  p.fill_time = p.fill_mass / p.fill_rate;
-  p.settle_time = 0.1;  // the first particles land after ~0.1 s
-  p.rotation_time = 0.03;
-  p.particle.shear_modulus = 3.3e6;
-  p.threads = threads;
-  p.seed = 7;
-  return p;
-}
+DrumParams small_drum(int threads) { return test::small_drum(threads, 0.0045, 0.1, 0.03, 7); }
 
 void advance(DrumSim& sim, double t_end) {
   while (sim.system->time() + 0.5 * sim.system->dt() < t_end) {
@@ -33,22 +22,8 @@ void advance(DrumSim& sim, double t_end) {
   }
 }
 
-std::vector<double> flatten(const System& s) {
-  std::vector<double> out;
-  const auto& p = s.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    out.push_back(static_cast<double>(p.id[i]));
-    for (int k = 0; k < 3; ++k) out.push_back(p.position[i][k]);
-    for (int k = 0; k < 3; ++k) out.push_back(p.velocity[i][k]);
-    for (int k = 0; k < 3; ++k) out.push_back(p.angular_velocity[i][k]);
-  }
-  out.push_back(s.time());
-  return out;
-}
-
-bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using test::bit_identical;
+using test::flatten;
 
 void check_restart(int threads, double t_checkpoint, double t_end, std::size_t min_pairs) {
   const DrumParams p = small_drum(threads);

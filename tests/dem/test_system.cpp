@@ -3,6 +3,7 @@
 #include "dem/setups/drum.hpp"
 #include "dem/system.hpp"
 #include "dem/timestep.hpp"
+#include "drum_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -103,33 +104,15 @@ TEST(System, ParticleRestingOnTheRotatingDrumWallIsCarriedWithIt) {
 
 namespace {
 std::vector<double> run_small_drum(int threads) {
-  DrumParams p;
-  p.fill_mass = 0.005;  // ~2300 particles: enough for the force loop to use two threads
-  p.fill_rate = 0.1;
-  p.fill_time = p.fill_mass / p.fill_rate;
-  p.settle_time = 0.01;
-  p.rotation_time = 0.01;
-  p.particle.shear_modulus = 3.3e6;
-  p.threads = threads;
-  p.seed = 42;
+  const DrumParams p = test::small_drum(threads, 0.005, 0.01, 0.01, 42);  // ~2300 particles
   DrumSim sim = build_drum(p);
   while (sim.system->time() < p.end_time()) {
     sim.factory->insert_due(*sim.system);
     sim.system->step();
   }
-  std::vector<double> out;
-  const auto& pp = sim.system->particles();
-  for (std::size_t i = 0; i < pp.size(); ++i) {
-    out.push_back(static_cast<double>(pp.id[i]));
-    for (int k = 0; k < 3; ++k) out.push_back(pp.position[i][k]);
-    for (int k = 0; k < 3; ++k) out.push_back(pp.velocity[i][k]);
-    for (int k = 0; k < 3; ++k) out.push_back(pp.angular_velocity[i][k]);
-  }
-  return out;
+  return test::flatten(*sim.system, false, false);
 }
-bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using test::bit_identical;
 }  // namespace
 
 TEST(System, SameSeedGivesBitIdenticalFrames) {
