@@ -119,6 +119,8 @@ struct ContactGeometry {
 struct ContactState {
   Vec3 shear = Vec3::Zero();        ///< tangential spring displacement delta_t [m]
   Vec3 roll_torque = Vec3::Zero();  ///< rolling spring torque M_r^k [N m] (model C)
+  /// No history to carry (every component exactly zero: a contact that has not started).
+  [[nodiscard]] bool empty() const { return shear.isZero(0.0) && roll_torque.isZero(0.0); }
 };
 
 struct ContactForces {

@@ -140,7 +140,7 @@ void System::transfer_history(const std::vector<std::uint32_t>& old_i, const std
   std::vector<Entry> live;
   for (std::size_t k = 0; k < old_state.size(); ++k) {
     const ContactState& s = old_state[k];
-    if (s.shear.isZero(0.0) && s.roll_torque.isZero(0.0)) continue;
+    if (s.empty()) continue;
     std::size_t a = old_i[k], b = old_j[k];
     if (inverse) {
       a = (*inverse)[a];
@@ -210,7 +210,7 @@ void System::merge_rows(const std::vector<std::uint32_t>& old_off, const std::ve
       while (ko < ko_end && old_j[ko] < j) ++ko;
       const bool listed = ko < ko_end && old_j[ko] == j;
       const ContactState* s = listed ? &old_state[ko] : nullptr;
-      if (s != nullptr && !(s->shear.isZero(0.0) && s->roll_torque.isZero(0.0))) {
+      if (s != nullptr && !s->empty()) {
         pair_state_[k] = *s;
         pair_touch_[k] = 1;
       } else {
@@ -231,17 +231,24 @@ void System::merge_rows(const std::vector<std::uint32_t>& old_off, const std::ve
 void System::rebuild_neighbours(bool force_sort) {
   const double r_min = p_.size() ? *std::min_element(p_.radius.begin(), p_.radius.end()) : 0.0;
   const double skin = cfg_.skin_fraction * 2.0 * r_min;
+  // Re-sort on every sort_every_builds-th build (counting the one below).
+  const bool sort_now =
+      p_.size() > 1 &&
+      (force_sort ||
+       (cfg_.sort_every_builds > 0 && ((nlist_.builds() + 1) % static_cast<std::size_t>(cfg_.sort_every_builds)) == 1));
+  // Without a re-sort and with the same particles the rows are merged (merge_rows), which needs
+  // no copy of the old rows' i.
+  const bool merge = !sort_now && nlist_.offsets().size() == p_.size() + 1;
   // Keep the old list's live contacts for the transfer.
-  std::vector<std::uint32_t> old_i = nlist_.pair_i(), old_j = nlist_.pair_j(), old_off = nlist_.offsets();
+  std::vector<std::uint32_t> old_i, old_j = nlist_.pair_j(), old_off = nlist_.offsets();
+  if (!merge) old_i = nlist_.pair_i();
   std::vector<ContactState> old_state = std::move(pair_state_);
-  if (old_state.size() != old_i.size()) old_state.assign(old_i.size(), ContactState{});
+  if (old_state.size() != old_j.size()) old_state.assign(old_j.size(), ContactState{});
   std::vector<PairGeometry> old_geo = std::move(pair_geom_);
-  if (pair_geom_dirty_ || old_geo.size() != old_i.size()) old_geo.clear();
+  if (pair_geom_dirty_ || old_geo.size() != old_j.size()) old_geo.clear();
 
   nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
-  const bool sort_now = force_sort || (cfg_.sort_every_builds > 0 &&
-                                       (nlist_.builds() % static_cast<std::size_t>(cfg_.sort_every_builds)) == 1);
-  if (sort_now && p_.size() > 1) {
+  if (sort_now) {
     // Cell-ordered storage: particles of one cell are contiguous (stable within a cell).
     std::vector<std::size_t> order(p_.size());
     std::iota(order.begin(), order.end(), 0);
@@ -256,7 +263,7 @@ void System::rebuild_neighbours(bool force_sort) {
     wall_slots_.swap(slots);
     nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
     transfer_history(old_i, old_j, old_state, &inverse);
-  } else if (old_off.size() == p_.size() + 1) {
+  } else if (merge) {
     merge_rows(old_off, old_j, old_state, old_geo);
   } else {
     transfer_history(old_i, old_j, old_state, nullptr);
@@ -854,8 +861,7 @@ bool System::compute_forces(bool kick, bool drift) {
     pair_contacts += r.contacts;
     stiff[2 * tid] = r.stiff;
 #pragma omp barrier
-    const std::size_t pass_end = pass_split_[tid + 1];
-    for (std::size_t i = pass_split_[tid]; i < pass_end; ++i) {
+    for (std::size_t i = pass_split_[tid]; i < pass_split_[tid + 1]; ++i) {
       // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
       // owns row i always did).
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
@@ -1037,7 +1043,7 @@ std::vector<System::ContactRecord> System::pair_history() const {
   const auto& pj = nlist_.pair_j();
   for (std::size_t k = 0; k < pair_state_.size() && k < pi.size(); ++k) {
     const ContactState& s = pair_state_[k];
-    if (s.shear.isZero(0.0) && s.roll_torque.isZero(0.0)) continue;
+    if (s.empty()) continue;
     ContactRecord r{p_.id[pi[k]], p_.id[pj[k]], s};
     if (r.id_a > r.id_b) {
       std::swap(r.id_a, r.id_b);
