@@ -48,7 +48,14 @@ System::System(SystemConfig config) : cfg_(std::move(config)) {
   if (!(cfg_.skin_fraction > 0.0 && std::isfinite(cfg_.skin_fraction)))
     throw std::invalid_argument("system: skin_fraction = " + std::to_string(cfg_.skin_fraction) + " (need > 0)");
   if (cfg_.threads < 0) throw std::invalid_argument("system: threads = " + std::to_string(cfg_.threads));
-  if (const char* e = std::getenv("FLOWLAYER_SIMD"); e != nullptr && std::strcmp(e, "0") == 0) cfg_.simd = false;
+  if (const char* e = std::getenv("FLOWLAYER_SIMD"); e != nullptr) {
+    if (std::strcmp(e, "0") == 0) {
+      cfg_.simd = false;
+    } else if (std::strcmp(e, "1") != 0) {
+      throw std::invalid_argument(std::string("environment variable FLOWLAYER_SIMD = '") + e +
+                                  "': use 0 (scalar kernels only) or 1 (AVX2 where the CPU has it)");
+    }
+  }
 }
 
 int System::add_material(const Material& m) {

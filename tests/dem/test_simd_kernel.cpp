@@ -11,8 +11,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 using namespace fl::dem;
@@ -112,4 +115,22 @@ TEST(SimdKernel, ParityLawTwoMaterialsSlidingAndNoRollingFrictionAreBitIdentical
   }
   ASSERT_GT(most, 600u) << "the heap must have formed (1125 particles)";
   EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1) << "the AVX2 kernel differs from the scalar one";
+}
+
+TEST(SimdKernel, TheEnvironmentSwitchTakesZeroOrOneAndNamesABadValue) {
+  // Each test runs in its own process (gtest_discover_tests), so the variable stays here.
+  ::setenv("FLOWLAYER_SIMD", "0", 1);
+  EXPECT_STREQ(System(SystemConfig{}).pair_kernel(), "scalar");
+  ::setenv("FLOWLAYER_SIMD", "off", 1);
+  try {
+    System s{SystemConfig{}};
+    ADD_FAILURE() << "FLOWLAYER_SIMD=off was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("FLOWLAYER_SIMD"), std::string::npos) << what;
+    EXPECT_NE(what.find("'off'"), std::string::npos) << what;
+  }
+  ::setenv("FLOWLAYER_SIMD", "1", 1);
+  EXPECT_NO_THROW(System{SystemConfig{}});
+  ::unsetenv("FLOWLAYER_SIMD");
 }
