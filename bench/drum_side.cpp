@@ -8,6 +8,8 @@
 //                                                   import the bed, rotate at 60 rpm, time N steps
 //                         [--save DIR]             write the state after the physics run as a new bed
 //   bench_drum_side params                          print "dt skin" of the benchmark run
+//   bench_drum_side build --bed DIR/bed.dump [--reps N] [--threads T]
+//                                                   time the neighbour search alone on the bed
 //   bench_drum_side angle --dump FILE --timestep DT --average-from T0
 //                                                   dynamic angle of a LIGGGHTS dump series
 //
@@ -224,6 +226,7 @@ int cmd_bed(const std::map<std::string, std::string>& o) {
 int cmd_run(const std::map<std::string, std::string>& o) {
   const int threads = static_cast<int>(num(o, "threads", 1));
   fl::dem::DrumParams p = drum_params(num(o, "shear-modulus", 33e6), num(o, "rpm", 60.0), threads);
+  p.skin_fraction = num(o, "skin-fraction", p.skin_fraction);
   fl::dem::DrumSim sim = fl::dem::build_drum(p);
   fl::dem::System& s = *sim.system;
   fl::io::ReadOptions ro;
@@ -307,6 +310,39 @@ int cmd_run(const std::map<std::string, std::string>& o) {
   return 0;
 }
 
+/// The neighbour search alone: --reps builds of the list for the bed's positions (in the
+/// bed's cell order, as the run stores them), the median wall time per build.
+int cmd_build(const std::map<std::string, std::string>& o) {
+  const int threads = static_cast<int>(num(o, "threads", 1));
+  fl::dem::DrumParams p = drum_params(33e6, 60.0, threads);
+  p.skin_fraction = num(o, "skin-fraction", p.skin_fraction);
+  fl::dem::DrumSim sim = fl::dem::build_drum(p);
+  fl::dem::System& s = *sim.system;
+  fl::io::ReadOptions ro;
+  ro.density = p.particle.density;
+  auto reader = fl::io::open_liggghts_dump(str(o, "bed"), ro);
+  fl::analysis::Frame bed;
+  if (!reader->next(bed)) throw std::runtime_error("empty bed dump");
+  import_frame(s, bed, 0);
+  s.rebuild_neighbours_now(true);  // cell-ordered storage, as a run keeps it
+  const auto& pp = s.particles();
+  const double skin = p.skin_fraction * p.psd.min_diameter();
+  fl::dem::NeighbourList nl;
+  const auto reps = static_cast<int>(num(o, "reps", 200));
+  std::vector<double> ms;
+  for (int k = 0; k < reps; ++k) {
+    const auto c0 = std::chrono::steady_clock::now();
+    nl.build(pp.position, pp.radius, s.config().domain, skin, threads);
+    ms.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  std::printf(
+      "flowlayer neighbour build: %zu particles, skin %.4g m, %d thread(s): %.3f ms per build (median of %d; "
+      "min %.3f), %zu pairs\n",
+      pp.size(), skin, threads, ms[ms.size() / 2], reps, ms.front(), nl.pair_count());
+  return 0;
+}
+
 /// The time step and neighbour skin our run uses, for the LIGGGHTS input.
 int cmd_params(const std::map<std::string, std::string>& o) {
   fl::dem::DrumParams p = drum_params(num(o, "shear-modulus", 33e6), 60.0, 1);
@@ -346,6 +382,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(o);
     if (cmd == "angle") return cmd_angle(o);
     if (cmd == "params") return cmd_params(o);
+    if (cmd == "build") return cmd_build(o);
     throw std::invalid_argument("unknown command '" + cmd + "'");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_drum_side: %s\n", e.what());

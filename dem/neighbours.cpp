@@ -136,12 +136,15 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   const double* rs = rs_.data();
   const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
   block_pairs_.resize(static_cast<std::size_t>(nblocks));
+  block_count_.assign(static_cast<std::size_t>(nblocks), 0);
 #pragma omp parallel for num_threads(nblocks) schedule(static, 1)
   for (int b = 0; b < nblocks; ++b) {
     const std::size_t q0 = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(nblocks);
     const std::size_t q1 = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(nblocks);
+    // The block's pairs go to out[0, cnt): every candidate is written and counted only when it
+    // passes (no unpredictable branch); out only grows (its tail is scratch).
     std::vector<std::uint64_t>& out = block_pairs_[static_cast<std::size_t>(b)];
-    out.clear();
+    std::size_t cnt = 0;
     for (std::size_t qa = q0; qa < q1; ++qa) {
       const std::uint32_t ia = cp[qa];
       const Vec3 xa = xs[qa];
@@ -156,6 +159,9 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
       const std::size_t row_a = static_cast<std::size_t>(cz) * nc[1] + cy;
       // Candidates in sorted positions [q, q_end): the pair test, kept as (lower index, higher).
       const auto scan = [&](std::size_t q, std::size_t q_end) {
+        if (q >= q_end) return;
+        if (cnt + (q_end - q) > out.size()) out.resize(std::max(2 * out.size(), cnt + (q_end - q) + 4096));
+        std::uint64_t* o = out.data();
         for (; q < q_end; ++q) {
           const std::uint32_t ib = cp[q];
           const double rb = rs[q];
@@ -163,16 +169,15 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
           const double cut = a_first ? ra_skin + rb : (rb + skin) + ra;
           const Vec3 d = periodic ? (a_first ? domain.delta(xa, xs[q]) : domain.delta(xs[q], xa))
                                   : (a_first ? Vec3(xa - xs[q]) : Vec3(xs[q] - xa));
-          if (d.squaredNorm() < cut * cut) {
-            const std::uint64_t lo = a_first ? ia : ib, hi = a_first ? ib : ia;
-            out.push_back(lo << 32 | hi);
-          }
+          const std::uint64_t lo = a_first ? ia : ib, hi = a_first ? ib : ia;
+          o[cnt] = lo << 32 | hi;
+          cnt += d.squaredNorm() < cut * cut ? 1 : 0;
         }
       };
       if (!periodic) {
         // No periodic axis: the cells of the +-reach stencil are found by index arithmetic,
         // and along x the kept cells of a row are one run around a's column (the gaps grow
-        // away from it), found from its two ends. The same cells as the general path below.
+        // away from it), counted from its two ends. The same cells as the general path below.
         const double f[3] = {xa.x() - domain.lo.x() - cx * csize[0], xa.y() - domain.lo.y() - cy * csize[1],
                              xa.z() - domain.lo.z() - cz * csize[2]};
         const int cc[3] = {cx, cy, cz};
@@ -187,19 +192,36 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
             gap2[k][dc + 3] = gap * gap;
           }
         }
-        const int z0 = std::max(0, cz - reach[2]), z1 = std::min(nc[2] - 1, cz + reach[2]);
-        const int y0 = std::max(0, cy - reach[1]), y1 = std::min(nc[1] - 1, cy + reach[1]);
-        for (int zc = z0; zc <= z1; ++zc) {
-          const double gz2 = gap2[2][zc - cz + 3];
-          if (gz2 >= reach2) continue;
-          for (int yc = y0; yc <= y1; ++yc) {
-            const std::size_t row = static_cast<std::size_t>(zc) * nc[1] + yc;
+        // The cells within reach along an axis, given the squared gap g2 already spent on the
+        // others: the in-reach cells are the nearest ones on each side (the gaps grow away from
+        // a's cell), so each side's extent is a count of passing tests, not a search.
+        // th_lo[k][m - 1]: the cell at offset -m along k is within reach when g2 is below it
+        // (-inf beyond the grid or the stencil); th_hi the same at +m.
+        double th_lo[3][3], th_hi[3][3];
+        for (int k = 0; k < 3; ++k) {
+          for (int m = 1; m <= 3; ++m) {
+            th_lo[k][m - 1] = m <= std::min(reach[k], cc[k]) ? reach2 - gap2[k][3 - m] : -HUGE_VAL;
+            th_hi[k][m - 1] = m <= std::min(reach[k], nc[k] - 1 - cc[k]) ? reach2 - gap2[k][3 + m] : -HUGE_VAL;
+          }
+        }
+        const auto extent = [&](int k, double g2, int& lo, int& hi) {
+          lo = -(static_cast<int>(g2 < th_lo[k][0]) + static_cast<int>(g2 < th_lo[k][1]) +
+                 static_cast<int>(g2 < th_lo[k][2]));
+          hi = static_cast<int>(g2 < th_hi[k][0]) + static_cast<int>(g2 < th_hi[k][1]) +
+               static_cast<int>(g2 < th_hi[k][2]);
+        };
+        int z0, z1;
+        extent(2, 0.0, z0, z1);
+        for (int dz = z0; dz <= z1; ++dz) {
+          const double gz2 = gap2[2][dz + 3];
+          int y0, y1;
+          extent(1, gz2, y0, y1);
+          for (int dy = y0; dy <= y1; ++dy) {
+            const std::size_t row = static_cast<std::size_t>(cz + dz) * nc[1] + static_cast<std::size_t>(cy + dy);
             if (row < row_a) continue;  // the cells of this row come before a's cell
-            const double gyz2 = gz2 + gap2[1][yc - cy + 3];
-            if (gyz2 >= reach2) continue;
-            int lo = -std::min(reach[0], cc[0]), hi = std::min(reach[0], nc[0] - 1 - cc[0]);
-            while (lo < 0 && gyz2 + gap2[0][lo + 3] >= reach2) ++lo;
-            while (hi > 0 && gyz2 + gap2[0][hi + 3] >= reach2) --hi;
+            const double gyz2 = gz2 + gap2[1][dy + 3];
+            int lo, hi;
+            extent(0, gyz2, lo, hi);
             const std::size_t base = row * nc[0];
             std::size_t q = cs[base + static_cast<std::size_t>(cx + lo)];
             if (row == row_a) q = qa + 1;  // a's cell from after a, then the cells after it
@@ -248,17 +270,22 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
         }
       }
     }
+    block_count_[static_cast<std::size_t>(b)] = cnt;
   }
   // Rows by the lower index, each sorted by the higher one.
-  for (const auto& out : block_pairs_)
-    for (const std::uint64_t pr : out) ++offsets_[(pr >> 32) + 1];
+  for (std::size_t b = 0; b < block_pairs_.size(); ++b)
+    for (std::size_t k = 0; k < block_count_[b]; ++k) ++offsets_[(block_pairs_[b][k] >> 32) + 1];
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
   const std::size_t npairs = offsets_[n];
   pair_j_.resize(npairs);
   pair_i_.resize(npairs);
   cell_fill_.assign(offsets_.begin(), offsets_.end() - 1);
-  for (const auto& out : block_pairs_)
-    for (const std::uint64_t pr : out) pair_j_[cell_fill_[pr >> 32]++] = static_cast<std::uint32_t>(pr & 0xffffffffu);
+  for (std::size_t b = 0; b < block_pairs_.size(); ++b) {
+    for (std::size_t k = 0; k < block_count_[b]; ++k) {
+      const std::uint64_t pr = block_pairs_[b][k];
+      pair_j_[cell_fill_[pr >> 32]++] = static_cast<std::uint32_t>(pr & 0xffffffffu);
+    }
+  }
   const auto ni = static_cast<std::int64_t>(n);
   std::uint32_t* pj = pair_j_.data();
   std::uint32_t* pi = pair_i_.data();

@@ -81,6 +81,7 @@ class NeighbourList {
   std::vector<Vec3> xs_;                                 ///< positions in cell order (the search's copy)
   std::vector<double> rs_;                               ///< radii in cell order
   std::vector<std::vector<std::uint64_t>> block_pairs_;  ///< pairs (i << 32 | j) found by each thread
+  std::vector<std::size_t> block_count_;                 ///< how many of block_pairs_[b] are pairs
 };
 
 /// All pairs with |x_i - x_j| < r_i + r_j + skin by an N^2 search (minimum image): the

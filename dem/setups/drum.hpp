@@ -41,6 +41,7 @@ struct DrumParams {
   double rpm = 60.0;
   double spin_up_time = 0.0;       ///< [s] linear ramp of omega (0 = impulsive start)
   double timestep_fraction = 0.6;  ///< of the Rayleigh time of the smallest particle
+  double skin_fraction = 0.25;     ///< Verlet skin as a fraction of the smallest diameter
   ContactLaw law;
   std::uint64_t seed = 1;
   int threads = 0;

@@ -61,6 +61,27 @@ INSTANTIATE_TEST_SUITE_P(AllAxes, NeighbourPeriodicity,
                                            std::array<bool, 3>{false, false, true},
                                            std::array<bool, 3>{true, true, true}));
 
+TEST(Neighbours, OneListRebuiltForDenserAndSparserCloudsEqualsBruteForce) {
+  // The search keeps its per-thread pair buffers between builds (they only grow, their tail is
+  // scratch): a list rebuilt for clouds with many more and then fewer pairs must hold exactly
+  // the new pairs each time, at 1 and 2 threads.
+  Domain d;
+  d.lo = Vec3(0.0, 0.0, 0.0);
+  d.hi = Vec3(0.02, 0.02, 0.02);
+  for (int threads : {1, 2}) {
+    NeighbourList nl;
+    std::uint64_t seed = 10;
+    for (std::size_t n : {300u, 4000u, 800u, 5000u, 50u}) {
+      const Cloud c = random_cloud(n, d, ++seed, 0.0002, 0.0012);
+      nl.build(c.x, c.r, d, 0.0002, threads);
+      const auto bf = brute_force_pairs(c.x, c.r, d, 0.0002);
+      const std::set<std::pair<std::uint32_t, std::uint32_t>> expected(bf.begin(), bf.end());
+      ASSERT_EQ(nl.pair_count(), expected.size()) << n << " particles, " << threads << " thread(s)";
+      EXPECT_EQ(as_set(nl), expected) << n << " particles, " << threads << " thread(s)";
+    }
+  }
+}
+
 TEST(Neighbours, PeriodicImagePairAcrossTheBoundaryIsFound) {
   Domain d;
   d.lo = Vec3::Zero();

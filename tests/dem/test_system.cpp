@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
+#include <string>
 
 using namespace fl::dem;
 
@@ -100,6 +102,21 @@ TEST(System, ParticleRestingOnTheRotatingDrumWallIsCarriedWithIt) {
   const double phi = std::atan2(x.x(), -x.z());  // angle from the bottom, positive toward +x
   // The wall turned by omega * 2 s = 0.2094 rad; the bottom moves toward -x.
   EXPECT_NEAR(phi, -omega * 2.0, 0.02 * omega * 2.0);
+}
+
+TEST(Drum, TheSkinFractionReachesTheSystemAndImpossibleValuesAreNamed) {
+  DrumParams p;
+  p.skin_fraction = 0.4;
+  EXPECT_DOUBLE_EQ(build_drum(p).system->config().skin_fraction, 0.4);
+  for (double bad : {0.0, -0.1, 2.5, std::numeric_limits<double>::quiet_NaN()}) {
+    p.skin_fraction = bad;
+    try {
+      (void)build_drum(p);
+      ADD_FAILURE() << "skin_fraction " << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("skin_fraction"), std::string::npos) << e.what();
+    }
+  }
 }
 
 namespace {
