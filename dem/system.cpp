@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -14,6 +15,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <tuple>
 #include <type_traits>
 
@@ -771,31 +773,25 @@ void System::update_row_split(int nthreads) {
   }
 }
 
-void System::update_pass_split(int nthreads) {
-  // The per-particle pass (buffer reduction, wall contacts, kicks, drift) split into contiguous
-  // blocks of about equal work: a particle counts kParticleWork plus kWallWork for each wall in
-  // its reach (wall contacts sit in the low, bottom-of-the-drum indices). Which thread runs a
-  // particle does not change its arithmetic.
-  constexpr std::uint64_t kParticleWork = 2, kWallWork = 3;
+void System::update_pass_chunks(int nthreads) {
+  // Chunks of about a sixteenth of a thread's share (at least 64 particles); a chunk needs the
+  // kernels of the threads whose buffer range [row_split_[t], row_reach_[t]) meets it: it may
+  // not be reduced before they have added to it, nor drifted before they have read its
+  // positions and velocities (a thread reads only particles in its buffer range). Which
+  // thread runs a chunk does not change its arithmetic.
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(nthreads);
-  pass_split_.assign(nt + 1, n);
-  pass_split_[0] = 0;
-  if (nt < 2 || n == 0) return;
-  const bool masks = wall_mask_.size() == n;
-  std::uint64_t total = 0;
-  pass_work_.resize(n + 1);
-  pass_work_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t mask = (masks ? wall_mask_[i] : 0u) | wall_always_;
-    total += kParticleWork + kWallWork * static_cast<std::uint64_t>(std::popcount(mask));
-    pass_work_[i + 1] = total;
-  }
-  for (std::size_t t = 1; t < nt; ++t) {
-    const std::uint64_t target = total * t / nt;
-    const auto r =
-        static_cast<std::size_t>(std::lower_bound(pass_work_.begin(), pass_work_.end(), target) - pass_work_.begin());
-    pass_split_[t] = std::clamp(r, pass_split_[t - 1], n);
+  pass_chunk_ = std::max<std::size_t>(64, (n + 16 * nt - 1) / (16 * nt));
+  const std::size_t nch = (n + pass_chunk_ - 1) / pass_chunk_;
+  chunk_need_.assign(nch, 0);
+  chunk_claim_.assign(nch, 0);
+  kernel_done_.assign(8 * nt, 0);
+  pass_number_ = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t lo = row_split_[t], hi = t < row_reach_.size() ? row_reach_[t] : n;
+    if (hi <= lo) continue;
+    const std::uint64_t bit = nt > 64 ? ~std::uint64_t{0} : std::uint64_t{1} << t;
+    for (std::size_t c = lo / pass_chunk_; c * pass_chunk_ < hi; ++c) chunk_need_[c] |= bit;
   }
 }
 
@@ -820,15 +816,16 @@ bool System::compute_forces(bool kick, bool drift) {
   ContactState* state = pair_state_.data();
   std::uint8_t* touch = pair_touch_.data();
   std::size_t pair_contacts = 0;
-  const bool walls_were_dirty = walls_dirty_;
   if (walls_dirty_) update_wall_candidates();
-  if (walls_were_dirty || pass_split_.size() != static_cast<std::size_t>(nthreads) + 1 || pass_split_.back() != n)
-    update_pass_split(nthreads);
   if (pair_geom_dirty_ || row_split_dirty_ || row_split_.size() != static_cast<std::size_t>(nthreads) + 1 ||
       row_split_.back() != n) {
     update_row_split(nthreads);
     row_split_dirty_ = false;
+    update_pass_chunks(nthreads);
   }
+  if (kernel_done_.size() != 8 * static_cast<std::size_t>(nthreads) ||
+      chunk_need_.size() != (n + std::max<std::size_t>(pass_chunk_, 1) - 1) / std::max<std::size_t>(pass_chunk_, 1))
+    update_pass_chunks(nthreads);
   if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
   const PairGeometry* pgeo = pair_geom_.data();
   for (int t = 0; t < nthreads; ++t) {
@@ -844,8 +841,9 @@ bool System::compute_forces(bool kick, bool drift) {
   if (thread_stiff_.size() < 2 * static_cast<std::size_t>(nthreads))
     thread_stiff_.resize(2 * static_cast<std::size_t>(nthreads));
   detail::Stiffest* stiff = thread_stiff_.data();
-  // One parallel region: each thread's rows of the pair kernel into its buffer; after the
-  // barrier, per particle (static split), the buffers reduced in a fixed order, the wall
+  // One parallel region: each thread's rows of the pair kernel into its buffer; then, per
+  // particle in chunks taken by whichever thread is free once the kernels the chunk depends
+  // on are done (update_pass_chunks), the buffers reduced in a fixed order, the wall
   // contacts (each wall tested only against the particles in its reach, see
   // update_wall_candidates), the closing half kick and, with drift, the next step's opening
   // half kick and drift.
@@ -860,6 +858,12 @@ bool System::compute_forces(bool kick, bool drift) {
   const std::size_t* split = row_split_.data();
   const std::size_t* reach = row_reach_.data();
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
+  const std::size_t nchunks = chunk_need_.size(), chunk = pass_chunk_;
+  const std::uint64_t* need = chunk_need_.data();
+  std::uint32_t* claim = chunk_claim_.data();
+  std::uint64_t* done = kernel_done_.data();
+  std::fill(chunk_claim_.begin(), chunk_claim_.end(), 0u);
+  const std::uint64_t pass = ++pass_number_;
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts, wall_contacts) reduction(| : moved)
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
@@ -867,82 +871,143 @@ bool System::compute_forces(bool kick, bool drift) {
         kernel(rows, law, row_split_[tid], row_split_[tid + 1], row_reach_[tid], thread_ft_[tid].data());
     pair_contacts += r.contacts;
     stiff[2 * tid] = r.stiff;
-#pragma omp barrier
-    for (std::size_t i = pass_split_[tid]; i < pass_split_[tid + 1]; ++i) {
-      // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
-      // owns row i always did).
-      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      bool first = true;
-      for (int t = 0; t < nthreads; ++t) {
-        if (i < split[t] || i >= reach[t]) continue;
-        const ForceTorque& b = thread_ft_[static_cast<std::size_t>(t)][i];
-        if (first) {
-          f = b.f;
-          tq = b.t;
-          first = false;
-        } else {
-          f += b.f;
-          tq += b.t;
+    // This thread's buffer is complete and it reads no more positions (release: the writes
+    // and reads above happen before any chunk that needs it is run).
+    std::atomic_ref<std::uint64_t>(done[8 * tid]).store(pass, std::memory_order_release);
+    const auto ready = [&](std::uint64_t mask) {
+      for (std::size_t t = 0; t < static_cast<std::size_t>(nthreads); ++t) {
+        if (t < 64 && !(mask & (std::uint64_t{1} << t))) continue;
+        if (std::atomic_ref<std::uint64_t>(done[8 * t]).load(std::memory_order_acquire) != pass) return false;
+      }
+      return true;
+    };
+    const auto take = [&](std::size_t c) {
+      return std::atomic_ref<std::uint32_t>(claim[c]).exchange(1u, std::memory_order_acq_rel) == 0u;
+    };
+    const std::uint64_t mine = nthreads > 64 ? ~std::uint64_t{0} : std::uint64_t{1} << tid;
+    // First the chunks that need only this thread's kernel (in order), then any chunk whose
+    // kernels are done (from the top, where the other threads' own chunks end), until every
+    // chunk is taken.
+    std::size_t next_own = 0;
+    std::size_t ck = SIZE_MAX;
+    int idle = 0;
+    const auto next_chunk = [&]() -> bool {
+      for (; next_own < nchunks; ++next_own) {
+        if (need[next_own] == mine && take(next_own)) {
+          ck = next_own++;
+          return true;
         }
       }
-      const std::uint32_t mask = wmask[i] | always;
-      if (mask != 0u || nwalls > 32) {
-        WallSlot* my = slots + i * kWallSlots;
-        detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
-        for (int wi = 0; wi < nwalls; ++wi) {
-          if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
-          const Wall& wall = walls_[static_cast<std::size_t>(wi)];
-          const auto c = wall.contact(x[i], rad[i]);
-          int slot = -1;
-          for (int s = 0; s < kWallSlots; ++s)
-            if (my[s].wall == wi) slot = s;
-          if (!c) {
-            if (slot >= 0) my[slot] = WallSlot{};
+      for (;;) {
+        bool left = false;
+        for (std::size_t k = nchunks; k-- > 0;) {
+          if (std::atomic_ref<std::uint32_t>(claim[k]).load(std::memory_order_relaxed) != 0u) continue;
+          if (!ready(need[k])) {
+            left = true;
             continue;
           }
-          if (slot < 0) {
-            for (int s = 0; s < kWallSlots && slot < 0; ++s)
-              if (my[s].wall < 0) slot = s;
-            if (slot >= 0) my[slot].wall = wi;
+          if (take(k)) {
+            ck = k;
+            return true;
           }
-          ContactState scratch;
-          ContactState& st = slot >= 0 ? my[slot].state : scratch;
-          ++wall_contacts;
-          ContactGeometry g;
-          g.n = c->n;
-          g.delta = c->delta;
-          g.R_star = rad[i];
-          g.m_star = mass[i];
-          g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
-          g.arm_i = rad[i] - 0.5 * c->delta;
-          g.arm_j = 0.0;
-          const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
-          const Vec3 w_rel = w[i] - wall.angular_velocity();
-          const PairConstants& pc =
-              pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
-          const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
-          if (out.k_n > my_stiff.q * mass[i])
-            my_stiff = detail::Stiffest{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
-          f += out.force_i;
-          tq += out.torque_i;
         }
-      }
-      p_.force[i] = f;
-      p_.torque[i] = tq;
-      if (kick) {
-        if (drift) {
-          moved |= drift_one.kick_kick_drift(i);
+        if (!left) return false;
+        // Waiting for another thread's kernel: spin briefly, then yield the core (with more
+        // threads than free cores the thread waited for may need it).
+        if (++idle < 64) {
+#if defined(__x86_64__) || defined(__i386__)
+          __builtin_ia32_pause();
+#endif
         } else {
-          drift_one.kick(i);
+          std::this_thread::yield();
         }
       }
-    }
+    };
+    while (next_chunk())
+      for (std::size_t i = ck * chunk; i < std::min(n, (ck + 1) * chunk); ++i) {
+        // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
+        // owns row i always did).
+        Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+        bool first = true;
+        for (int t = 0; t < nthreads; ++t) {
+          if (i < split[t] || i >= reach[t]) continue;
+          const ForceTorque& b = thread_ft_[static_cast<std::size_t>(t)][i];
+          if (first) {
+            f = b.f;
+            tq = b.t;
+            first = false;
+          } else {
+            f += b.f;
+            tq += b.t;
+          }
+        }
+        const std::uint32_t mask = wmask[i] | always;
+        if (mask != 0u || nwalls > 32) {
+          WallSlot* my = slots + i * kWallSlots;
+          detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
+          for (int wi = 0; wi < nwalls; ++wi) {
+            if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
+            const Wall& wall = walls_[static_cast<std::size_t>(wi)];
+            const auto c = wall.contact(x[i], rad[i]);
+            int slot = -1;
+            for (int s = 0; s < kWallSlots; ++s)
+              if (my[s].wall == wi) slot = s;
+            if (!c) {
+              if (slot >= 0) my[slot] = WallSlot{};
+              continue;
+            }
+            if (slot < 0) {
+              for (int s = 0; s < kWallSlots && slot < 0; ++s)
+                if (my[s].wall < 0) slot = s;
+              if (slot >= 0) my[slot].wall = wi;
+            }
+            ContactState scratch;
+            ContactState& st = slot >= 0 ? my[slot].state : scratch;
+            ++wall_contacts;
+            ContactGeometry g;
+            g.n = c->n;
+            g.delta = c->delta;
+            g.R_star = rad[i];
+            g.m_star = mass[i];
+            g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
+            g.arm_i = rad[i] - 0.5 * c->delta;
+            g.arm_j = 0.0;
+            const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
+            const Vec3 w_rel = w[i] - wall.angular_velocity();
+            const PairConstants& pc =
+                pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
+            const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
+            // (the largest k_n/m; on a tie the lowest particle, then wall: the same whichever
+            // thread ran which chunk)
+            const double q = out.k_n / mass[i];
+            if (q > my_stiff.q || (q == my_stiff.q && q > 0.0 && std::tie(i, wi) < std::tie(my_stiff.i, my_stiff.wall)))
+              my_stiff = detail::Stiffest{q, static_cast<std::uint32_t>(i), 0, wi};
+            f += out.force_i;
+            tq += out.torque_i;
+          }
+        }
+        p_.force[i] = f;
+        p_.torque[i] = tq;
+        if (kick) {
+          if (drift) {
+            moved |= drift_one.kick_kick_drift(i);
+          } else {
+            drift_one.kick(i);
+          }
+        }
+      }
   }
   stats_.pair_contacts = pair_contacts;
   stats_.wall_contacts = wall_contacts;
-  // The stiffest contact of this pass (pair or wall), in a fixed order over the threads.
-  for (std::size_t t = 0; t < 2 * static_cast<std::size_t>(nthreads); ++t) {
-    const detail::Stiffest& c = stiff[t];
+  // The stiffest contact of this pass (pair or wall), in a fixed order: the threads' pairs
+  // (their rows are fixed), then the stiffest wall contact of all threads (by the same rule
+  // as above, so it does not depend on which thread ran which chunk).
+  for (int t = 1; t < nthreads; ++t) {
+    const detail::Stiffest& a = stiff[2 * t + 1];
+    detail::Stiffest& best = stiff[1];
+    if (a.q > best.q || (a.q == best.q && a.q > 0.0 && std::tie(a.i, a.wall) < std::tie(best.i, best.wall))) best = a;
+  }
+  const auto note = [&](const detail::Stiffest& c) {
     const double omega_dt = std::sqrt(c.q) * dt;
     if (c.q > 0.0 && omega_dt > resolution_.omega_dt) {
       resolution_.omega_dt = omega_dt;
@@ -951,7 +1016,9 @@ bool System::compute_forces(bool kick, bool drift) {
       resolution_.id_b = c.wall < 0 ? p_.id[c.j] : -1;
       resolution_.wall = c.wall;
     }
-  }
+  };
+  for (int t = 0; t < nthreads; ++t) note(stiff[2 * t]);
+  note(stiff[1]);
   return moved != 0 || (drift && !drift_one.list_ok);
 }
 

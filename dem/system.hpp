@@ -212,10 +212,16 @@ class System {
   std::vector<std::size_t> row_split_;               // thread t owns rows [row_split_[t], row_split_[t+1])
   std::vector<std::uint64_t> row_work_;              // prefix of the rows' estimated work (update_row_split)
   void update_row_split(int nthreads);
-  std::vector<std::size_t> row_reach_;    // thread t's buffer is written only in [row_split_[t], row_reach_[t])
-  std::vector<std::size_t> pass_split_;   // thread t runs the per-particle pass over [pass_split_[t], pass_split_[t+1])
-  std::vector<std::uint64_t> pass_work_;  // prefix of the particles' estimated pass work (update_pass_split)
-  void update_pass_split(int nthreads);
+  std::vector<std::size_t> row_reach_;  // thread t's buffer is written only in [row_split_[t], row_reach_[t])
+  // The per-particle pass runs in chunks of pass_chunk_ particles, each taken by whichever
+  // thread claims it first once the kernels of the threads whose buffers it reads are done
+  // (chunk_need_: bit t = thread t writes into it): no barrier between kernel and pass.
+  std::size_t pass_chunk_ = 0;
+  std::vector<std::uint64_t> chunk_need_;
+  std::vector<std::uint32_t> chunk_claim_;  // per chunk: claimed this pass (std::atomic_ref)
+  std::vector<std::uint64_t> kernel_done_;  // [8 t]: the pass number thread t's kernel finished (atomic_ref)
+  std::uint64_t pass_number_ = 0;
+  void update_pass_chunks(int nthreads);
   std::vector<std::uint32_t> wall_mask_;  // per particle: bit w = test wall w (w < 32)
   std::uint32_t wall_always_ = 0;         // walls tested against every particle
   bool walls_dirty_ = true;
