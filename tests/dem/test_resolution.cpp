@@ -99,3 +99,31 @@ TEST(Resolution, ALoadedSphereIsStableBelowTheLimitAndSpinsUpAboveIt) {
     EXPECT_GT(above.reported, 1.25 * limit * 0.99);
   }
 }
+
+TEST(Resolution, TheStiffestOfEqualWallContactsDoesNotDependOnTheThreads) {
+  // 2500 equal spheres, apart, each pressed on the floor with the same overlap: every wall
+  // contact is equally stiff, and the one reported must be the same at 1 and 2 threads (the
+  // lowest particle index), whichever thread ran which part of the per-particle pass.
+  for (int threads : {1, 2}) {
+    SystemConfig cfg;
+    cfg.threads = threads;
+    cfg.gravity = Vec3(0.0, 0.0, -100.0);
+    cfg.domain.lo = Vec3(-0.001, -0.001, -0.001);
+    cfg.domain.hi = Vec3(0.066, 0.066, 0.002);
+    System s(cfg);
+    const int mp = s.add_material(Material{"NaBH4", kRho, kG, kNu});
+    const int mw = s.add_material(Material{"steel", 7800.0, kGWall, kNuWall});
+    s.set_interaction(mp, mp, Interaction{0.5, 0.643, 0.284});
+    s.set_interaction(mp, mw, Interaction{0.5, 0.643, 0.284});
+    s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3(0.0, 0.0, 1.0), mw));
+    for (int a = 0; a < 50; ++a)
+      for (int b = 0; b < 50; ++b)
+        s.add_particle(Vec3(3.0 * kR * (a + 0.5), 3.0 * kR * (b + 0.5), 0.9 * kR), Vec3::Zero(), kR, mp);
+    s.set_timestep_fraction(0.6, kR, mp);
+    s.step();
+    const ContactResolution& r = s.contact_resolution();
+    EXPECT_GT(r.omega_dt, 0.0) << threads << " thread(s)";
+    EXPECT_EQ(r.wall, 0) << threads << " thread(s)";
+    EXPECT_EQ(r.id_a, s.particles().id[0]) << threads << " thread(s)";
+  }
+}
