@@ -914,7 +914,7 @@ bool System::compute_forces(bool kick, bool drift) {
         if (!left) return false;
         // Waiting for another thread's kernel: spin briefly, then yield the core (with more
         // threads than free cores the thread waited for may need it).
-        if (++idle < 64) {
+        if (++idle < 1024) {
 #if defined(__x86_64__) || defined(__i386__)
           __builtin_ia32_pause();
 #endif
