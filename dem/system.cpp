@@ -863,6 +863,10 @@ bool System::compute_forces(bool kick, bool drift) {
   std::uint32_t* claim = chunk_claim_.data();
   std::uint64_t* done = kernel_done_.data();
   std::fill(chunk_claim_.begin(), chunk_claim_.end(), 0u);
+  thread_bufs_.resize(static_cast<std::size_t>(nthreads));
+  for (int t = 0; t < nthreads; ++t)
+    thread_bufs_[static_cast<std::size_t>(t)] = thread_ft_[static_cast<std::size_t>(t)].data();
+  const ForceTorque* const* bufs = thread_bufs_.data();
   const std::uint64_t pass = ++pass_number_;
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts, wall_contacts) reduction(| : moved)
   {
@@ -923,15 +927,16 @@ bool System::compute_forces(bool kick, bool drift) {
         }
       }
     };
-    while (next_chunk())
-      for (std::size_t i = ck * chunk; i < std::min(n, (ck + 1) * chunk); ++i) {
+    while (next_chunk()) {
+      const std::size_t i0 = ck * chunk, i1 = std::min(n, i0 + chunk);
+      for (std::size_t i = i0; i < i1; ++i) {
         // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
         // owns row i always did).
         Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
         bool first = true;
         for (int t = 0; t < nthreads; ++t) {
           if (i < split[t] || i >= reach[t]) continue;
-          const ForceTorque& b = thread_ft_[static_cast<std::size_t>(t)][i];
+          const ForceTorque& b = bufs[t][i];
           if (first) {
             f = b.f;
             tq = b.t;
@@ -996,6 +1001,7 @@ bool System::compute_forces(bool kick, bool drift) {
           }
         }
       }
+    }
   }
   stats_.pair_contacts = pair_contacts;
   stats_.wall_contacts = wall_contacts;

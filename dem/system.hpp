@@ -209,6 +209,7 @@ class System {
   std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
   using ForceTorque = detail::ForceTorque;
   std::vector<std::vector<ForceTorque>> thread_ft_;  // per-thread force + torque buffers
+  std::vector<const ForceTorque*> thread_bufs_;      // their data, for the pass
   std::vector<std::size_t> row_split_;               // thread t owns rows [row_split_[t], row_split_[t+1])
   std::vector<std::uint64_t> row_work_;              // prefix of the rows' estimated work (update_row_split)
   void update_row_split(int nthreads);
