@@ -29,14 +29,11 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   skin_ = skin;
   ++builds_;
   x_at_build_ = x;
-  // (pair_i_ and pair_j_ keep their storage: resized below and overwritten entirely)
+  pair_i_.clear();
+  pair_j_.clear();
   offsets_.assign(n + 1, 0);
   cell_of_.resize(n);
-  if (n == 0) {
-    pair_i_.clear();
-    pair_j_.clear();
-    return;
-  }
+  if (n == 0) return;
 
   double r_max = 0.0;
   for (double ri : r) r_max = std::max(r_max, ri);

@@ -255,8 +255,6 @@ void System::rebuild_neighbours(bool force_sort) {
   if (old_state.size() != old_j.size()) old_state.assign(old_j.size(), ContactState{});
   std::vector<PairGeometry> old_geo = std::move(pair_geom_);
   if (pair_geom_dirty_ || old_geo.size() != old_j.size()) old_geo.clear();
-  pair_state_ = std::move(spare_state_);
-  pair_geom_ = std::move(spare_geom_);
 
   nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
   if (sort_now) {
@@ -279,8 +277,6 @@ void System::rebuild_neighbours(bool force_sort) {
   } else {
     transfer_history(old_i, old_j, old_state, nullptr);
   }
-  spare_state_ = std::move(old_state);
-  spare_geom_ = std::move(old_geo);
   row_split_dirty_ = true;
   force_rebuild_ = false;
 }

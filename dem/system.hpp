@@ -195,10 +195,6 @@ class System {
   std::vector<std::uint8_t> pair_touch_;  // parallel: 1 while the pair's history may be non-zero
   using PairGeometry = detail::PairGeometry;
   std::vector<PairGeometry> pair_geom_;  // parallel to the neighbour list
-  // The previous list's state and geometry, kept after a rebuild as storage for the next one
-  // (a rebuild then neither allocates nor zero-fills them: merge_rows overwrites every entry).
-  std::vector<ContactState> spare_state_;
-  std::vector<PairGeometry> spare_geom_;
   bool pair_geom_dirty_ = true;
   bool row_split_dirty_ = true;
   void update_pair_geometry();
