@@ -1008,7 +1008,7 @@ bool System::compute_forces(bool kick, bool drift) {
   // The stiffest contact of this pass (pair or wall), in a fixed order: the threads' pairs
   // (their rows are fixed), then the stiffest wall contact of all threads (by the same rule
   // as above, so it does not depend on which thread ran which chunk).
-  for (int t = 1; t < nthreads; ++t) {
+  for (std::size_t t = 1; t < static_cast<std::size_t>(nthreads); ++t) {
     const detail::Stiffest& a = stiff[2 * t + 1];
     detail::Stiffest& best = stiff[1];
     if (a.q > best.q || (a.q == best.q && a.q > 0.0 && std::tie(a.i, a.wall) < std::tie(best.i, best.wall))) best = a;
@@ -1023,7 +1023,7 @@ bool System::compute_forces(bool kick, bool drift) {
       resolution_.wall = c.wall;
     }
   };
-  for (int t = 0; t < nthreads; ++t) note(stiff[2 * t]);
+  for (std::size_t t = 0; t < static_cast<std::size_t>(nthreads); ++t) note(stiff[2 * t]);
   note(stiff[1]);
   return moved != 0 || (drift && !drift_one.list_ok);
 }
