@@ -223,18 +223,26 @@ int cmd_bed(const std::map<std::string, std::string>& o) {
   return 0;
 }
 
-int cmd_run(const std::map<std::string, std::string>& o) {
-  const int threads = static_cast<int>(num(o, "threads", 1));
-  fl::dem::DrumParams p = drum_params(num(o, "shear-modulus", 33e6), num(o, "rpm", 60.0), threads);
+/// The benchmark drum (--threads, --shear-modulus, --rpm, --skin-fraction) with the bed of
+/// --bed imported.
+fl::dem::DrumSim drum_with_bed(const std::map<std::string, std::string>& o, fl::dem::DrumParams& p) {
+  p = drum_params(num(o, "shear-modulus", 33e6), num(o, "rpm", 60.0), static_cast<int>(num(o, "threads", 1)));
   p.skin_fraction = num(o, "skin-fraction", p.skin_fraction);
   fl::dem::DrumSim sim = fl::dem::build_drum(p);
-  fl::dem::System& s = *sim.system;
   fl::io::ReadOptions ro;
   ro.density = p.particle.density;
   auto reader = fl::io::open_liggghts_dump(str(o, "bed"), ro);
   fl::analysis::Frame bed;
   if (!reader->next(bed)) throw std::runtime_error("empty bed dump");
-  import_frame(s, bed, 0);
+  import_frame(*sim.system, bed, 0);
+  return sim;
+}
+
+int cmd_run(const std::map<std::string, std::string>& o) {
+  const int threads = static_cast<int>(num(o, "threads", 1));
+  fl::dem::DrumParams p;
+  fl::dem::DrumSim sim = drum_with_bed(o, p);
+  fl::dem::System& s = *sim.system;
   const auto n = static_cast<double>(s.particles().size());
   const auto steps = static_cast<long>(num(o, "steps", 2000));
   const auto warmup = static_cast<long>(num(o, "warmup", 200));
@@ -314,16 +322,9 @@ int cmd_run(const std::map<std::string, std::string>& o) {
 /// bed's cell order, as the run stores them), the median wall time per build.
 int cmd_build(const std::map<std::string, std::string>& o) {
   const int threads = static_cast<int>(num(o, "threads", 1));
-  fl::dem::DrumParams p = drum_params(33e6, 60.0, threads);
-  p.skin_fraction = num(o, "skin-fraction", p.skin_fraction);
-  fl::dem::DrumSim sim = fl::dem::build_drum(p);
+  fl::dem::DrumParams p;
+  fl::dem::DrumSim sim = drum_with_bed(o, p);
   fl::dem::System& s = *sim.system;
-  fl::io::ReadOptions ro;
-  ro.density = p.particle.density;
-  auto reader = fl::io::open_liggghts_dump(str(o, "bed"), ro);
-  fl::analysis::Frame bed;
-  if (!reader->next(bed)) throw std::runtime_error("empty bed dump");
-  import_frame(s, bed, 0);
   s.rebuild_neighbours_now(true);  // cell-ordered storage, as a run keeps it
   const auto& pp = s.particles();
   const double skin = p.skin_fraction * p.psd.min_diameter();

@@ -25,6 +25,16 @@ constexpr double kNu = 0.227;
 constexpr double kGWall = 77e9;  // stainless steel
 constexpr double kNuWall = 0.29;
 
+/// The particle material and a steel floor z = 0 (wall 0); returns the particle material.
+int add_particles_and_floor(System& s) {
+  const int mp = s.add_material(Material{"NaBH4", kRho, kG, kNu});
+  const int mw = s.add_material(Material{"steel", 7800.0, kGWall, kNuWall});
+  s.set_interaction(mp, mp, Interaction{0.5, 0.643, 0.284});
+  s.set_interaction(mp, mw, Interaction{0.5, 0.643, 0.284});
+  s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3(0.0, 0.0, 1.0), mw));
+  return mp;
+}
+
 struct Loaded {
   double omega_dt_expected = 0.0;
   double reported = 0.0;
@@ -52,11 +62,7 @@ Loaded press_on_wall(double target, RollingModel rolling, int steps) {
   const double F = 4.0 / 3.0 * E_star * sqrt_Rd * delta;
   cfg.gravity = Vec3(0.0, 0.0, -F / m);
   System s(cfg);
-  const int mp = s.add_material(Material{"NaBH4", kRho, kG, kNu});
-  const int mw = s.add_material(Material{"steel", 7800.0, kGWall, kNuWall});
-  s.set_interaction(mp, mp, Interaction{0.5, 0.643, 0.284});
-  s.set_interaction(mp, mw, Interaction{0.5, 0.643, 0.284});
-  s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3(0.0, 0.0, 1.0), mw));
+  const int mp = add_particles_and_floor(s);
   s.add_particle(Vec3(0.0, 0.0, kR - delta), Vec3::Zero(), kR, mp);
   s.set_timestep(dt);
   s.particles_mutable().angular_velocity[0] = Vec3(0.0, 1e-3, 0.0);
@@ -111,11 +117,7 @@ TEST(Resolution, TheStiffestOfEqualWallContactsDoesNotDependOnTheThreads) {
     cfg.domain.lo = Vec3(-0.001, -0.001, -0.001);
     cfg.domain.hi = Vec3(0.066, 0.066, 0.002);
     System s(cfg);
-    const int mp = s.add_material(Material{"NaBH4", kRho, kG, kNu});
-    const int mw = s.add_material(Material{"steel", 7800.0, kGWall, kNuWall});
-    s.set_interaction(mp, mp, Interaction{0.5, 0.643, 0.284});
-    s.set_interaction(mp, mw, Interaction{0.5, 0.643, 0.284});
-    s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3(0.0, 0.0, 1.0), mw));
+    const int mp = add_particles_and_floor(s);
     for (int a = 0; a < 50; ++a)
       for (int b = 0; b < 50; ++b)
         s.add_particle(Vec3(3.0 * kR * (a + 0.5), 3.0 * kR * (b + 0.5), 0.9 * kR), Vec3::Zero(), kR, mp);
