@@ -140,6 +140,26 @@ TEST(System, SameSeedGivesBitIdenticalFrames) {
   EXPECT_TRUE(bit_identical(c, d)) << "two threads must be deterministic too";
 }
 
+TEST(System, ThreeThreadsAreDeterministicToo) {
+  // Over 3000 particles, so three threads share the kernel's rows and the per-particle pass's
+  // chunks (which thread takes a chunk depends on timing; its arithmetic must not), on a
+  // machine that may have fewer cores than threads.
+  const auto run = [] {
+    DrumParams p = test::small_drum(3, 0.0072, 0.002, 0.003, 42);
+    p.fill_rate = 0.6;
+    p.fill_time = p.fill_mass / p.fill_rate;
+    DrumSim sim = build_drum(p);
+    while (sim.system->time() < p.end_time()) {
+      sim.factory->insert_due(*sim.system);
+      sim.system->step();
+    }
+    EXPECT_GE(sim.system->particles().size(), 3000u) << "too few particles for three threads";
+    return test::flatten(*sim.system, true, false);
+  };
+  const auto a = run(), b = run();
+  EXPECT_TRUE(bit_identical(a, b)) << "first difference at " << test::first_difference(a, b);
+}
+
 TEST(System, ContactHistorySurvivesRebuildAndCellResort) {
   // A frictional heap: after settling, many contacts carry tangential and rolling history.
   SystemConfig cfg;
