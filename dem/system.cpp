@@ -871,13 +871,21 @@ bool System::compute_forces(bool kick, bool drift) {
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts, wall_contacts) reduction(| : moved)
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    const KernelResult r =
-        kernel(rows, law, row_split_[tid], row_split_[tid + 1], row_reach_[tid], thread_ft_[tid].data());
-    pair_contacts += r.contacts;
-    stiff[2 * tid] = r.stiff;
-    // This thread's buffer is complete and it reads no more positions (release: the writes
-    // and reads above happen before any chunk that needs it is run).
-    std::atomic_ref<std::uint64_t>(done[8 * tid]).store(pass, std::memory_order_release);
+    // The kernels of rows split t = tid, tid + team, ...: one each when the team has the
+    // threads asked for; all of them, in turn, in a smaller team (a call from inside another
+    // parallel region, a thread limit) — the same rows, buffers and bits either way.
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    std::uint64_t mine = 0;
+    for (std::size_t vt = tid; vt < static_cast<std::size_t>(nthreads); vt += team) {
+      const KernelResult r =
+          kernel(rows, law, row_split_[vt], row_split_[vt + 1], row_reach_[vt], thread_ft_[vt].data());
+      pair_contacts += r.contacts;
+      stiff[2 * vt] = r.stiff;
+      // This buffer is complete and its kernel reads no more positions (release: the writes
+      // and reads above happen before any chunk that needs it is run).
+      std::atomic_ref<std::uint64_t>(done[8 * vt]).store(pass, std::memory_order_release);
+      if (nthreads <= 64) mine |= std::uint64_t{1} << vt;
+    }
     const auto ready = [&](std::uint64_t mask) {
       for (std::size_t t = 0; t < static_cast<std::size_t>(nthreads); ++t) {
         if (t < 64 && !(mask & (std::uint64_t{1} << t))) continue;
@@ -888,8 +896,7 @@ bool System::compute_forces(bool kick, bool drift) {
     const auto take = [&](std::size_t c) {
       return std::atomic_ref<std::uint32_t>(claim[c]).exchange(1u, std::memory_order_acq_rel) == 0u;
     };
-    const std::uint64_t mine = nthreads > 64 ? ~std::uint64_t{0} : std::uint64_t{1} << tid;
-    // First the chunks that need only this thread's kernel (in order), then any chunk whose
+    // First the chunks that need only this thread's kernels (in order), then any chunk whose
     // kernels are done (from the top, where the other threads' own chunks end), until every
     // chunk is taken.
     std::size_t next_own = 0;
@@ -897,7 +904,7 @@ bool System::compute_forces(bool kick, bool drift) {
     int idle = 0;
     const auto next_chunk = [&]() -> bool {
       for (; next_own < nchunks; ++next_own) {
-        if (need[next_own] == mine && take(next_own)) {
+        if ((need[next_own] & ~mine) == 0u && mine != 0u && take(next_own)) {
           ck = next_own++;
           return true;
         }

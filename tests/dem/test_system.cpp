@@ -6,6 +6,7 @@
 #include "drum_helpers.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstring>
@@ -157,6 +158,23 @@ TEST(System, ThreeThreadsAreDeterministicToo) {
     return test::flatten(*sim.system, true, false);
   };
   const auto a = run(), b = run();
+  EXPECT_TRUE(bit_identical(a, b)) << "first difference at " << test::first_difference(a, b);
+}
+
+TEST(System, AStepFromInsideAnotherParallelRegionGivesTheSameBits) {
+  // Called from inside a parallel region (nested regions inactive), the system's own region
+  // gets a team of one: that thread must run both threads' kernels and the whole pass (not
+  // hang waiting for a second thread, nor skip its rows), with the 2-thread run's bits.
+  const auto a = run_small_drum(2);
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+  std::vector<double> b;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    b = run_small_drum(2);
+  }
+  omp_set_max_active_levels(levels);
   EXPECT_TRUE(bit_identical(a, b)) << "first difference at " << test::first_difference(a, b);
 }
 
