@@ -32,6 +32,12 @@ bool simd::simd_kernel_available() {
 }
 
 namespace {
+/// The stiffer of two contacts: the larger k_n/m, on a tie the lower particle, then wall (a
+/// rule that does not depend on which thread saw which contact first).
+bool stiffer(const detail::Stiffest& a, const detail::Stiffest& b) {
+  return a.q > b.q || (a.q == b.q && a.q > 0.0 && std::tie(a.i, a.wall) < std::tie(b.i, b.wall));
+}
+
 /// Effective radius, mass and rolling inertia of pair (i, j): fixed while the list lives.
 detail::PairGeometry pair_geometry(const double* rad, const double* mass, const double* inert, std::size_t i,
                                    std::size_t j) {
@@ -788,7 +794,7 @@ void System::update_pass_chunks(int nthreads) {
   kernel_done_.assign(8 * nt, 0);
   pass_number_ = 0;
   for (std::size_t t = 0; t < nt; ++t) {
-    const std::size_t lo = row_split_[t], hi = t < row_reach_.size() ? row_reach_[t] : n;
+    const std::size_t lo = row_split_[t], hi = row_reach_[t];
     if (hi <= lo) continue;
     const std::uint64_t bit = nt > 64 ? ~std::uint64_t{0} : std::uint64_t{1} << t;
     for (std::size_t c = lo / pass_chunk_; c * pass_chunk_ < hi; ++c) chunk_need_[c] |= bit;
@@ -821,11 +827,8 @@ bool System::compute_forces(bool kick, bool drift) {
       row_split_.back() != n) {
     update_row_split(nthreads);
     row_split_dirty_ = false;
-    update_pass_chunks(nthreads);
+    update_pass_chunks(nthreads);  // (the chunks follow the rows' split: n, threads, reach)
   }
-  if (kernel_done_.size() != 8 * static_cast<std::size_t>(nthreads) ||
-      chunk_need_.size() != (n + std::max<std::size_t>(pass_chunk_, 1) - 1) / std::max<std::size_t>(pass_chunk_, 1))
-    update_pass_chunks(nthreads);
   if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
   const PairGeometry* pgeo = pair_geom_.data();
   for (int t = 0; t < nthreads; ++t) {
@@ -899,6 +902,7 @@ bool System::compute_forces(bool kick, bool drift) {
     // First the chunks that need only this thread's kernels (in order), then any chunk whose
     // kernels are done (from the top, where the other threads' own chunks end), until every
     // chunk is taken.
+    detail::Stiffest& my_stiff = stiff[2 * tid + 1];  // this thread's stiffest wall contact
     std::size_t next_own = 0;
     std::size_t ck = SIZE_MAX;
     int idle = 0;
@@ -956,7 +960,6 @@ bool System::compute_forces(bool kick, bool drift) {
         const std::uint32_t mask = wmask[i] | always;
         if (mask != 0u || nwalls > 32) {
           WallSlot* my = slots + i * kWallSlots;
-          detail::Stiffest& my_stiff = stiff[2 * static_cast<std::size_t>(omp_get_thread_num()) + 1];
           for (int wi = 0; wi < nwalls; ++wi) {
             if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
             const Wall& wall = walls_[static_cast<std::size_t>(wi)];
@@ -989,11 +992,8 @@ bool System::compute_forces(bool kick, bool drift) {
             const PairConstants& pc =
                 pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
             const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
-            // (the largest k_n/m; on a tie the lowest particle, then wall: the same whichever
-            // thread ran which chunk)
-            const double q = out.k_n / mass[i];
-            if (q > my_stiff.q || (q == my_stiff.q && q > 0.0 && std::tie(i, wi) < std::tie(my_stiff.i, my_stiff.wall)))
-              my_stiff = detail::Stiffest{q, static_cast<std::uint32_t>(i), 0, wi};
+            const detail::Stiffest here{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
+            if (stiffer(here, my_stiff)) my_stiff = here;
             f += out.force_i;
             tq += out.torque_i;
           }
@@ -1015,11 +1015,8 @@ bool System::compute_forces(bool kick, bool drift) {
   // The stiffest contact of this pass (pair or wall), in a fixed order: the threads' pairs
   // (their rows are fixed), then the stiffest wall contact of all threads (by the same rule
   // as above, so it does not depend on which thread ran which chunk).
-  for (std::size_t t = 1; t < static_cast<std::size_t>(nthreads); ++t) {
-    const detail::Stiffest& a = stiff[2 * t + 1];
-    detail::Stiffest& best = stiff[1];
-    if (a.q > best.q || (a.q == best.q && a.q > 0.0 && std::tie(a.i, a.wall) < std::tie(best.i, best.wall))) best = a;
-  }
+  for (std::size_t t = 1; t < static_cast<std::size_t>(nthreads); ++t)
+    if (stiffer(stiff[2 * t + 1], stiff[1])) stiff[1] = stiff[2 * t + 1];
   const auto note = [&](const detail::Stiffest& c) {
     const double omega_dt = std::sqrt(c.q) * dt;
     if (c.q > 0.0 && omega_dt > resolution_.omega_dt) {
