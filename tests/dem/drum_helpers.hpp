@@ -27,6 +27,14 @@ inline DrumParams small_drum(int threads, double fill_mass, double settle_time, 
   return p;
 }
 
+/// Step the drum (inserting particles while its factory fills) until t_end, to the step.
+inline void advance_drum(DrumSim& sim, double t_end) {
+  while (sim.system->time() + 0.5 * sim.system->dt() < t_end) {
+    if (!sim.factory->done()) sim.factory->insert_due(*sim.system);
+    sim.system->step();
+  }
+}
+
 /// Each particle's id, position, velocity and spin in storage order; with `histories` also
 /// every live pair contact (ids, shear spring, rolling torque); with `time` the time last.
 /// Equal vectors (compared with memcmp) mean bit-identical states.

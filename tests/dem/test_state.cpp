@@ -15,12 +15,7 @@ namespace {
 
 DrumParams small_drum(int threads) { return test::small_drum(threads, 0.0045, 0.1, 0.03, 7); }
 
-void advance(DrumSim& sim, double t_end) {
-  while (sim.system->time() + 0.5 * sim.system->dt() < t_end) {
-    if (!sim.factory->done()) sim.factory->insert_due(*sim.system);
-    sim.system->step();
-  }
-}
+using test::advance_drum;
 
 using test::bit_identical;
 using test::flatten;
@@ -28,19 +23,19 @@ using test::flatten;
 void check_restart(int threads, double t_checkpoint, double t_end, std::size_t min_pairs) {
   const DrumParams p = small_drum(threads);
   DrumSim a = build_drum(p);
-  advance(a, t_checkpoint);
+  advance_drum(a, t_checkpoint);
   const SystemState state = a.system->checkpoint();
   const FactoryState fstate = a.factory->state();
   ASSERT_GT(state.size(), 500u);
   ASSERT_GE(state.pairs.size(), min_pairs) << "the state must carry live pair histories";
   ASSERT_TRUE(state.has_forces);
-  advance(a, t_end);
+  advance_drum(a, t_end);
 
   DrumSim b = build_drum(p);
   b.system->restore(state, true);
   b.factory->restore(fstate);
   EXPECT_EQ(b.system->time(), state.time);
-  advance(b, t_end);
+  advance_drum(b, t_end);
   EXPECT_EQ(a.system->step_count(), b.system->step_count());
   EXPECT_EQ(a.system->particles().size(), b.system->particles().size());
   EXPECT_TRUE(bit_identical(flatten(*a.system), flatten(*b.system)))
@@ -62,7 +57,7 @@ TEST(State, RestoreWithoutForcesStillRunsTheSameBed) {
   // A bed reused with other parameters: forces recomputed, the run stays close to the original.
   const DrumParams p = small_drum(1);
   DrumSim a = build_drum(p);
-  advance(a, 0.15);
+  advance_drum(a, 0.15);
   SystemState s = a.system->checkpoint();
   DrumSim b = build_drum(p);
   b.system->restore(s, false);
@@ -82,7 +77,7 @@ TEST(State, RestoreWithoutForcesStillRunsTheSameBed) {
 TEST(State, InconsistentStatesAreRejectedNamingTheField) {
   const DrumParams p = small_drum(1);
   DrumSim a = build_drum(p);
-  advance(a, 0.05);
+  advance_drum(a, 0.05);
   const SystemState good = a.system->checkpoint();
   const auto expect_error = [&](SystemState s, const char* field) {
     DrumSim b = build_drum(p);
@@ -121,7 +116,7 @@ TEST(State, AnEjectedParticleFailsTheStabilityCheckNamingIt) {
   // (as seen with G = 0.33 MPa, datasets/results/drum.md) is an unstable step, not physics.
   const DrumParams p = small_drum(1);
   DrumSim a = build_drum(p);
-  advance(a, 0.05);
+  advance_drum(a, 0.05);
   EXPECT_NO_THROW(a.system->check_stable());
   SystemState s = a.system->checkpoint();
   s.particles.velocity[7] = Vec3(0.0, 0.0, 60.0);
@@ -145,7 +140,7 @@ namespace {
 void check_advance_equals_single_steps(int threads) {
   const DrumParams p = small_drum(threads);
   DrumSim a = build_drum(p);
-  advance(a, 0.15);  // rotating from 0.145 s
+  advance_drum(a, 0.15);  // rotating from 0.145 s
   ASSERT_TRUE(a.factory->done());
   const SystemState state = a.system->checkpoint();
   DrumSim b = build_drum(p);

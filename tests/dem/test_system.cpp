@@ -124,10 +124,7 @@ namespace {
 std::vector<double> run_small_drum(int threads) {
   const DrumParams p = test::small_drum(threads, 0.005, 0.01, 0.01, 42);  // ~2300 particles
   DrumSim sim = build_drum(p);
-  while (sim.system->time() < p.end_time()) {
-    sim.factory->insert_due(*sim.system);
-    sim.system->step();
-  }
+  test::advance_drum(sim, p.end_time());
   return test::flatten(*sim.system, false, false);
 }
 using test::bit_identical;
@@ -150,10 +147,7 @@ TEST(System, ThreeThreadsAreDeterministicToo) {
     p.fill_rate = 0.6;
     p.fill_time = p.fill_mass / p.fill_rate;
     DrumSim sim = build_drum(p);
-    while (sim.system->time() < p.end_time()) {
-      sim.factory->insert_due(*sim.system);
-      sim.system->step();
-    }
+    test::advance_drum(sim, p.end_time());
     EXPECT_GE(sim.system->particles().size(), 3000u) << "too few particles for three threads";
     return test::flatten(*sim.system, true, false);
   };
