@@ -330,6 +330,7 @@ int cmd_build(const std::map<std::string, std::string>& o) {
   const double skin = p.skin_fraction * p.psd.min_diameter();
   fl::dem::NeighbourList nl;
   const auto reps = static_cast<int>(num(o, "reps", 200));
+  if (reps < 1) throw std::invalid_argument("--reps " + std::to_string(reps) + ": need at least 1 build");
   std::vector<double> ms;
   for (int k = 0; k < reps; ++k) {
     const auto c0 = std::chrono::steady_clock::now();
