@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -630,7 +631,7 @@ struct Drift {
  private:
   [[nodiscard]] int move(std::size_t i) const {
     x[i] += dt * v[i];
-    dom.wrap(x[i]);
+    if (periodic) dom.wrap(x[i]);
     if (!list_ok) return 0;
     const Vec3 d = periodic ? dom.delta(x[i], xb[i]) : Vec3(x[i] - xb[i]);
     return d.squaredNorm() > lim2 ? 1 : 0;
@@ -940,21 +941,45 @@ bool System::compute_forces(bool kick, bool drift) {
     };
     while (next_chunk()) {
       const std::size_t i0 = ck * chunk, i1 = std::min(n, i0 + chunk);
+      // The buffers that hold parts of this chunk's sums, in thread order (thread t wrote only
+      // [split[t], reach[t]); the thread that owns row i always did). Where each of them spans
+      // the whole chunk, as nearly always, the sums need no range test per particle.
+      constexpr int kCover = 8;
+      std::array<const ForceTorque*, kCover> cover{};
+      int ncover = 0;
+      bool partial = false;
+      for (int t = 0; t < nthreads; ++t) {
+        if (i1 <= split[t] || i0 >= reach[t]) continue;
+        if (split[t] <= i0 && i1 <= reach[t] && ncover < kCover) {
+          cover[static_cast<std::size_t>(ncover++)] = bufs[t];
+        } else {
+          partial = true;
+        }
+      }
       for (std::size_t i = i0; i < i1; ++i) {
-        // The buffers in thread order; thread t wrote only [split[t], reach[t]) (the thread that
-        // owns row i always did).
         Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-        bool first = true;
-        for (int t = 0; t < nthreads; ++t) {
-          if (i < split[t] || i >= reach[t]) continue;
-          const ForceTorque& b = bufs[t][i];
-          if (first) {
-            f = b.f;
-            tq = b.t;
-            first = false;
-          } else {
-            f += b.f;
-            tq += b.t;
+        if (!partial) {
+          if (ncover > 0) {
+            f = cover[0][i].f;
+            tq = cover[0][i].t;
+          }
+          for (int c = 1; c < ncover; ++c) {
+            f += cover[static_cast<std::size_t>(c)][i].f;
+            tq += cover[static_cast<std::size_t>(c)][i].t;
+          }
+        } else {
+          bool first = true;
+          for (int t = 0; t < nthreads; ++t) {
+            if (i < split[t] || i >= reach[t]) continue;
+            const ForceTorque& b = bufs[t][i];
+            if (first) {
+              f = b.f;
+              tq = b.t;
+              first = false;
+            } else {
+              f += b.f;
+              tq += b.t;
+            }
           }
         }
         const std::uint32_t mask = wmask[i] | always;
