@@ -297,13 +297,24 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
   if (a.nm == 1) sc.single = {bc(a.pc[0]), bc(a.pc[1]), bc(a.pc[2]), bc(a.pc[3]), bc(a.pc[4])};
 
   constexpr std::uint32_t kQueue = 128;  // queued contacts (a multiple of 4)
+  constexpr std::uint32_t kAhead = 8;    // prefetch distance in queued contacts
   alignas(32) std::uint32_t qk[kQueue + 4], qi[kQueue + 4], qj[kQueue + 4];
   std::uint32_t m = 0;
   // The law over the queue's whole groups of four (with `all`, also the last, padded one);
   // what is left moves to the queue's front.
   const auto drain = [&](bool all) {
     std::uint32_t h = 0;
-    for (; h + 4 <= m; h += 4) law4<kEpsd2>(a, sc, qk + h, qi + h, qj + h, 4, B, out);
+    for (; h + 4 <= m; h += 4) {
+      // The histories and pair constants of a later group, scattered over the list, on their way
+      // to the cache while this group computes (no effect on the arithmetic).
+      for (std::uint32_t q = h + kAhead; q < h + kAhead + 4 && q < m; ++q) {
+        const char* s = reinterpret_cast<const char*>(state + 6 * static_cast<std::size_t>(qk[q]));
+        _mm_prefetch(s, _MM_HINT_T0);
+        _mm_prefetch(s + 40, _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(a.geo + 3 * static_cast<std::size_t>(qk[q])), _MM_HINT_T0);
+      }
+      law4<kEpsd2>(a, sc, qk + h, qi + h, qj + h, 4, B, out);
+    }
     if (all && h < m) {
       const std::uint32_t count = m - h;
       for (std::uint32_t q = m; q < h + 4; ++q) {
