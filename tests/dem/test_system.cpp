@@ -204,3 +204,59 @@ TEST(System, ContactHistorySurvivesRebuildAndCellResort) {
     EXPECT_EQ(before[k].state.roll_torque, after[k].state.roll_torque);
   }
 }
+
+TEST(System, ForcesWithTwoAndThreeThreadsEqualOneThreadsToRounding) {
+  // A dense, overlapping, moving lattice of 4096 spheres on a floor: each thread sums its rows'
+  // contacts into its own buffer and the per-particle pass adds the buffers that cover a
+  // particle. With 2 or 3 threads every particle's force and torque must be the 1-thread sum
+  // up to the rounding of a different summation order (a buffer left out, or added twice,
+  // would be off by a whole contact force).
+  const auto forces = [](int threads) {
+    SystemConfig cfg;
+    cfg.domain.lo = Vec3(-0.001, -0.001, -0.001);
+    cfg.domain.hi = Vec3(0.025, 0.025, 0.025);
+    cfg.threads = threads;
+    System s(cfg);
+    const int m = s.add_material(nabh4());
+    s.set_interaction(m, m, Interaction{0.5, 0.6, 0.3});
+    s.add_wall(Wall::plane("floor", Vec3::Zero(), Vec3::UnitZ(), m));
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.00005, 0.00005), speed(-0.05, 0.05), radius(0.00072, 0.00082);
+    for (int a = 0; a < 16; ++a)
+      for (int b = 0; b < 16; ++b)
+        for (int c = 0; c < 16; ++c) {
+          const Vec3 x(0.0015 * a + jitter(rng), 0.0015 * b + jitter(rng), 0.0007 + 0.0015 * c + jitter(rng));
+          const std::int64_t id = s.add_particle(x, Vec3(speed(rng), speed(rng), speed(rng)), radius(rng), m);
+          s.particles_mutable().angular_velocity[static_cast<std::size_t>(id)] =
+              Vec3(20.0 * speed(rng), 20.0 * speed(rng), 20.0 * speed(rng));
+        }
+    s.set_timestep_fraction(0.5, 0.00072, m);
+    for (int k = 0; k < 3; ++k) s.step();
+    const Particles& p = s.particles();
+    std::vector<Vec3> out(2 * p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      out[2 * static_cast<std::size_t>(p.id[i])] = p.force[i];
+      out[2 * static_cast<std::size_t>(p.id[i]) + 1] = p.torque[i];
+    }
+    EXPECT_GT(s.last_stats().pair_contacts, 4096u) << "the lattice should be overlapping";
+    EXPECT_GT(s.last_stats().wall_contacts, 100u);
+    return out;
+  };
+  const auto one = forces(1);
+  double f_max = 0.0, t_max = 0.0;
+  for (std::size_t k = 0; k < one.size(); k += 2) {
+    f_max = std::max(f_max, one[k].norm());
+    t_max = std::max(t_max, one[k + 1].norm());
+  }
+  ASSERT_GT(f_max, 0.0);
+  for (int threads : {2, 3}) {
+    const auto many = forces(threads);
+    ASSERT_EQ(many.size(), one.size());
+    std::size_t off = 0;
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      const double scale = k % 2 == 0 ? f_max : t_max;
+      if ((many[k] - one[k]).norm() > 1e-12 * scale) ++off;
+    }
+    EXPECT_EQ(off, 0u) << threads << " threads: forces or torques differ beyond rounding";
+  }
+}
