@@ -223,11 +223,12 @@ int cmd_bed(const std::map<std::string, std::string>& o) {
   return 0;
 }
 
-/// The benchmark drum (--threads, --shear-modulus, --rpm, --skin-fraction) with the bed of
+/// The benchmark drum (--threads, --shear-modulus, --rpm, --skin-fraction, --outer-factor) with the bed of
 /// --bed imported.
 fl::dem::DrumSim drum_with_bed(const std::map<std::string, std::string>& o, fl::dem::DrumParams& p) {
   p = drum_params(num(o, "shear-modulus", 33e6), num(o, "rpm", 60.0), static_cast<int>(num(o, "threads", 1)));
   p.skin_fraction = num(o, "skin-fraction", p.skin_fraction);
+  p.outer_skin_factor = num(o, "outer-factor", p.outer_skin_factor);
   fl::dem::DrumSim sim = fl::dem::build_drum(p);
   fl::io::ReadOptions ro;
   ro.density = p.particle.density;
@@ -257,16 +258,18 @@ int cmd_run(const std::map<std::string, std::string>& o) {
     }
   };
   run_steps(warmup);
-  const std::size_t builds0 = s.neighbour_builds();
+  const std::size_t builds0 = s.neighbour_builds(), searches0 = s.neighbour_searches();
   const auto c0 = std::chrono::steady_clock::now();
   run_steps(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   std::printf(
       "flowlayer: %.0f particles, %ld steps (after %ld warm-up) of dt = %.4g s at %g rpm, %d thread(s), %s pair "
       "kernel: "
-      "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds, %zu listed pairs, %zu pair + %zu wall contacts)\n",
+      "%.3f s wall, %.4g particle-steps/s (%zu neighbour builds of which %zu grid searches, %zu listed pairs, %zu "
+      "outer, %zu pair + %zu wall contacts)\n",
       n, steps, warmup, s.dt(), p.rpm, threads, s.pair_kernel(), wall, n * static_cast<double>(steps) / wall,
-      s.neighbour_builds() - builds0, s.neighbour_pairs(), s.last_stats().pair_contacts, s.last_stats().wall_contacts);
+      s.neighbour_builds() - builds0, s.neighbour_searches() - searches0, s.neighbour_pairs(),
+      s.outer_neighbour_pairs(), s.last_stats().pair_contacts, s.last_stats().wall_contacts);
   {
     // FNV-1a of the final positions, velocities and spins: equal hashes = bit-identical runs.
     std::uint64_t h = 1469598103934665603ull;

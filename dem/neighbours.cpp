@@ -25,9 +25,139 @@ int cell_coord(double x, double lo, double inv_size, int n) {
 
 void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin,
                           int threads) {
+  ++builds_;
+  const std::size_t n = x.size();
+  if (!(outer_factor_ > 1.0) || n == 0) {
+    search(x, r, domain, skin, threads);
+    outer_valid_ = false;
+    return;
+  }
+  // Two levels: the grid search builds an outer list with outer_factor_ times the skin; while
+  // every particle is within (outer skin - skin) / 2 of its place at that search (and the radii
+  // are the same), any pair within r_i + r_j + skin now is in the outer list, so filtering the
+  // outer list by the pair test gives exactly the list the search would (the same pairs, rows
+  // sorted the same). The cell indices (for cell-ordered storage) are the skin's grid's.
+  const double outer_skin = outer_factor_ * skin;
+  const double lim = 0.5 * (outer_skin - skin) * (1.0 - 1e-9);  // (the margin covers rounding)
+  const auto same_domain = [&](const Domain& a) {
+    for (int k = 0; k < 3; ++k)
+      if (a.lo[k] != domain.lo[k] || a.hi[k] != domain.hi[k] ||
+          a.periodic[static_cast<std::size_t>(k)] != domain.periodic[static_cast<std::size_t>(k)])
+        return false;
+    return true;
+  };
+  bool valid =
+      outer_valid_ && outer_skin_ == outer_skin && outer_x_.size() == n && same_domain(outer_domain_) && outer_r_ == r;
+  if (valid) {
+    const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
+    bool moved = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 d = periodic ? domain.delta(x[i], outer_x_[i]) : Vec3(x[i] - outer_x_[i]);
+      moved |= d.squaredNorm() >= lim * lim;
+    }
+    valid = !moved;
+  }
+  if (!valid) {
+    search(x, r, domain, outer_skin, threads);
+    outer_off_.swap(offsets_);
+    outer_j_.swap(pair_j_);
+    outer_x_ = x;
+    outer_r_ = r;
+    outer_skin_ = outer_skin;
+    outer_domain_ = domain;
+    outer_valid_ = true;
+    ++outer_builds_;
+  }
+  skin_ = skin;
+  x_at_build_ = x;
+  assign_cells(x, r, domain, skin);
+  // The filter: a keep flag per outer pair, then the rows.
+  const std::size_t nouter = outer_j_.size();
+  keep_.resize(nouter);
+  offsets_.assign(n + 1, 0);
+  const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
+  const std::uint32_t* ooff = outer_off_.data();
+  const std::uint32_t* oj = outer_j_.data();
+  std::uint8_t* keep = keep_.data();
+  std::uint32_t* off = offsets_.data();
+  const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(nblocks) schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    std::uint32_t cnt = 0;
+    const double ri_skin = r[i] + skin;
+    for (std::uint32_t k = ooff[i]; k < ooff[i + 1]; ++k) {
+      const std::uint32_t j = oj[k];
+      const double cut = ri_skin + r[j];
+      const Vec3 d = periodic ? domain.delta(x[i], x[j]) : Vec3(x[i] - x[j]);
+      const bool in = d.squaredNorm() < cut * cut;
+      keep[k] = in ? 1 : 0;
+      cnt += in ? 1 : 0;
+    }
+    off[i + 1] = cnt;
+  }
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
+  pair_j_.resize(off[n]);
+  pair_i_.resize(off[n]);
+  std::uint32_t* pj = pair_j_.data();
+  std::uint32_t* pi = pair_i_.data();
+#pragma omp parallel for num_threads(nblocks) schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    std::uint32_t q = off[i];
+    for (std::uint32_t k = ooff[i]; k < ooff[i + 1]; ++k) {
+      if (!keep[k]) continue;
+      pj[q] = oj[k];
+      pi[q++] = static_cast<std::uint32_t>(i);
+    }
+  }
+}
+
+NeighbourList::Grid NeighbourList::grid_for(const std::vector<double>& r, const Domain& domain, double skin) {
+  Grid g;
+  const std::size_t n = r.size();
+  for (double ri : r) g.r_max = std::max(g.r_max, ri);
+  g.max_cut = 2.0 * g.r_max + skin;
+  const Vec3 len = domain.length();
+  for (int k = 0; k < 3; ++k) {
+    // (in double first: a huge domain or a zero cutoff must not overflow the int)
+    const double want = g.max_cut > 0.0 ? std::floor(len[k] / (0.5 * g.max_cut)) : 1.0;
+    g.nc[k] = static_cast<int>(std::clamp(want, 1.0, 1.0e6));
+  }
+  // Bound the grid by the particle count (a huge, sparse domain would otherwise allocate
+  // millions of empty cells): coarsen all axes until there are at most 8 cells per particle.
+  const double cell_budget = std::max(64.0, 8.0 * static_cast<double>(n));
+  for (int iter = 0; iter < 64; ++iter) {
+    const double total = static_cast<double>(g.nc[0]) * g.nc[1] * g.nc[2];
+    if (total <= cell_budget) break;
+    const double f = std::cbrt(total / cell_budget);
+    for (int k = 0; k < 3; ++k) g.nc[k] = std::max(1, static_cast<int>(std::floor(g.nc[k] / f)));
+  }
+  for (int k = 0; k < 3; ++k) {
+    g.inv[k] = g.nc[k] / len[k];
+    g.csize[k] = len[k] / g.nc[k];
+    g.reach[k] = std::clamp(static_cast<int>(std::ceil(g.max_cut / g.csize[k])), 1, 3);  // 2, or 3 by rounding
+  }
+  return g;
+}
+
+void NeighbourList::assign_cells(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain,
+                                 double skin) {
+  const Grid g = grid_for(r, domain, skin);
+  cell_of_.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int cx = cell_coord(x[i].x(), domain.lo.x(), g.inv[0], g.nc[0]);
+    const int cy = cell_coord(x[i].y(), domain.lo.y(), g.inv[1], g.nc[1]);
+    const int cz = cell_coord(x[i].z(), domain.lo.z(), g.inv[2], g.nc[2]);
+    cell_of_[i] = static_cast<std::uint32_t>((cz * g.nc[1] + cy) * g.nc[0] + cx);
+  }
+}
+
+void NeighbourList::search(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin,
+                           int threads) {
   const std::size_t n = x.size();
   skin_ = skin;
-  ++builds_;
   x_at_build_ = x;
   pair_i_.clear();
   pair_j_.clear();
@@ -35,35 +165,15 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   cell_of_.resize(n);
   if (n == 0) return;
 
-  double r_max = 0.0;
-  for (double ri : r) r_max = std::max(r_max, ri);
   // Cells of half the largest cutoff (2 r_max + skin) / 2, searched to +-2 cells and pruned per
   // particle: a cell whose box is farther from x_i than r_i + r_max + skin is skipped. In a
   // polydisperse bed this tests ~4x fewer candidates than a 27-cell stencil of full-size cells.
-  const double max_cut = 2.0 * r_max + skin;
-  const Vec3 len = domain.length();
-  std::array<int, 3> nc{};
-  for (int k = 0; k < 3; ++k) {
-    // (in double first: a huge domain or a zero cutoff must not overflow the int)
-    const double want = max_cut > 0.0 ? std::floor(len[k] / (0.5 * max_cut)) : 1.0;
-    nc[k] = static_cast<int>(std::clamp(want, 1.0, 1.0e6));
-  }
-  // Bound the grid by the particle count (a huge, sparse domain would otherwise allocate
-  // millions of empty cells): coarsen all axes until there are at most 8 cells per particle.
-  const double cell_budget = std::max(64.0, 8.0 * static_cast<double>(n));
-  for (int iter = 0; iter < 64; ++iter) {
-    const double total = static_cast<double>(nc[0]) * nc[1] * nc[2];
-    if (total <= cell_budget) break;
-    const double f = std::cbrt(total / cell_budget);
-    for (int k = 0; k < 3; ++k) nc[k] = std::max(1, static_cast<int>(std::floor(nc[k] / f)));
-  }
-  std::array<double, 3> inv{}, csize{};
-  std::array<int, 3> reach{};
-  for (int k = 0; k < 3; ++k) {
-    inv[k] = nc[k] / len[k];
-    csize[k] = len[k] / nc[k];
-    reach[k] = std::clamp(static_cast<int>(std::ceil(max_cut / csize[k])), 1, 3);  // 2, or 3 by rounding
-  }
+  const Grid grid = grid_for(r, domain, skin);
+  const double r_max = grid.r_max;
+  const std::array<int, 3>& nc = grid.nc;
+  const std::array<int, 3>& reach = grid.reach;
+  const std::array<double, 3>& inv = grid.inv;
+  const std::array<double, 3>& csize = grid.csize;
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
 
   // Counting sort of particles by cell.

@@ -70,8 +70,39 @@ class NeighbourList {
   [[nodiscard]] std::size_t builds() const { return builds_; }
   /// Set the build counter (a restored checkpoint continues its re-sort schedule).
   void set_builds(std::size_t n) { builds_ = n; }
+  /// Two-level lists: the grid search runs with `factor` times the skin (> 1), and the builds
+  /// in between filter that outer list while this gives exactly the list a search would (see
+  /// build()); 1 = a grid search at every build.
+  void set_outer_factor(double factor) {
+    outer_factor_ = factor;
+    outer_valid_ = false;
+  }
+  /// The particles were renumbered (re-sorted, removed, added, restored): the outer list's
+  /// indices mean other particles now, so the next build searches the grid again.
+  void forget_outer() { outer_valid_ = false; }
+  /// Grid searches for the outer list so far (two-level lists only).
+  [[nodiscard]] std::size_t outer_builds() const { return outer_builds_; }
+  /// Pairs in the outer list (0 without two-level lists): its memory, 5 bytes a pair.
+  [[nodiscard]] std::size_t outer_pair_count() const { return outer_valid_ ? outer_j_.size() : 0; }
 
  private:
+  struct Grid {
+    double r_max = 0.0, max_cut = 0.0;
+    std::array<int, 3> nc{}, reach{};
+    std::array<double, 3> inv{}, csize{};
+  };
+  static Grid grid_for(const std::vector<double>& r, const Domain& domain, double skin);
+  void assign_cells(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin);
+  void search(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin, int threads);
+  double outer_factor_ = 1.0;
+  bool outer_valid_ = false;
+  double outer_skin_ = 0.0;
+  std::size_t outer_builds_ = 0;
+  std::vector<std::uint32_t> outer_off_, outer_j_;
+  std::vector<Vec3> outer_x_;
+  std::vector<double> outer_r_;
+  Domain outer_domain_;
+  std::vector<std::uint8_t> keep_;  ///< scratch: which outer pairs the filter keeps
   std::vector<std::uint32_t> pair_i_, pair_j_, offsets_, cell_of_;
   std::vector<Vec3> x_at_build_;
   double skin_ = 0.0;

@@ -116,6 +116,7 @@ void System::restore(const SystemState& s, bool use_forces) {
   if (n > 0) {
     const double r_min = *std::min_element(p_.radius.begin(), p_.radius.end());
     const bool same_list = !s.build_position.empty();
+    nlist_.forget_outer();
     nlist_.build(same_list ? s.build_position : p_.position, p_.radius, cfg_.domain, cfg_.skin_fraction * 2.0 * r_min,
                  active_threads());
     transfer_history(old_i, old_j, old_state, nullptr);

@@ -57,6 +57,10 @@ System::System(SystemConfig config) : cfg_(std::move(config)) {
   if (!(cfg_.skin_fraction > 0.0 && std::isfinite(cfg_.skin_fraction)))
     throw std::invalid_argument("system: skin_fraction = " + std::to_string(cfg_.skin_fraction) + " (need > 0)");
   if (cfg_.threads < 0) throw std::invalid_argument("system: threads = " + std::to_string(cfg_.threads));
+  if (!(cfg_.outer_skin_factor >= 1.0 && cfg_.outer_skin_factor <= 10.0))
+    throw std::invalid_argument("system: outer_skin_factor = " + std::to_string(cfg_.outer_skin_factor) +
+                                " (need 1 <= factor <= 10; 1 = no two-level lists)");
+  nlist_.set_outer_factor(cfg_.outer_skin_factor);
   if (const char* e = std::getenv("FLOWLAYER_SIMD"); e != nullptr) {
     if (std::strcmp(e, "0") == 0) {
       cfg_.simd = false;
@@ -107,6 +111,7 @@ std::int64_t System::add_particle(const Vec3& x, const Vec3& v, double radius, i
   const std::int64_t pid = next_id_++;
   p_.add(pid, x, v, radius, materials_[static_cast<std::size_t>(material)].density, material);
   wall_slots_.resize(p_.size() * kWallSlots);
+  nlist_.forget_outer();
   force_rebuild_ = true;
   forces_valid_ = false;
   return pid;
@@ -273,6 +278,7 @@ void System::rebuild_neighbours(bool force_sort) {
     std::vector<std::size_t> inverse(p_.size());
     for (std::size_t k = 0; k < order.size(); ++k) inverse[order[k]] = k;
     p_.permute(order);
+    nlist_.forget_outer();
     std::vector<WallSlot> slots(wall_slots_.size());
     for (std::size_t k = 0; k < order.size(); ++k)
       for (int s = 0; s < kWallSlots; ++s) slots[k * kWallSlots + s] = wall_slots_[order[k] * kWallSlots + s];
@@ -302,6 +308,7 @@ void System::remove_particles(const std::vector<char>& remove) {
   std::vector<std::uint32_t> old_i = nlist_.pair_i(), old_j = nlist_.pair_j();
   std::vector<ContactState> old_state = std::move(pair_state_);
   p_.remove_if(remove);
+  nlist_.forget_outer();
   wall_slots_.swap(slots);
   const double r_min = p_.size() ? *std::min_element(p_.radius.begin(), p_.radius.end()) : 0.0;
   nlist_.build(p_.position, p_.radius, cfg_.domain, cfg_.skin_fraction * 2.0 * r_min, active_threads());

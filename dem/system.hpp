@@ -27,7 +27,11 @@ struct SystemConfig {
   ContactLaw law;
   double skin_fraction = 0.25;  ///< Verlet skin as a fraction of the smallest particle diameter
   int sort_every_builds = 20;   ///< re-sort particles by cell every N neighbour builds (0 = never)
-  int threads = 0;              ///< OpenMP threads for the force loop (0 = OpenMP default)
+  /// Two-level neighbour lists: the grid search runs with this many times the skin and the
+  /// builds in between filter its list (the same lists as a search each time; 1 = off). 4 in
+  /// the flowing drum: -4.6 % instructions, +4.5-9 % at 2 threads (doc/performance.md).
+  double outer_skin_factor = 4.0;
+  int threads = 0;  ///< OpenMP threads for the force loop (0 = OpenMP default)
   /// check_stable() fails when a particle moves faster [m/s] (a setup sets a bound well above
   /// its physical speeds; an ejected particle is the signature of a time step too coarse).
   double max_speed = HUGE_VAL;
@@ -105,6 +109,7 @@ class System {
   // ---- access -------------------------------------------------------------------------
   [[nodiscard]] const Particles& particles() const { return p_; }
   Particles& particles_mutable() {
+    nlist_.forget_outer();  // (the caller may reorder or replace particles)
     forces_valid_ = false;
     walls_dirty_ = true;
     pair_geom_dirty_ = true;
@@ -136,6 +141,12 @@ class System {
   /// Switch the AVX2 pair kernel on or off (SystemConfig::simd) between steps.
   void set_simd(bool on) { cfg_.simd = on; }
   [[nodiscard]] std::size_t neighbour_builds() const { return nlist_.builds(); }
+  /// Grid searches among them (the others filtered the two-level lists' outer list).
+  [[nodiscard]] std::size_t neighbour_searches() const {
+    return cfg_.outer_skin_factor > 1.0 ? nlist_.outer_builds() : nlist_.builds();
+  }
+  /// Pairs in the two-level lists' outer list (0 without).
+  [[nodiscard]] std::size_t outer_neighbour_pairs() const { return nlist_.outer_pair_count(); }
   [[nodiscard]] std::size_t neighbour_pairs() const { return nlist_.pair_count(); }
   [[nodiscard]] double kinetic_energy() const;
   /// Remove particles flagged true (e.g. those that left the domain). History is kept for

@@ -26,6 +26,8 @@ void DrumParams::validate() const {
           "need 0 < fraction <= 1 of the Rayleigh time");
   require(skin_fraction > 0.0 && skin_fraction <= 2.0, "skin_fraction", skin_fraction,
           "need 0 < skin <= 2 smallest diameters");
+  require(outer_skin_factor >= 1.0 && outer_skin_factor <= 10.0, "outer_skin_factor", outer_skin_factor,
+          "need 1 <= factor <= 10 (1 = no two-level neighbour lists)");
   psd.validate();
   require(psd.max_diameter() < 0.5 * width, "psd max diameter", psd.max_diameter(), "must fit the drum width");
   particle.validate();
@@ -46,6 +48,7 @@ DrumSim build_drum(const DrumParams& p) {
   cfg.law = p.law;
   cfg.threads = p.threads;
   cfg.skin_fraction = p.skin_fraction;
+  cfg.outer_skin_factor = p.outer_skin_factor;
   // No particle in the drum moves much faster than a free fall across it (sqrt(2 g D) = 1.3 m/s)
   // or the wall (omega R = 0.26 m/s at 60 rpm); ten times the larger is an ejected particle.
   cfg.max_speed = 10.0 * std::max(std::sqrt(2.0 * 9.81 * p.diameter), p.omega() * R);

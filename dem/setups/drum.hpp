@@ -42,6 +42,7 @@ struct DrumParams {
   double spin_up_time = 0.0;       ///< [s] linear ramp of omega (0 = impulsive start)
   double timestep_fraction = 0.6;  ///< of the Rayleigh time of the smallest particle
   double skin_fraction = 0.25;     ///< Verlet skin as a fraction of the smallest diameter
+  double outer_skin_factor = 4.0;  ///< two-level neighbour lists' outer skin / skin (1 = off)
   ContactLaw law;
   std::uint64_t seed = 1;
   int threads = 0;

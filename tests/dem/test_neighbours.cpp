@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <string>
 
 using namespace fl::dem;
 
@@ -185,4 +186,107 @@ TEST(Neighbours, AHugeDomainOrAZeroCutoffKeepsTheGridSmall) {
   NeighbourList none;
   none.build(x, std::vector<double>{0.0, 0.0, 0.0}, d, 0.0);
   EXPECT_EQ(none.pair_count(), 0u);
+}
+
+namespace {
+/// The two lists are the same list: the same pairs in the same rows and order, the same cells.
+void expect_same_list(const NeighbourList& a, const NeighbourList& b, const std::string& what) {
+  EXPECT_EQ(a.offsets(), b.offsets()) << what;
+  EXPECT_EQ(a.pair_i(), b.pair_i()) << what;
+  EXPECT_EQ(a.pair_j(), b.pair_j()) << what;
+  EXPECT_EQ(a.cell_of(), b.cell_of()) << what;
+  EXPECT_EQ(a.build_positions(), b.build_positions()) << what;
+  EXPECT_EQ(a.skin(), b.skin()) << what;
+}
+}  // namespace
+
+class TwoLevelLists : public ::testing::TestWithParam<std::array<bool, 3>> {};
+
+TEST_P(TwoLevelLists, FilteringTheOuterListGivesTheSearchsListThroughSmallAndLargeMoves) {
+  // A list with an outer skin of 4 skins filters the outer list while every particle is within
+  // 1.5 skins of its place at the outer search; it must give exactly the one-level list at each
+  // build: through many small moves (filters), a move past that limit, a changed radius, other
+  // thread counts, particles crossing periodic boundaries.
+  Domain d;
+  d.lo = Vec3(0.0, -0.01, 0.0);
+  d.hi = Vec3(0.02, 0.01, 0.02);
+  d.periodic = GetParam();
+  Cloud c = random_cloud(3000, d, 5, 0.0003, 0.0011);
+  const double skin = 0.0002;
+  NeighbourList two, one;
+  two.set_outer_factor(4.0);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> step(0.0, 0.00002);
+  std::size_t filtered = 0;
+  for (int b = 0; b < 40; ++b) {
+    const std::size_t searches = two.outer_builds();
+    if (b == 25) c.x[17] += Vec3(0.0, 0.00031, 0.0);  // one particle past 1.5 skins
+    if (b == 32) c.r[40] *= 1.01;                     // a radius changes
+    two.build(c.x, c.r, d, skin, 1 + b % 2);
+    one.build(c.x, c.r, d, skin, 1);
+    expect_same_list(two, one, "build " + std::to_string(b));
+    if (two.outer_builds() == searches) ++filtered;
+    if (b == 25 || b == 32) {
+      EXPECT_EQ(two.outer_builds(), searches + 1) << "build " << b << " must search again";
+    }
+    EXPECT_GT(two.outer_pair_count(), two.pair_count());
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      c.x[i] += Vec3(step(rng), step(rng), step(rng));
+      d.wrap(c.x[i]);
+    }
+  }
+  EXPECT_GT(filtered, 20u) << "the builds should mostly filter the outer list";
+  const auto bf = brute_force_pairs(c.x, c.r, d, skin);
+  two.build(c.x, c.r, d, skin);
+  const std::set<std::pair<std::uint32_t, std::uint32_t>> expected(bf.begin(), bf.end());
+  EXPECT_EQ(as_set(two), expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(SomeAxes, TwoLevelLists,
+                         ::testing::Values(std::array<bool, 3>{false, false, false},
+                                           std::array<bool, 3>{true, false, true},
+                                           std::array<bool, 3>{true, true, true}));
+
+TEST(Neighbours, ATwoLevelListSearchesAgainForRenumberedParticlesAndAnotherDomainOrSkin) {
+  // Renumbered particles (two neighbours swapped, each well within the move limit of the
+  // other's old place) would make the outer list's indices mean other particles: forget_outer()
+  // must force a search, as must another domain or skin.
+  Domain d;
+  d.lo = Vec3::Zero();
+  d.hi = Vec3(0.01, 0.01, 0.01);
+  Cloud c = random_cloud(800, d, 3, 0.0004, 0.0004);  // equal radii: the radius check cannot tell
+  const double skin = 0.0001;
+  NeighbourList two, one;
+  two.set_outer_factor(4.0);
+  two.build(c.x, c.r, d, skin);
+  ASSERT_EQ(two.outer_builds(), 1u);
+  // The closest pair of particles, swapped.
+  std::size_t a = 0, b = 1;
+  double best = 1e300;
+  for (std::size_t k = 0; k < two.pair_count(); ++k) {
+    const double dist = (c.x[two.pair_i()[k]] - c.x[two.pair_j()[k]]).norm();
+    if (dist < best) {
+      best = dist;
+      a = two.pair_i()[k];
+      b = two.pair_j()[k];
+    }
+  }
+  std::swap(c.x[a], c.x[b]);
+  two.forget_outer();
+  two.build(c.x, c.r, d, skin);
+  one.build(c.x, c.r, d, skin);
+  EXPECT_EQ(two.outer_builds(), 2u);
+  expect_same_list(two, one, "after renumbering");
+  Domain bigger = d;
+  bigger.hi = Vec3(0.012, 0.01, 0.01);
+  two.build(c.x, c.r, bigger, skin);
+  one.build(c.x, c.r, bigger, skin);
+  EXPECT_EQ(two.outer_builds(), 3u);
+  expect_same_list(two, one, "another domain");
+  two.build(c.x, c.r, bigger, 2.0 * skin);
+  one.build(c.x, c.r, bigger, 2.0 * skin);
+  EXPECT_EQ(two.outer_builds(), 4u);
+  expect_same_list(two, one, "another skin");
+  two.build(c.x, c.r, bigger, 2.0 * skin);
+  EXPECT_EQ(two.outer_builds(), 4u) << "nothing changed: a filter";
 }

@@ -120,12 +120,37 @@ TEST(Drum, TheSkinFractionReachesTheSystemAndImpossibleValuesAreNamed) {
   }
 }
 
+TEST(Drum, TheOuterSkinFactorReachesTheSystemAndImpossibleValuesAreNamed) {
+  DrumParams p;
+  p.outer_skin_factor = 3.0;
+  EXPECT_DOUBLE_EQ(build_drum(p).system->config().outer_skin_factor, 3.0);
+  for (double bad : {0.5, 0.0, 11.0, std::numeric_limits<double>::quiet_NaN()}) {
+    p.outer_skin_factor = bad;
+    try {
+      (void)build_drum(p);
+      ADD_FAILURE() << "outer_skin_factor " << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("outer_skin_factor"), std::string::npos) << e.what();
+    }
+    SystemConfig cfg;
+    cfg.outer_skin_factor = bad;
+    try {
+      System s(cfg);
+      ADD_FAILURE() << "SystemConfig::outer_skin_factor " << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("outer_skin_factor"), std::string::npos) << e.what();
+    }
+  }
+}
+
 namespace {
-std::vector<double> run_small_drum(int threads) {
-  const DrumParams p = test::small_drum(threads, 0.005, 0.01, 0.01, 42);  // ~2300 particles
+std::vector<double> run_small_drum(int threads, double outer_skin_factor = DrumParams{}.outer_skin_factor,
+                                   bool histories = false) {
+  DrumParams p = test::small_drum(threads, 0.005, 0.01, 0.01, 42);  // ~2300 particles
+  p.outer_skin_factor = outer_skin_factor;
   DrumSim sim = build_drum(p);
   test::advance_drum(sim, p.end_time());
-  return test::flatten(*sim.system, false, false);
+  return test::flatten(*sim.system, histories, false);
 }
 using test::bit_identical;
 }  // namespace
@@ -136,6 +161,21 @@ TEST(System, SameSeedGivesBitIdenticalFrames) {
   EXPECT_TRUE(bit_identical(a, b));
   const auto c = run_small_drum(2), d = run_small_drum(2);
   EXPECT_TRUE(bit_identical(c, d)) << "two threads must be deterministic too";
+}
+
+TEST(System, TwoLevelNeighbourListsGiveTheOneLevelRunsBits) {
+  // Filling (particles added), settling and rotating, with re-sorts every 20 builds and the
+  // histories they carry: the two-level lists (outer skin 4 and 2.5 skins) must change nothing,
+  // at 1 and 2 threads.
+  ASSERT_GT(DrumParams{}.outer_skin_factor, 1.0) << "the drum's default should use two-level lists";
+  for (int threads : {1, 2}) {
+    const auto one = run_small_drum(threads, 1.0, true);
+    for (double factor : {4.0, 2.5}) {
+      const auto two = run_small_drum(threads, factor, true);
+      EXPECT_TRUE(bit_identical(one, two))
+          << threads << " thread(s), factor " << factor << ": first difference at " << test::first_difference(one, two);
+    }
+  }
 }
 
 TEST(System, ThreeThreadsAreDeterministicToo) {
