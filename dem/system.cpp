@@ -686,6 +686,7 @@ void System::update_wall_candidates() {
   }
   // (walls from the 33rd on have no mask bit and are always tested)
   if (tested == 0u) {
+    wall_candidates_.clear();
     walls_dirty_ = false;
     return;
   }
@@ -712,6 +713,10 @@ void System::update_wall_candidates() {
     }
     mask[i] = m;
   }
+  // The particles in reach of some tested wall, in index order (the pass visits only these).
+  wall_candidates_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (mask[i] != 0u) wall_candidates_.push_back(static_cast<std::uint32_t>(i));
   walls_dirty_ = false;
 }
 
@@ -866,6 +871,11 @@ bool System::compute_forces(bool kick, bool drift) {
   WallSlot* slots = wall_slots_.data();
   const std::uint32_t* wmask = wall_mask_.data();
   const std::uint32_t always = wall_always_;
+  const bool every_particle = always != 0u || nwalls > 32;
+  const std::uint32_t* cand = wall_candidates_.data();
+  const std::uint32_t* cand_end = cand + wall_candidates_.size();
+  Vec3* force = p_.force.data();
+  Vec3* torque = p_.torque.data();
   const std::size_t* split = row_split_.data();
   const std::size_t* reach = row_reach_.data();
   for (int t = 0; t < nthreads; ++t) stiff[2 * t + 1] = detail::Stiffest{};
@@ -946,6 +956,47 @@ bool System::compute_forces(bool kick, bool drift) {
         }
       }
     };
+    // The wall contacts of particle i with the walls of its mask (and every wall from the 33rd).
+    const auto wall_contacts_of = [&](std::size_t i, std::uint32_t mask) {
+      WallSlot* my = slots + i * kWallSlots;
+      for (int wi = 0; wi < nwalls; ++wi) {
+        if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
+        const Wall& wall = walls_[static_cast<std::size_t>(wi)];
+        const auto c = wall.contact(x[i], rad[i]);
+        int slot = -1;
+        for (int sl = 0; sl < kWallSlots; ++sl)
+          if (my[sl].wall == wi) slot = sl;
+        if (!c) {
+          if (slot >= 0) my[slot] = WallSlot{};
+          continue;
+        }
+        if (slot < 0) {
+          for (int sl = 0; sl < kWallSlots && slot < 0; ++sl)
+            if (my[sl].wall < 0) slot = sl;
+          if (slot >= 0) my[slot].wall = wi;
+        }
+        ContactState scratch;
+        ContactState& st = slot >= 0 ? my[slot].state : scratch;
+        ++wall_contacts;
+        ContactGeometry g;
+        g.n = c->n;
+        g.delta = c->delta;
+        g.R_star = rad[i];
+        g.m_star = mass[i];
+        g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
+        g.arm_i = rad[i] - 0.5 * c->delta;
+        g.arm_j = 0.0;
+        const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
+        const Vec3 w_rel = w[i] - wall.angular_velocity();
+        const PairConstants& pc =
+            pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
+        const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
+        const detail::Stiffest here{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
+        if (stiffer(here, my_stiff)) my_stiff = here;
+        force[i] += out.force_i;
+        torque[i] += out.torque_i;
+      }
+    };
     while (next_chunk()) {
       const std::size_t i0 = ck * chunk, i1 = std::min(n, i0 + chunk);
       // The buffers that hold parts of this chunk's sums, in thread order (thread t wrote only
@@ -963,18 +1014,29 @@ bool System::compute_forces(bool kick, bool drift) {
           partial = true;
         }
       }
-      for (std::size_t i = i0; i < i1; ++i) {
-        Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-        if (!partial) {
-          if (ncover > 0) {
-            f = cover[0][i].f;
-            tq = cover[0][i].t;
-          }
-          for (int c = 1; c < ncover; ++c) {
-            f += cover[static_cast<std::size_t>(c)][i].f;
-            tq += cover[static_cast<std::size_t>(c)][i].t;
+      // 1. The buffers' sums (per particle in thread order, as one loop over the particles).
+      if (!partial) {
+        if (ncover == 0) {
+          for (std::size_t i = i0; i < i1; ++i) {
+            force[i] = Vec3::Zero();
+            torque[i] = Vec3::Zero();
           }
         } else {
+          for (std::size_t i = i0; i < i1; ++i) {
+            force[i] = cover[0][i].f;
+            torque[i] = cover[0][i].t;
+          }
+          for (int c = 1; c < ncover; ++c) {
+            const ForceTorque* b = cover[static_cast<std::size_t>(c)];
+            for (std::size_t i = i0; i < i1; ++i) {
+              force[i] += b[i].f;
+              torque[i] += b[i].t;
+            }
+          }
+        }
+      } else {
+        for (std::size_t i = i0; i < i1; ++i) {
+          Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
           bool first = true;
           for (int t = 0; t < nthreads; ++t) {
             if (i < split[t] || i >= reach[t]) continue;
@@ -988,57 +1050,24 @@ bool System::compute_forces(bool kick, bool drift) {
               tq += b.t;
             }
           }
+          force[i] = f;
+          torque[i] = tq;
         }
-        const std::uint32_t mask = wmask[i] | always;
-        if (mask != 0u || nwalls > 32) {
-          WallSlot* my = slots + i * kWallSlots;
-          for (int wi = 0; wi < nwalls; ++wi) {
-            if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
-            const Wall& wall = walls_[static_cast<std::size_t>(wi)];
-            const auto c = wall.contact(x[i], rad[i]);
-            int slot = -1;
-            for (int s = 0; s < kWallSlots; ++s)
-              if (my[s].wall == wi) slot = s;
-            if (!c) {
-              if (slot >= 0) my[slot] = WallSlot{};
-              continue;
-            }
-            if (slot < 0) {
-              for (int s = 0; s < kWallSlots && slot < 0; ++s)
-                if (my[s].wall < 0) slot = s;
-              if (slot >= 0) my[slot].wall = wi;
-            }
-            ContactState scratch;
-            ContactState& st = slot >= 0 ? my[slot].state : scratch;
-            ++wall_contacts;
-            ContactGeometry g;
-            g.n = c->n;
-            g.delta = c->delta;
-            g.R_star = rad[i];
-            g.m_star = mass[i];
-            g.I_r = inert[i] + mass[i] * rad[i] * rad[i];
-            g.arm_i = rad[i] - 0.5 * c->delta;
-            g.arm_j = 0.0;
-            const Vec3 v_rel = v[i] - g.arm_i * w[i].cross(g.n) - wall.velocity_at(c->point);
-            const Vec3 w_rel = w[i] - wall.angular_velocity();
-            const PairConstants& pc =
-                pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
-            const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
-            const detail::Stiffest here{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
-            if (stiffer(here, my_stiff)) my_stiff = here;
-            f += out.force_i;
-            tq += out.torque_i;
-          }
-        }
-        p_.force[i] = f;
-        p_.torque[i] = tq;
-        if (kick) {
-          if (drift) {
-            moved |= drift_one.kick_kick_drift(i);
-          } else {
-            drift_one.kick(i);
-          }
-        }
+      }
+      // 2. The wall contacts of the chunk's particles in reach of a wall (of all its particles
+      // when a wall is tested against every particle), added after the pair sums.
+      if (every_particle) {
+        for (std::size_t i = i0; i < i1; ++i) wall_contacts_of(i, wmask[i] | always);
+      } else {
+        const auto* c0 = std::lower_bound(cand, cand_end, static_cast<std::uint32_t>(i0));
+        const auto* c1 = std::lower_bound(c0, cand_end, static_cast<std::uint32_t>(i1));
+        for (const auto* c = c0; c != c1; ++c) wall_contacts_of(*c, wmask[*c]);
+      }
+      // 3. The closing half kick and, with drift, the next step's opening half kick and drift.
+      if (kick && drift) {
+        for (std::size_t i = i0; i < i1; ++i) moved |= drift_one.kick_kick_drift(i);
+      } else if (kick) {
+        for (std::size_t i = i0; i < i1; ++i) drift_one.kick(i);
       }
     }
   }

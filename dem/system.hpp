@@ -234,8 +234,9 @@ class System {
   std::vector<std::uint64_t> kernel_done_;  // [8 t]: the pass number thread t's kernel finished (atomic_ref)
   std::uint64_t pass_number_ = 0;
   void update_pass_chunks(int nthreads);
-  std::vector<std::uint32_t> wall_mask_;  // per particle: bit w = test wall w (w < 32)
-  std::uint32_t wall_always_ = 0;         // walls tested against every particle
+  std::vector<std::uint32_t> wall_mask_;        // per particle: bit w = test wall w (w < 32)
+  std::uint32_t wall_always_ = 0;               // walls tested against every particle
+  std::vector<std::uint32_t> wall_candidates_;  // particles with a non-zero wall_mask_, ascending
   bool walls_dirty_ = true;
   double time_ = 0.0;
   double dt_ = 0.0;
