@@ -53,7 +53,7 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
     bool moved = false;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 d = periodic ? domain.delta(x[i], outer_x_[i]) : Vec3(x[i] - outer_x_[i]);
-      moved |= d.squaredNorm() >= lim * lim;
+      moved |= !(d.squaredNorm() < lim * lim);  // (a NaN position counts as moved)
     }
     valid = !moved;
   }
