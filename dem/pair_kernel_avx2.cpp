@@ -140,7 +140,12 @@ template <bool kEpsd2>
   const D dist = sqrt4(dist2);
   const V n{d.x / dist, d.y / dist, d.z / dist};
   const D delta = rsum - dist;
-  const D R = gather1(a.geo, kk, 3, 0), Ms = gather1(a.geo, kk, 3, 1), Ir = gather1(a.geo, kk, 3, 2);
+  __m256d g0 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[0]));
+  __m256d g1 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[1]));
+  __m256d g2 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[2]));
+  __m256d g3 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[3]));
+  transpose4(g0, g1, g2, g3);  // columns: R*, m*, I_r, (r_i + r_j)^2
+  const D R{g0}, Ms{g1}, Ir{g2};
   const D arm_i = ri - half * delta;
   const D arm_j = rj - half * delta;
   const V vi = gather3(a.v, il), vj = gather3(a.v, jl);
@@ -289,6 +294,7 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
   const std::uint32_t* pj = a.pj;
   const double* x = a.x;
   const double* rad = a.rad;
+  const double* geo = a.geo;
   std::uint8_t* touch = a.touch;
   double* state = a.state;
   KernelStats out;
@@ -311,7 +317,7 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
         const char* s = reinterpret_cast<const char*>(state + 6 * static_cast<std::size_t>(qk[q]));
         _mm_prefetch(s, _MM_HINT_T0);
         _mm_prefetch(s + 40, _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(a.geo + 3 * static_cast<std::size_t>(qk[q])), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(a.geo + 4 * static_cast<std::size_t>(qk[q])), _MM_HINT_T0);
       }
       law4<kEpsd2>(a, sc, qk + h, qi + h, qj + h, 4, B, out);
     }
@@ -344,8 +350,10 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
     if (m + 4 > kQueue) drain(false);
     const V d = gather3(x, pi + k) - gather3(x, pj + k);
     const D dist2 = dot(d, d);
-    const D rsum = gather1(rad, pi + k, 1, 0) + gather1(rad, pj + k, 1, 0);
-    const auto in = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(dist2.v, (rsum * rsum).v, _CMP_LT_OQ)));
+    // (r_i + r_j)^2 of the four pairs, from their geometry records (the same product as here).
+    const double* gk = geo + 4 * static_cast<std::size_t>(k);
+    const __m256d cut2 = _mm256_set_pd(gk[15], gk[11], gk[7], gk[3]);
+    const auto in = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(dist2.v, cut2, _CMP_LT_OQ)));
     std::uint32_t t4;  // the four touch flags (0 or 1 each)
     std::memcpy(&t4, touch + k, 4);
     const unsigned was = (t4 & 1u) | ((t4 >> 7) & 2u) | ((t4 >> 14) & 4u) | ((t4 >> 21) & 8u);

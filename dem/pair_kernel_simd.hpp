@@ -29,7 +29,7 @@ struct PairRowsFlat {
   const std::int32_t* mat = nullptr;
   const double* pc = nullptr;  ///< PairConstants (E*, G*, beta, mu_s, mu_r) [nm * nm]
   std::size_t nm = 0;
-  const double* geo = nullptr;    ///< PairGeometry (R*, m*, I_r) per listed pair
+  const double* geo = nullptr;    ///< PairGeometry (R*, m*, I_r, (r_i + r_j)^2) per listed pair
   double* state = nullptr;        ///< ContactState (shear xyz, roll xyz) per listed pair
   std::uint8_t* touch = nullptr;  ///< per listed pair: 1 while its history may be non-zero
   double lambda_r = 0.0;          ///< ContactLaw::lambda_r

@@ -47,6 +47,7 @@ detail::PairGeometry pair_geometry(const double* rad, const double* mass, const 
   g.R_star = rad[i] * rad[j] / rsum;
   g.m_star = mass[i] * mass[j] / (mass[i] + mass[j]);
   g.I_r = 1.0 / (1.0 / (inert[i] + mass[i] * rad[i] * rad[i]) + 1.0 / (inert[j] + mass[j] * rad[j] * rad[j]));
+  g.cut2 = rsum * rsum;
   return g;
 }
 }  // namespace
@@ -507,7 +508,7 @@ using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::siz
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && alignof(Vec3) == alignof(double));
 static_assert(sizeof(ContactState) == 6 * sizeof(double) && std::is_standard_layout_v<ContactState>);
 static_assert(sizeof(detail::ForceTorque) == 6 * sizeof(double));
-static_assert(sizeof(detail::PairGeometry) == 3 * sizeof(double));
+static_assert(sizeof(detail::PairGeometry) == 4 * sizeof(double));
 static_assert(sizeof(PairConstants) == 5 * sizeof(double) && offsetof(PairConstants, mu_r) == 4 * sizeof(double));
 
 /// The AVX2 kernel for rows [r0, r1) (non-periodic domains; see pair_kernel_simd.hpp).

@@ -47,6 +47,7 @@ struct ForceTorque {  ///< a per-thread accumulator entry
 };
 struct PairGeometry {  ///< per listed pair, fixed while the list lives
   double R_star, m_star, I_r;
+  double cut2;  ///< (r_i + r_j)^2: the contact test's bound, one aligned record of four with the rest
 };
 struct Stiffest {  ///< the stiffest contact of a pass: max k_n/m* and where
   double q = 0.0;
