@@ -39,17 +39,10 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   // sorted the same). The cell indices (for cell-ordered storage) are the skin's grid's.
   const double outer_skin = outer_factor_ * skin;
   const double lim = 0.5 * (outer_skin - skin) * (1.0 - 1e-9);  // (the margin covers rounding)
-  const auto same_domain = [&](const Domain& a) {
-    for (int k = 0; k < 3; ++k)
-      if (a.lo[k] != domain.lo[k] || a.hi[k] != domain.hi[k] ||
-          a.periodic[static_cast<std::size_t>(k)] != domain.periodic[static_cast<std::size_t>(k)])
-        return false;
-    return true;
-  };
+  const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
   bool valid =
-      outer_valid_ && outer_skin_ == outer_skin && outer_x_.size() == n && same_domain(outer_domain_) && outer_r_ == r;
+      outer_valid_ && outer_skin_ == outer_skin && outer_x_.size() == n && outer_domain_ == domain && outer_r_ == r;
   if (valid) {
-    const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
     bool moved = false;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 d = periodic ? domain.delta(x[i], outer_x_[i]) : Vec3(x[i] - outer_x_[i]);
@@ -70,17 +63,16 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   }
   skin_ = skin;
   x_at_build_ = x;
-  assign_cells(x, r, domain, skin);
+  assign_cells(x, domain, grid_for(r, domain, skin));
   // The filter: a keep flag per outer pair, then the rows.
   const std::size_t nouter = outer_j_.size();
   keep_.resize(nouter);
   offsets_.assign(n + 1, 0);
-  const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
   const std::uint32_t* ooff = outer_off_.data();
   const std::uint32_t* oj = outer_j_.data();
   std::uint8_t* keep = keep_.data();
   std::uint32_t* off = offsets_.data();
-  const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
+  const int nblocks = blocks_for(n, threads);
   const auto ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for num_threads(nblocks) schedule(static)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
@@ -142,9 +134,7 @@ NeighbourList::Grid NeighbourList::grid_for(const std::vector<double>& r, const 
   return g;
 }
 
-void NeighbourList::assign_cells(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain,
-                                 double skin) {
-  const Grid g = grid_for(r, domain, skin);
+void NeighbourList::assign_cells(const std::vector<Vec3>& x, const Domain& domain, const Grid& g) {
   cell_of_.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
     const int cx = cell_coord(x[i].x(), domain.lo.x(), g.inv[0], g.nc[0]);
@@ -172,19 +162,13 @@ void NeighbourList::search(const std::vector<Vec3>& x, const std::vector<double>
   const double r_max = grid.r_max;
   const std::array<int, 3>& nc = grid.nc;
   const std::array<int, 3>& reach = grid.reach;
-  const std::array<double, 3>& inv = grid.inv;
   const std::array<double, 3>& csize = grid.csize;
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
 
   // Counting sort of particles by cell.
+  assign_cells(x, domain, grid);
   cell_start_.assign(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cx = cell_coord(x[i].x(), domain.lo.x(), inv[0], nc[0]);
-    const int cy = cell_coord(x[i].y(), domain.lo.y(), inv[1], nc[1]);
-    const int cz = cell_coord(x[i].z(), domain.lo.z(), inv[2], nc[2]);
-    cell_of_[i] = static_cast<std::uint32_t>((cz * nc[1] + cy) * nc[0] + cx);
-    ++cell_start_[cell_of_[i] + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_particles_.resize(n);
   cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
@@ -244,7 +228,7 @@ void NeighbourList::search(const std::vector<Vec3>& x, const std::vector<double>
   }
   const Vec3* xs = xs_.data();
   const double* rs = rs_.data();
-  const int nblocks = std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
+  const int nblocks = blocks_for(n, threads);
   block_pairs_.resize(static_cast<std::size_t>(nblocks));
   block_count_.assign(static_cast<std::size_t>(nblocks), 0);
 #pragma omp parallel for num_threads(nblocks) schedule(static, 1)

@@ -8,6 +8,7 @@
 
 #include "dem/vec.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -19,6 +20,7 @@ struct Domain {
   Vec3 hi = Vec3::Constant(1.0);
   std::array<bool, 3> periodic{false, false, false};
   [[nodiscard]] Vec3 length() const { return hi - lo; }
+  [[nodiscard]] bool operator==(const Domain& o) const { return lo == o.lo && hi == o.hi && periodic == o.periodic; }
   /// Minimum-image displacement a - b.
   [[nodiscard]] Vec3 delta(const Vec3& a, const Vec3& b) const {
     Vec3 d = a - b;
@@ -92,7 +94,12 @@ class NeighbourList {
     std::array<double, 3> inv{}, csize{};
   };
   static Grid grid_for(const std::vector<double>& r, const Domain& domain, double skin);
-  void assign_cells(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin);
+  /// cell_of_ for positions x on grid g (the search's counting sort and the filter's cells).
+  void assign_cells(const std::vector<Vec3>& x, const Domain& domain, const Grid& g);
+  /// Threads for the list's parallel loops: one per 2000 particles, at most `threads`.
+  static int blocks_for(std::size_t n, int threads) {
+    return std::max(1, std::min(threads, static_cast<int>(n / 2000) + 1));
+  }
   void search(const std::vector<Vec3>& x, const std::vector<double>& r, const Domain& domain, double skin, int threads);
   double outer_factor_ = 1.0;
   bool outer_valid_ = false;
