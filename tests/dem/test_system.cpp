@@ -105,18 +105,26 @@ TEST(System, ParticleRestingOnTheRotatingDrumWallIsCarriedWithIt) {
   EXPECT_NEAR(phi, -omega * 2.0, 0.02 * omega * 2.0);
 }
 
+namespace {
+/// `make()` must throw std::invalid_argument naming `field` (`what` says which input it was).
+template <typename Make>
+void expect_refused_naming(const std::string& field, const std::string& what, Make make) {
+  try {
+    make();
+    ADD_FAILURE() << what << " was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
 TEST(Drum, TheSkinFractionReachesTheSystemAndImpossibleValuesAreNamed) {
   DrumParams p;
   p.skin_fraction = 0.4;
   EXPECT_DOUBLE_EQ(build_drum(p).system->config().skin_fraction, 0.4);
   for (double bad : {0.0, -0.1, 2.5, std::numeric_limits<double>::quiet_NaN()}) {
     p.skin_fraction = bad;
-    try {
-      (void)build_drum(p);
-      ADD_FAILURE() << "skin_fraction " << bad << " was accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("skin_fraction"), std::string::npos) << e.what();
-    }
+    expect_refused_naming("skin_fraction", "skin_fraction " + std::to_string(bad), [&] { (void)build_drum(p); });
   }
 }
 
@@ -126,20 +134,12 @@ TEST(Drum, TheOuterSkinFactorReachesTheSystemAndImpossibleValuesAreNamed) {
   EXPECT_DOUBLE_EQ(build_drum(p).system->config().outer_skin_factor, 3.0);
   for (double bad : {0.5, 0.0, 11.0, std::numeric_limits<double>::quiet_NaN()}) {
     p.outer_skin_factor = bad;
-    try {
-      (void)build_drum(p);
-      ADD_FAILURE() << "outer_skin_factor " << bad << " was accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("outer_skin_factor"), std::string::npos) << e.what();
-    }
+    expect_refused_naming("outer_skin_factor", "outer_skin_factor " + std::to_string(bad),
+                          [&] { (void)build_drum(p); });
     SystemConfig cfg;
     cfg.outer_skin_factor = bad;
-    try {
-      System s(cfg);
-      ADD_FAILURE() << "SystemConfig::outer_skin_factor " << bad << " was accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("outer_skin_factor"), std::string::npos) << e.what();
-    }
+    expect_refused_naming("outer_skin_factor", "SystemConfig::outer_skin_factor " + std::to_string(bad),
+                          [&] { System s(cfg); });
   }
 }
 
