@@ -7,3 +7,12 @@ if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/bench_dem.cpp)
   add_executable(bench_dem ${CMAKE_CURRENT_LIST_DIR}/bench_dem.cpp)
   target_link_libraries(bench_dem PRIVATE flowlayer_dem benchmark::benchmark flowlayer_warnings)
 endif()
+if(FLOWLAYER_BUILD_TESTS)
+  # Bad input to the benchmark: an option value that is not a number is named, and the exit is non-zero.
+  add_test(NAME bench.DrumSideNamesAnOptionThatIsNotANumber COMMAND bench_drum_side params --shear-modulus 3.3e7x)
+  set_tests_properties(bench.DrumSideNamesAnOptionThatIsNotANumber PROPERTIES PASS_REGULAR_EXPRESSION
+                                                                              "--shear-modulus '3.3e7x': not a number")
+  add_test(NAME bench.DrumSideExitsNonZeroOnAnOptionThatIsNotANumber COMMAND bench_drum_side params --shear-modulus abc)
+  set_tests_properties(bench.DrumSideExitsNonZeroOnAnOptionThatIsNotANumber PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME bench.DrumSideTakesAPlainNumber COMMAND bench_drum_side params --shear-modulus 3.3e7)
+endif()

@@ -75,7 +75,17 @@ std::map<std::string, std::string> parse(int argc, char** argv, int first) {
 }
 double num(const std::map<std::string, std::string>& o, const std::string& k, double dflt) {
   auto it = o.find(k);
-  return it == o.end() ? dflt : std::stod(it->second);
+  if (it == o.end()) return dflt;
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size())
+    throw std::invalid_argument("--" + k + " '" + it->second + "': not a number");
+  return v;
 }
 std::string str(const std::map<std::string, std::string>& o, const std::string& k) {
   auto it = o.find(k);
