@@ -1062,7 +1062,17 @@ bool System::compute_forces(bool kick, bool drift) {
       } else {
         const auto* c0 = std::lower_bound(cand, cand_end, static_cast<std::uint32_t>(i0));
         const auto* c1 = std::lower_bound(c0, cand_end, static_cast<std::uint32_t>(i1));
-        for (const auto* c = c0; c != c1; ++c) wall_contacts_of(*c, wmask[*c]);
+        // The wall slots of a later candidate (224 B, scattered over n particles' slots) on their
+        // way to the cache while this one computes (no effect on the arithmetic).
+        constexpr std::ptrdiff_t kAhead = 4;
+        for (const auto* c = c0; c != c1; ++c) {
+          if (c1 - c > kAhead) {
+            const char* s = reinterpret_cast<const char*>(slots + std::size_t{c[kAhead]} * kWallSlots);
+            for (std::size_t b = 0; b < sizeof(WallSlot) * kWallSlots; b += 64) __builtin_prefetch(s + b);
+            __builtin_prefetch(s + sizeof(WallSlot) * kWallSlots - 1);
+          }
+          wall_contacts_of(*c, wmask[*c]);
+        }
       }
       // 3. The closing half kick and, with drift, the next step's opening half kick and drift.
       if (kick && drift) {
