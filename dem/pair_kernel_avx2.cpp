@@ -293,7 +293,6 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
   const std::uint32_t* pi = a.pi;
   const std::uint32_t* pj = a.pj;
   const double* x = a.x;
-  const double* rad = a.rad;
   const double* geo = a.geo;
   std::uint8_t* touch = a.touch;
   double* state = a.state;
@@ -378,9 +377,8 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
     const double* xi = x + 3 * static_cast<std::size_t>(i);
     const double* xj = x + 3 * static_cast<std::size_t>(j);
     const double d0 = xi[0] - xj[0], d1 = xi[1] - xj[1], d2 = xi[2] - xj[2];
-    const double rsum = rad[i] + rad[j];
     const double dist2 = (d0 * d0 + d1 * d1) + d2 * d2;
-    const bool in = dist2 < rsum * rsum;
+    const bool in = dist2 < geo[4 * static_cast<std::size_t>(k) + 3];  // (r_i + r_j)^2, as above
     if (touch[k] && !in) reset(k);
     touch[k] = in ? 1 : 0;
     if (in) {
