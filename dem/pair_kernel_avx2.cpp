@@ -121,47 +121,35 @@ struct Scalars {  ///< what every lane shares
   Constants single;  ///< the pair constants when there is one material
 };
 
-/// The law for four contacts (pairs kk[l] = (ii[l], jj[l]); lanes from `count` on are copies,
-/// computed and dropped), their histories stored, their forces and torques added to B lane
-/// by lane: in the list's order, as the scalar kernel adds them.
+/// The law's inputs and results for four contacts.
+struct LawIn {
+  V n;                 ///< unit normal, from j (or the wall) to i
+  D delta, R, Ms, Ir;  ///< overlap, R*, m*, I_r
+  D arm_i, arm_j;      ///< lever arms (arm_j = 0 for a wall)
+  V v_rel, w_rel;      ///< velocity of i relative to j at the contact, omega_i - omega_j
+  Constants c;         ///< pair constants per lane
+  Six st;              ///< history: shear, rolling torque
+};
+struct LawOut {
+  V force, torque_i, torque_j;
+  Six st;  ///< the new history
+  D k_n;
+};
+
+/// contact.hpp's hertz_mindlin with the options of the Paper / Epsd2 law, lane by lane: the same
+/// IEEE operations in the same order, both sides of each branch computed and the taken one
+/// selected.
 template <bool kEpsd2>
-[[gnu::always_inline]] inline void law4(const PairRowsFlat& a, const Scalars& sc, const std::uint32_t* kk,
-                                        const std::uint32_t* il, const std::uint32_t* jl, unsigned count, double* B,
-                                        KernelStats& out) {
+[[gnu::always_inline]] inline LawOut law_core(const Scalars& sc, const LawIn& in) {
   constexpr double two_sqrt_5_6 = 1.8257418583505538;  // 2 sqrt(5/6), as contact.hpp
-  const D zero = bc(0.0), half = bc(0.5);
+  const D zero = bc(0.0);
   const D dt = sc.dt;
-  // Geometry: n from j to i, overlap, lever arms, relative velocities at the contact.
-  const V xi = gather3(a.x, il), xj = gather3(a.x, jl);
-  const V d = xi - xj;
-  const D dist2 = dot(d, d);
-  const D ri = gather1(a.rad, il, 1, 0), rj = gather1(a.rad, jl, 1, 0);
-  const D rsum = ri + rj;
-  const D dist = sqrt4(dist2);
-  const V n{d.x / dist, d.y / dist, d.z / dist};
-  const D delta = rsum - dist;
-  __m256d g0 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[0]));
-  __m256d g1 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[1]));
-  __m256d g2 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[2]));
-  __m256d g3 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[3]));
-  transpose4(g0, g1, g2, g3);  // columns: R*, m*, I_r, (r_i + r_j)^2
-  const D R{g0}, Ms{g1}, Ir{g2};
-  const D arm_i = ri - half * delta;
-  const D arm_j = rj - half * delta;
-  const V vi = gather3(a.v, il), vj = gather3(a.v, jl);
-  const V wi = gather3(a.w, il), wj = gather3(a.w, jl);
-  const V v_rel = (vi - vj) - cross(arm_i * wi + arm_j * wj, n);
-  const V w_rel = wi - wj;
-  Constants c = sc.single;
-  if (a.nm != 1) {
-    std::uint32_t ml[4];
-    for (int l = 0; l < 4; ++l)
-      ml[l] = static_cast<std::uint32_t>(a.mat[il[l]]) * static_cast<std::uint32_t>(a.nm) +
-              static_cast<std::uint32_t>(a.mat[jl[l]]);
-    c = {gather1(a.pc, ml, 5, 0), gather1(a.pc, ml, 5, 1), gather1(a.pc, ml, 5, 2), gather1(a.pc, ml, 5, 3),
-         gather1(a.pc, ml, 5, 4)};
-  }
-  const Six st = load6(a.state, kk);
+  const V& n = in.n;
+  const D delta = in.delta, R = in.R, Ms = in.Ms, Ir = in.Ir;
+  const V& v_rel = in.v_rel;
+  const V& w_rel = in.w_rel;
+  const Constants& c = in.c;
+  const Six& st = in.st;
 
   // Normal: eqs. 2, 8, 3.
   const D sqrt_Rd = sqrt4(R * delta);
@@ -201,9 +189,10 @@ template <bool kEpsd2>
   const V f_t = sel(sliding, f_slide, f_stick);
   const V shear = sel(sliding, s_slide, s2);
 
-  const V force{fn * n.x + f_t.x, fn * n.y + f_t.y, fn * n.z + f_t.z};
-  V torque_i = cross((-arm_i) * n, f_t);
-  V torque_j = cross((-arm_j) * n, f_t);
+  LawOut out;
+  out.force = V{fn * n.x + f_t.x, fn * n.y + f_t.y, fn * n.z + f_t.z};
+  V torque_i = cross((-in.arm_i) * n, f_t);
+  V torque_j = cross((-in.arm_j) * n, f_t);
 
   // Rolling resistance, model C (eqs. 10-13), where mu_r > 0.
   const Mask rolling = gt(c.mu_r, zero);
@@ -225,10 +214,64 @@ template <bool kEpsd2>
   if constexpr (!kEpsd2) m_free = m_k - (sc.two_eta * sqrt4(Ir * k_r)) * w_r;
   const V m_r = sel(at_limit, m_capped, m_free);
   const V roll = sel(rolling, sel(at_limit, m_capped, m_k), m0);
-  torque_i = sel(rolling, torque_i + m_r, torque_i);
-  torque_j = sel(rolling, torque_j - m_r, torque_j);
+  out.torque_i = sel(rolling, torque_i + m_r, torque_i);
+  out.torque_j = sel(rolling, torque_j - m_r, torque_j);
+  out.st = Six{shear, roll};
+  out.k_n = k_n;
+  return out;
+}
 
-  store6(a.state, kk, Six{shear, roll}, count);
+/// The law for four contacts (pairs kk[l] = (ii[l], jj[l]); lanes from `count` on are copies,
+/// computed and dropped), their histories stored, their forces and torques added to B lane
+/// by lane: in the list's order, as the scalar kernel adds them.
+template <bool kEpsd2>
+[[gnu::always_inline]] inline void law4(const PairRowsFlat& a, const Scalars& sc, const std::uint32_t* kk,
+                                        const std::uint32_t* il, const std::uint32_t* jl, unsigned count, double* B,
+                                        KernelStats& out) {
+  const D half = bc(0.5);
+  // Geometry: n from j to i, overlap, lever arms, relative velocities at the contact.
+  const V xi = gather3(a.x, il), xj = gather3(a.x, jl);
+  const V d = xi - xj;
+  const D dist2 = dot(d, d);
+  const D ri = gather1(a.rad, il, 1, 0), rj = gather1(a.rad, jl, 1, 0);
+  const D rsum = ri + rj;
+  const D dist = sqrt4(dist2);
+  LawIn in;
+  in.n = V{d.x / dist, d.y / dist, d.z / dist};
+  const V& n = in.n;
+  in.delta = rsum - dist;
+  __m256d g0 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[0]));
+  __m256d g1 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[1]));
+  __m256d g2 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[2]));
+  __m256d g3 = _mm256_loadu_pd(a.geo + 4 * static_cast<std::size_t>(kk[3]));
+  transpose4(g0, g1, g2, g3);  // columns: R*, m*, I_r, (r_i + r_j)^2
+  in.R = D{g0};
+  in.Ms = D{g1};
+  in.Ir = D{g2};
+  in.arm_i = ri - half * in.delta;
+  in.arm_j = rj - half * in.delta;
+  const V vi = gather3(a.v, il), vj = gather3(a.v, jl);
+  const V wi = gather3(a.w, il), wj = gather3(a.w, jl);
+  in.v_rel = (vi - vj) - cross(in.arm_i * wi + in.arm_j * wj, n);
+  in.w_rel = wi - wj;
+  in.c = sc.single;
+  if (a.nm != 1) {
+    std::uint32_t ml[4];
+    for (int l = 0; l < 4; ++l)
+      ml[l] = static_cast<std::uint32_t>(a.mat[il[l]]) * static_cast<std::uint32_t>(a.nm) +
+              static_cast<std::uint32_t>(a.mat[jl[l]]);
+    in.c = {gather1(a.pc, ml, 5, 0), gather1(a.pc, ml, 5, 1), gather1(a.pc, ml, 5, 2), gather1(a.pc, ml, 5, 3),
+            gather1(a.pc, ml, 5, 4)};
+  }
+  in.st = load6(a.state, kk);
+  const LawOut r = law_core<kEpsd2>(sc, in);
+  const D& k_n = r.k_n;
+  const D& Ms = in.Ms;
+  const V& force = r.force;
+  const V& torque_i = r.torque_i;
+  const V& torque_j = r.torque_j;
+
+  store6(a.state, kk, r.st, count);
 
   // The stiffest contact, lane by lane in the list's order (as the scalar kernel).
   alignas(32) double kn_l[4], ms_l[4];
@@ -393,7 +436,77 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
   return out;
 }
 
+/// Six doubles at each of four addresses (ContactState) as two vectors of lanes; and back.
+[[gnu::always_inline]] inline Six load6p(double* const* p) {
+  __m256d r0 = _mm256_loadu_pd(p[0]), r1 = _mm256_loadu_pd(p[1]), r2 = _mm256_loadu_pd(p[2]),
+          r3 = _mm256_loadu_pd(p[3]);
+  transpose4(r0, r1, r2, r3);  // columns: a.x a.y a.z b.x
+  const __m256d q02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0] + 4)), _mm_loadu_pd(p[2] + 4), 1);
+  const __m256d q13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[1] + 4)), _mm_loadu_pd(p[3] + 4), 1);
+  return {{{r0}, {r1}, {r2}}, {{r3}, {_mm256_unpacklo_pd(q02, q13)}, {_mm256_unpackhi_pd(q02, q13)}}};
+}
+[[gnu::always_inline]] inline void store6p(double* const* p, const Six& s, unsigned count) {
+  __m256d r0 = s.a.x.v, r1 = s.a.y.v, r2 = s.a.z.v, r3 = s.b.x.v;
+  transpose4(r0, r1, r2, r3);
+  const __m256d q02 = _mm256_unpacklo_pd(s.b.y.v, s.b.z.v);
+  const __m256d q13 = _mm256_unpackhi_pd(s.b.y.v, s.b.z.v);
+  const __m256d rows[4] = {r0, r1, r2, r3};
+  const __m128d tails[4] = {_mm256_castpd256_pd128(q02), _mm256_castpd256_pd128(q13), _mm256_extractf128_pd(q02, 1),
+                            _mm256_extractf128_pd(q13, 1)};
+  for (unsigned l = 0; l < count; ++l) {
+    _mm256_storeu_pd(p[l], rows[l]);
+    _mm_storeu_pd(p[l] + 4, tails[l]);
+  }
+}
+
+/// The batch's wall contacts, four at a time (arm_j = 0: the wall takes no torque).
+template <bool kEpsd2>
+void walls(WallBatch& b, double dt, double lambda_r, double eta_r) {
+  const unsigned count = b.count;
+  if (count == 0) return;
+  // Pad the last group of four with copies of the last contact (computed, never stored).
+  double* const cols[] = {b.nx, b.ny, b.nz, b.delta, b.R, b.Ms, b.Ir, b.arm, b.vx, b.vy, b.vz, b.wx, b.wy, b.wz};
+  for (unsigned q = count; q % 4 != 0; ++q) {
+    const unsigned l = count - 1;
+    for (double* a : cols) a[q] = a[l];
+    b.pc[q] = b.pc[l];
+    b.state[q] = b.state[l];
+  }
+  Scalars sc{bc(dt), bc(lambda_r), bc(2.0 * eta_r), {}};
+  const auto ld = [](const double* p) { return D{_mm256_load_pd(p)}; };
+  const auto st = [](double* p, D v) { _mm256_store_pd(p, v.v); };
+  for (unsigned h = 0; h < count; h += 4) {
+    LawIn in;
+    in.n = V{ld(b.nx + h), ld(b.ny + h), ld(b.nz + h)};
+    in.delta = ld(b.delta + h);
+    in.R = ld(b.R + h);
+    in.Ms = ld(b.Ms + h);
+    in.Ir = ld(b.Ir + h);
+    in.arm_i = ld(b.arm + h);
+    in.arm_j = bc(0.0);
+    in.v_rel = V{ld(b.vx + h), ld(b.vy + h), ld(b.vz + h)};
+    in.w_rel = V{ld(b.wx + h), ld(b.wy + h), ld(b.wz + h)};
+    const double* const* pc = b.pc + h;
+    const auto field = [pc](int f) { return D{_mm256_set_pd(pc[3][f], pc[2][f], pc[1][f], pc[0][f])}; };
+    in.c = {field(0), field(1), field(2), field(3), field(4)};
+    in.st = load6p(b.state + h);
+    const LawOut r = law_core<kEpsd2>(sc, in);
+    store6p(b.state + h, r.st, count - h < 4 ? count - h : 4);
+    st(b.fx + h, r.force.x), st(b.fy + h, r.force.y), st(b.fz + h, r.force.z);
+    st(b.tx + h, r.torque_i.x), st(b.ty + h, r.torque_i.y), st(b.tz + h, r.torque_i.z);
+    st(b.kn + h, r.k_n);
+  }
+}
+
 }  // namespace
+
+void wall_law_avx2(Law law, WallBatch& b, double dt, double lambda_r, double eta_r) {
+  if (law == Law::Epsd2) {
+    walls<true>(b, dt, lambda_r, eta_r);
+  } else {
+    walls<false>(b, dt, lambda_r, eta_r);
+  }
+}
 
 KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end,
                            double* B) {
@@ -406,6 +519,7 @@ KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::
 
 namespace fl::dem::simd {
 KernelStats pair_rows_avx2(Law, const PairRowsFlat&, std::size_t, std::size_t, std::size_t, double*) { return {}; }
+void wall_law_avx2(Law, WallBatch&, double, double, double) {}
 }  // namespace fl::dem::simd
 
 #endif

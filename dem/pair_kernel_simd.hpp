@@ -56,4 +56,30 @@ bool simd_kernel_available();
 KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end,
                            double* B);
 
+/// Wall contacts for the AVX2 law, as a structure of arrays: the law's inputs, computed by the
+/// caller as the scalar wall contact computes them (contact.hpp's ContactGeometry, v_rel,
+/// omega_rel), and its outputs. Lanes from `count` on are padding (wall_law_avx2 fills them).
+struct WallBatch {
+  static constexpr unsigned kCapacity = 64;          ///< contacts per batch
+  static constexpr unsigned kLanes = kCapacity + 4;  ///< room for the padded last group
+  unsigned count = 0;
+  alignas(32) double nx[kLanes], ny[kLanes], nz[kLanes];  ///< unit normal, wall to particle centre
+  alignas(32) double delta[kLanes];                       ///< overlap
+  alignas(32) double R[kLanes], Ms[kLanes], Ir[kLanes];   ///< R*, m*, I_r (the particle's, for a wall)
+  alignas(32) double arm[kLanes];                         ///< lever arm r_i - delta/2
+  alignas(32) double vx[kLanes], vy[kLanes], vz[kLanes];  ///< velocity of i relative to the wall at the contact
+  alignas(32) double wx[kLanes], wy[kLanes], wz[kLanes];  ///< omega_i - Omega_wall
+  const double* pc[kLanes];                               ///< PairConstants (E*, G*, beta, mu_s, mu_r)
+  double* state[kLanes];                                  ///< ContactState (shear xyz, roll xyz), updated
+  // out: force and torque on the particle, tangent normal stiffness k_n
+  alignas(32) double fx[kLanes], fy[kLanes], fz[kLanes];
+  alignas(32) double tx[kLanes], ty[kLanes], tz[kLanes];
+  alignas(32) double kn[kLanes];
+};
+
+/// The law (the pair kernel's, with arm_j = 0) for the batch's `count` wall contacts: the
+/// histories stored, forces, torques and k_n written to the outputs, the same IEEE operations as
+/// hertz_mindlin lane by lane. Only call when simd_kernel_available().
+void wall_law_avx2(Law law, WallBatch& b, double dt, double lambda_r, double eta_r);
+
 }  // namespace fl::dem::simd

@@ -558,6 +558,10 @@ bool parity_law(const ContactLaw& l) {
 bool use_vector_kernel(const ContactLaw& l, bool periodic, bool simd) {
   return !periodic && simd && (paper_law(l) || parity_law(l)) && simd::simd_kernel_available();
 }
+/// The wall contacts' law in AVX2 lanes (simd::wall_law_avx2): with either law, in any domain.
+bool use_vector_wall_law(const ContactLaw& l, bool simd) {
+  return simd && (paper_law(l) || parity_law(l)) && simd::simd_kernel_available();
+}
 
 template <bool kPeriodic>
 PairKernel select_pair_kernel(const ContactLaw& l, bool simd) {
@@ -868,6 +872,8 @@ bool System::compute_forces(bool kick, bool drift) {
   int moved = 0;
   const Drift drift_one = make_drift(p_, cfg_, nlist_, dt_);
   const WallLaw wall_contact_law = select_wall_law(law);
+  const bool vector_walls = use_vector_wall_law(law, cfg_.simd);
+  const simd::Law wall_simd_law = parity_law(law) ? simd::Law::Epsd2 : simd::Law::Paper;
   const auto nwalls = static_cast<int>(walls_.size());
   WallSlot* slots = wall_slots_.data();
   const std::uint32_t* wmask = wall_mask_.data();
@@ -957,6 +963,26 @@ bool System::compute_forces(bool kick, bool drift) {
         }
       }
     };
+    // With the paper's or the parity law on an AVX2 CPU, the wall contacts are queued and their
+    // law runs four at a time (simd::wall_law_avx2); their forces are then added in the queue's
+    // order, which is the order of the contacts: the same sums as one contact at a time.
+    simd::WallBatch batch;
+    simd::WallBatch* wb = vector_walls ? &batch : nullptr;
+    std::array<ContactState, simd::WallBatch::kCapacity> wb_scratch;  // for contacts without a free slot
+    std::array<std::uint32_t, simd::WallBatch::kCapacity> wb_particle{};
+    std::array<int, simd::WallBatch::kCapacity> wb_wall{};
+    const auto flush_walls = [&]() {
+      if (wb == nullptr || wb->count == 0) return;
+      simd::wall_law_avx2(wall_simd_law, *wb, dt, law.lambda_r, law.eta_r);
+      for (unsigned e = 0; e < wb->count; ++e) {
+        const std::size_t i = wb_particle[e];
+        const detail::Stiffest here{wb->kn[e] / mass[i], static_cast<std::uint32_t>(i), 0, wb_wall[e]};
+        if (stiffer(here, my_stiff)) my_stiff = here;
+        force[i] += Vec3(wb->fx[e], wb->fy[e], wb->fz[e]);
+        torque[i] += Vec3(wb->tx[e], wb->ty[e], wb->tz[e]);
+      }
+      wb->count = 0;
+    };
     // The wall contacts of particle i with the walls of its mask (and every wall from the 33rd).
     const auto wall_contacts_of = [&](std::size_t i, std::uint32_t mask) {
       WallSlot* my = slots + i * kWallSlots;
@@ -976,8 +1002,6 @@ bool System::compute_forces(bool kick, bool drift) {
             if (my[sl].wall < 0) slot = sl;
           if (slot >= 0) my[slot].wall = wi;
         }
-        ContactState scratch;
-        ContactState& st = slot >= 0 ? my[slot].state : scratch;
         ++wall_contacts;
         ContactGeometry g;
         g.n = c->n;
@@ -991,6 +1015,33 @@ bool System::compute_forces(bool kick, bool drift) {
         const Vec3 w_rel = w[i] - wall.angular_velocity();
         const PairConstants& pc =
             pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
+        if (wb != nullptr) {  // queued for the AVX2 law (the same inputs)
+          const unsigned e = wb->count;
+          ContactState& st = slot >= 0 ? my[slot].state : (wb_scratch[e] = ContactState{});
+          wb->nx[e] = g.n.x();
+          wb->ny[e] = g.n.y();
+          wb->nz[e] = g.n.z();
+          wb->delta[e] = g.delta;
+          wb->R[e] = g.R_star;
+          wb->Ms[e] = g.m_star;
+          wb->Ir[e] = g.I_r;
+          wb->arm[e] = g.arm_i;
+          wb->vx[e] = v_rel.x();
+          wb->vy[e] = v_rel.y();
+          wb->vz[e] = v_rel.z();
+          wb->wx[e] = w_rel.x();
+          wb->wy[e] = w_rel.y();
+          wb->wz[e] = w_rel.z();
+          wb->pc[e] = reinterpret_cast<const double*>(&pc);
+          wb->state[e] = reinterpret_cast<double*>(&st);
+          wb_particle[e] = static_cast<std::uint32_t>(i);
+          wb_wall[e] = wi;
+          wb->count = e + 1;
+          if (wb->count == simd::WallBatch::kCapacity) flush_walls();
+          continue;
+        }
+        ContactState scratch;
+        ContactState& st = slot >= 0 ? my[slot].state : scratch;
         const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
         const detail::Stiffest here{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
         if (stiffer(here, my_stiff)) my_stiff = here;
@@ -1074,6 +1125,7 @@ bool System::compute_forces(bool kick, bool drift) {
           wall_contacts_of(*c, wmask[*c]);
         }
       }
+      flush_walls();
       // 3. The closing half kick and, with drift, the next step's opening half kick and drift.
       if (kick && drift) {
         for (std::size_t i = i0; i < i1; ++i) moved |= drift_one.kick_kick_drift(i);

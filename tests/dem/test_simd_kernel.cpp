@@ -1,8 +1,10 @@
-// The AVX2 pair kernel against the scalar one: the same bits for positions, velocities, spins
-// and contact histories, with the paper's law in the rotating drum (1 and 2 threads, across
-// neighbour rebuilds) and with the LIGGGHTS-parity law in a two-material heap where one
-// material pair has no rolling friction and fast impacts make contacts slide. The reference
-// is the scalar kernel, the one the contact-law tests check against analytical solutions.
+// The AVX2 pair kernel and wall law against the scalar ones: the same bits for positions,
+// velocities, spins and pair and wall contact histories, with the paper's law in the rotating
+// drum (1 and 2 threads, across neighbour rebuilds), with the LIGGGHTS-parity law in a
+// two-material heap where one material pair has no rolling friction and fast impacts make
+// contacts slide, and in a monolayer squeezed between walls of two materials (full batches of
+// wall contacts). The reference is the scalar law, the one the contact-law tests check against
+// analytical solutions.
 #include "dem/pair_kernel_simd.hpp"
 #include "dem/state.hpp"
 #include "dem/system.hpp"
@@ -11,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <random>
@@ -33,7 +36,18 @@ const char* kernels_not_comparable() {
 }
 
 using test::first_difference;
-std::vector<double> flatten(const System& s) { return test::flatten(s, true, true); }
+/// Particles, pair histories, time, and the wall histories (particle id, wall, slot, state).
+std::vector<double> flatten(const System& s) {
+  std::vector<double> out = test::flatten(s, true, true);
+  for (const auto& w : s.checkpoint().walls) {
+    out.push_back(static_cast<double>(w.id));
+    out.push_back(static_cast<double>(w.wall));
+    out.push_back(static_cast<double>(w.slot));
+    for (int k = 0; k < 3; ++k) out.push_back(w.state.shear[k]);
+    for (int k = 0; k < 3; ++k) out.push_back(w.state.roll_torque[k]);
+  }
+  return out;
+}
 
 void check_drum(int threads) {
   if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
@@ -56,6 +70,7 @@ void check_drum(int threads) {
   s.system->advance(600);
   ASSERT_GT(v.system->neighbour_builds(), builds0 + 1) << "the interval must cross neighbour rebuilds";
   ASSERT_GT(v.system->last_stats().pair_contacts, 1000u);
+  ASSERT_GT(v.system->last_stats().wall_contacts, 100u);
   EXPECT_EQ(first_difference(flatten(*v.system), flatten(*s.system)), -1)
       << "the AVX2 kernel differs from the scalar one (threads = " << threads << ")";
 }
@@ -115,6 +130,55 @@ TEST(SimdKernel, ParityLawTwoMaterialsSlidingAndNoRollingFrictionAreBitIdentical
   }
   ASSERT_GT(most, 600u) << "the heap must have formed (1125 particles)";
   EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1) << "the AVX2 kernel differs from the scalar one";
+}
+
+TEST(SimdKernel, WallContactsInAVX2LanesAreBitIdenticalIncludingFullBatchesAndTwoWallMaterials) {
+  // A monolayer of 2,025 spinning, sliding spheres squeezed between a floor (one half steel, one
+  // half glass) and a steel ceiling: two wall contacts per sphere. With one thread a pass chunk
+  // holds ~127 spheres, so more wall contacts than one batch of the vector wall law holds (64);
+  // the lanes mix pair constants (glass without rolling friction) and sliding contacts.
+  if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
+  constexpr double r = 0.0007;
+  const auto build = [](bool simd) {
+    SystemConfig cfg;
+    cfg.domain.lo = Vec3(-0.05, -0.05, -0.005);
+    cfg.domain.hi = Vec3(0.05, 0.05, 0.01);
+    cfg.simd = simd;
+    cfg.threads = 1;
+    auto sys = std::make_unique<System>(cfg);
+    const int a = sys->add_material(Material{"A", 1047.0, 3.3e6, 0.227});
+    const int steel = sys->add_material(Material{"steel", 7900.0, 77e9, 0.29});
+    const int glass = sys->add_material(Material{"glass", 2500.0, 60e9, 0.23});
+    sys->set_interaction(a, a, Interaction{0.5, 0.5, 0.3});
+    sys->set_interaction(a, steel, Interaction{0.5, 0.2, 0.2});  // low friction: wall contacts slide
+    sys->set_interaction(a, glass, Interaction{0.6, 0.6, 0.0});  // no rolling friction on glass
+    sys->add_wall(
+        Wall::rectangle("steel floor", Vec3(-0.025, 0.0, 0.0), Vec3::UnitZ(), Vec3::UnitX(), 0.025, 0.05, steel));
+    sys->add_wall(
+        Wall::rectangle("glass floor", Vec3(0.025, 0.0, 0.0), Vec3::UnitZ(), Vec3::UnitX(), 0.025, 0.05, glass));
+    sys->add_wall(Wall::plane("ceiling", Vec3(0.0, 0.0, 1.99 * r), -Vec3::UnitZ(), steel));  // 0.5 % overlaps
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int iy = 0; iy < 45; ++iy)
+      for (int ix = 0; ix < 45; ++ix) {
+        const Vec3 x(-0.0445 + 0.002 * ix + 1e-4 * u(rng), -0.0445 + 0.002 * iy + 1e-4 * u(rng), 0.995 * r);
+        sys->add_particle(x, Vec3(0.2 * u(rng), 0.2 * u(rng), 0.0), r, a);
+      }
+    auto& w = sys->particles_mutable().angular_velocity;
+    for (auto& wi : w) wi = Vec3(300.0 * u(rng), 300.0 * u(rng), 300.0 * u(rng));
+    sys->set_timestep_fraction(0.3, r, a);
+    return sys;
+  };
+  auto v = build(true);
+  auto s = build(false);
+  std::size_t least = SIZE_MAX;
+  for (int block = 0; block < 40; ++block) {
+    v->advance(10);
+    s->advance(10);
+    least = std::min(least, v->last_stats().wall_contacts);
+  }
+  ASSERT_GT(least, 3500u) << "the monolayer must stay squeezed between floor and ceiling";
+  EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1) << "the AVX2 wall law differs from the scalar one";
 }
 
 TEST(SimdKernel, TheEnvironmentSwitchTakesZeroOrOneAndNamesABadValue) {
