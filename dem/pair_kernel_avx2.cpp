@@ -332,7 +332,7 @@ constexpr PackTable kPack = make_pack_table();
 /// over the flat list (the scalar kernel's arithmetic and history reset); the pairs in contact
 /// are queued in the list's order, then the law runs four queued contacts at a time.
 template <bool kEpsd2>
-KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end, double* B) {
+KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B) {
   const std::uint32_t* pi = a.pi;
   const std::uint32_t* pj = a.pj;
   const double* x = a.x;
@@ -340,7 +340,6 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::siz
   std::uint8_t* touch = a.touch;
   double* state = a.state;
   KernelStats out;
-  if (b_end > r0) std::memset(B + 6 * r0, 0, 6 * (b_end - r0) * sizeof(double));
   Scalars sc{bc(a.dt), bc(a.lambda_r), bc(2.0 * a.eta_r), {}};
   if (a.nm == 1) sc.single = {bc(a.pc[0]), bc(a.pc[1]), bc(a.pc[2]), bc(a.pc[3]), bc(a.pc[4])};
 
@@ -508,9 +507,8 @@ void wall_law_avx2(Law law, WallBatch& b, double dt, double lambda_r, double eta
   }
 }
 
-KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end,
-                           double* B) {
-  return law == Law::Epsd2 ? rows<true>(a, r0, r1, b_end, B) : rows<false>(a, r0, r1, b_end, B);
+KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B) {
+  return law == Law::Epsd2 ? rows<true>(a, r0, r1, B) : rows<false>(a, r0, r1, B);
 }
 
 }  // namespace fl::dem::simd
@@ -518,7 +516,7 @@ KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::
 #else  // no AVX2 kernel in this build
 
 namespace fl::dem::simd {
-KernelStats pair_rows_avx2(Law, const PairRowsFlat&, std::size_t, std::size_t, std::size_t, double*) { return {}; }
+KernelStats pair_rows_avx2(Law, const PairRowsFlat&, std::size_t, std::size_t, double*) { return {}; }
 void wall_law_avx2(Law, WallBatch&, double, double, double) {}
 }  // namespace fl::dem::simd
 

@@ -51,10 +51,10 @@ enum class Law {
 /// True if this build has the AVX2 kernel and the CPU runs it.
 bool simd_kernel_available();
 
-/// Rows [r0, r1) into the force/torque buffer B (6 doubles per particle: f xyz, t xyz), which
-/// they touch only in [r0, b_end) (zeroed first). Only call when simd_kernel_available().
-KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, std::size_t b_end,
-                           double* B);
+/// Rows [r0, r1) added into the force/torque buffer B (6 doubles per particle: f xyz, t xyz),
+/// which they touch only at their particles i and partners j (the caller zeroes it). Only call
+/// when simd_kernel_available().
+KernelStats pair_rows_avx2(Law law, const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* B);
 
 /// Wall contacts for the AVX2 law, as a structure of arrays: the law's inputs, computed by the
 /// caller as the scalar wall contact computes them (contact.hpp's ContactGeometry, v_rel,

@@ -390,13 +390,13 @@ struct KernelResult {
   detail::Stiffest stiff;
 };
 
-/// Rows [r0, r1) of the half list into buffer B (zeroed from r0 on). The contact law is
+/// Rows [r0, r1) of the half list added into buffer B (zero where they write). The contact law is
 /// inlined (flatten) and, for the configurations named in select_pair_kernel, its options
 /// are compile-time constants, so the option branches fold away; the arithmetic is the same.
 template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKeep, RollingModel kRoll,
           RollingStiffness kStiff>
 [[gnu::flatten]] KernelResult pair_rows(const PairRows& a, const ContactLaw& runtime_law, std::size_t r0,
-                                        std::size_t r1, std::size_t b_end, detail::ForceTorque* B) {
+                                        std::size_t r1, detail::ForceTorque* B) {
   ContactLaw law = runtime_law;
   if constexpr (kFixed) {
     law.attractive_normal = kAttractive;
@@ -417,10 +417,6 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
   std::size_t contacts = 0;
   double q_max = 0.0;
   std::uint32_t k_max = 0;
-  for (std::size_t i = r0; i < b_end; ++i) {
-    B[i].f.setZero();
-    B[i].t.setZero();
-  }
   for (std::size_t i = r0; i < r1; ++i) {
     const std::uint32_t k0 = off[i], k1 = off[i + 1];
     if (k0 == k1) continue;
@@ -500,9 +496,8 @@ template <bool kPeriodic, bool kFixed, bool kAttractive, bool kDamping, bool kKe
   return res;
 }
 
-/// Rows [r0, r1) into buffer B, which they touch only in [r0, b_end) (zeroed first).
-using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, std::size_t,
-                                    detail::ForceTorque*);
+/// Rows [r0, r1) added into buffer B, which they touch only in [r0, row reach) (zero there).
+using PairKernel = KernelResult (*)(const PairRows&, const ContactLaw&, std::size_t, std::size_t, detail::ForceTorque*);
 
 // The AVX2 kernel reads the particle and pair arrays as flat doubles.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && alignof(Vec3) == alignof(double));
@@ -513,7 +508,7 @@ static_assert(sizeof(PairConstants) == 5 * sizeof(double) && offsetof(PairConsta
 
 /// The AVX2 kernel for rows [r0, r1) (non-periodic domains; see pair_kernel_simd.hpp).
 template <simd::Law kLaw>
-KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_t r0, std::size_t r1, std::size_t b_end,
+KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_t r0, std::size_t r1,
                             detail::ForceTorque* B) {
   simd::PairRowsFlat f;
   f.n = a.n;
@@ -533,7 +528,7 @@ KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_
   f.touch = a.touch;
   f.lambda_r = law.lambda_r;
   f.eta_r = law.eta_r;
-  const simd::KernelStats s = simd::pair_rows_avx2(kLaw, f, r0, r1, b_end, reinterpret_cast<double*>(B));
+  const simd::KernelStats s = simd::pair_rows_avx2(kLaw, f, r0, r1, reinterpret_cast<double*>(B));
   KernelResult res;
   res.contacts = s.contacts;
   if (s.q_max > 0.0) {
@@ -849,10 +844,24 @@ bool System::compute_forces(bool kick, bool drift) {
   }
   if (pair_geom_dirty_ || pair_geom_.size() != npairs) update_pair_geometry();
   const PairGeometry* pgeo = pair_geom_.data();
+  // The kernels add into zero buffers: the pass zeroes what it sums, so they are cleared here
+  // only when that is not known (new or resized buffers, another thread count, a pass that did
+  // not complete).
+  bool zero = thread_ft_zero_ == nthreads;
   for (int t = 0; t < nthreads; ++t) {
     auto& buf = thread_ft_[static_cast<std::size_t>(t)];
-    if (buf.size() < n) buf.resize(n);
+    if (buf.size() < n) {
+      buf.resize(n);
+      zero = false;
+    }
   }
+  if (!zero) {
+    for (int t = 0; t < nthreads; ++t) {
+      auto& buf = thread_ft_[static_cast<std::size_t>(t)];
+      std::fill(buf.begin(), buf.end(), ForceTorque{Vec3::Zero(), Vec3::Zero()});
+    }
+  }
+  thread_ft_zero_ = 0;  // (until this pass has completed)
 
   PairRows rows{n,   nlist_.pair_i().data(), pj, off,  dom,   dt,   x, v, w, rad,
                 mat, pair_constants_.data(), nm, pgeo, state, touch};
@@ -894,7 +903,7 @@ bool System::compute_forces(bool kick, bool drift) {
   thread_bufs_.resize(static_cast<std::size_t>(nthreads));
   for (int t = 0; t < nthreads; ++t)
     thread_bufs_[static_cast<std::size_t>(t)] = thread_ft_[static_cast<std::size_t>(t)].data();
-  const ForceTorque* const* bufs = thread_bufs_.data();
+  ForceTorque* const* bufs = thread_bufs_.data();
   const std::uint64_t pass = ++pass_number_;
 #pragma omp parallel num_threads(nthreads) reduction(+ : pair_contacts, wall_contacts) reduction(| : moved)
   {
@@ -905,8 +914,7 @@ bool System::compute_forces(bool kick, bool drift) {
     const auto team = static_cast<std::size_t>(omp_get_num_threads());
     std::uint64_t mine = 0;
     for (std::size_t vt = tid; vt < static_cast<std::size_t>(nthreads); vt += team) {
-      const KernelResult r =
-          kernel(rows, law, row_split_[vt], row_split_[vt + 1], row_reach_[vt], thread_ft_[vt].data());
+      const KernelResult r = kernel(rows, law, row_split_[vt], row_split_[vt + 1], thread_ft_[vt].data());
       pair_contacts += r.contacts;
       stiff[2 * vt] = r.stiff;
       // This buffer is complete and its kernel reads no more positions (release: the writes
@@ -1053,9 +1061,10 @@ bool System::compute_forces(bool kick, bool drift) {
       const std::size_t i0 = ck * chunk, i1 = std::min(n, i0 + chunk);
       // The buffers that hold parts of this chunk's sums, in thread order (thread t wrote only
       // [split[t], reach[t]); the thread that owns row i always did). Where each of them spans
-      // the whole chunk, as nearly always, the sums need no range test per particle.
+      // the whole chunk, as nearly always, the sums need no range test per particle. Each entry
+      // summed is zeroed for the next step's kernels.
       constexpr int kCover = 8;
-      std::array<const ForceTorque*, kCover> cover{};
+      std::array<ForceTorque*, kCover> cover{};
       int ncover = 0;
       bool partial = false;
       for (int t = 0; t < nthreads; ++t) {
@@ -1074,15 +1083,20 @@ bool System::compute_forces(bool kick, bool drift) {
             torque[i] = Vec3::Zero();
           }
         } else {
+          ForceTorque* b0 = cover[0];
           for (std::size_t i = i0; i < i1; ++i) {
-            force[i] = cover[0][i].f;
-            torque[i] = cover[0][i].t;
+            force[i] = b0[i].f;
+            torque[i] = b0[i].t;
+            b0[i].f.setZero();
+            b0[i].t.setZero();
           }
           for (int c = 1; c < ncover; ++c) {
-            const ForceTorque* b = cover[static_cast<std::size_t>(c)];
+            ForceTorque* b = cover[static_cast<std::size_t>(c)];
             for (std::size_t i = i0; i < i1; ++i) {
               force[i] += b[i].f;
               torque[i] += b[i].t;
+              b[i].f.setZero();
+              b[i].t.setZero();
             }
           }
         }
@@ -1092,7 +1106,7 @@ bool System::compute_forces(bool kick, bool drift) {
           bool first = true;
           for (int t = 0; t < nthreads; ++t) {
             if (i < split[t] || i >= reach[t]) continue;
-            const ForceTorque& b = bufs[t][i];
+            ForceTorque& b = bufs[t][i];
             if (first) {
               f = b.f;
               tq = b.t;
@@ -1101,6 +1115,8 @@ bool System::compute_forces(bool kick, bool drift) {
               f += b.f;
               tq += b.t;
             }
+            b.f.setZero();
+            b.t.setZero();
           }
           force[i] = f;
           torque[i] = tq;
@@ -1134,6 +1150,7 @@ bool System::compute_forces(bool kick, bool drift) {
       }
     }
   }
+  thread_ft_zero_ = nthreads;  // every entry the kernels wrote has been summed and zeroed
   stats_.pair_contacts = pair_contacts;
   stats_.wall_contacts = wall_contacts;
   // The stiffest contact of this pass (pair or wall), in a fixed order: the threads' pairs

@@ -221,9 +221,12 @@ class System {
   std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
   using ForceTorque = detail::ForceTorque;
   std::vector<std::vector<ForceTorque>> thread_ft_;  // per-thread force + torque buffers
-  std::vector<const ForceTorque*> thread_bufs_;      // their data, for the pass
-  std::vector<std::size_t> row_split_;               // thread t owns rows [row_split_[t], row_split_[t+1])
-  std::vector<std::uint64_t> row_work_;              // prefix of the rows' estimated work (update_row_split)
+  std::vector<ForceTorque*> thread_bufs_;            // their data, for the pass
+  // The buffers are all zero (the pass zeroes what it sums) for this many threads; 0: unknown
+  // (new, resized, or a pass did not complete), so they are cleared before the kernels.
+  int thread_ft_zero_ = 0;
+  std::vector<std::size_t> row_split_;   // thread t owns rows [row_split_[t], row_split_[t+1])
+  std::vector<std::uint64_t> row_work_;  // prefix of the rows' estimated work (update_row_split)
   void update_row_split(int nthreads);
   std::vector<std::size_t> row_reach_;  // thread t's buffer is written only in [row_split_[t], row_reach_[t])
   // The per-particle pass runs in chunks of pass_chunk_ particles, each taken by whichever
