@@ -491,8 +491,12 @@ void walls(WallBatch& b, double dt, double lambda_r, double eta_r) {
     in.st = load6p(b.state + h);
     const LawOut r = law_core<kEpsd2>(sc, in);
     store6p(b.state + h, r.st, count - h < 4 ? count - h : 4);
-    st(b.fx + h, r.force.x), st(b.fy + h, r.force.y), st(b.fz + h, r.force.z);
-    st(b.tx + h, r.torque_i.x), st(b.ty + h, r.torque_i.y), st(b.tz + h, r.torque_i.z);
+    st(b.fx + h, r.force.x);
+    st(b.fy + h, r.force.y);
+    st(b.fz + h, r.force.z);
+    st(b.tx + h, r.torque_i.x);
+    st(b.ty + h, r.torque_i.y);
+    st(b.tz + h, r.torque_i.z);
     st(b.kn + h, r.k_n);
   }
 }

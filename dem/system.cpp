@@ -1025,7 +1025,12 @@ bool System::compute_forces(bool kick, bool drift) {
             pair_constants_[static_cast<std::size_t>(mat[i]) * nm + static_cast<std::size_t>(wall.material())];
         if (wb != nullptr) {  // queued for the AVX2 law (the same inputs)
           const unsigned e = wb->count;
-          ContactState& st = slot >= 0 ? my[slot].state : (wb_scratch[e] = ContactState{});
+          ContactState* st = &wb_scratch[e];  // a contact without a free slot: a zero history
+          if (slot >= 0) {
+            st = &my[slot].state;
+          } else {
+            *st = ContactState{};
+          }
           wb->nx[e] = g.n.x();
           wb->ny[e] = g.n.y();
           wb->nz[e] = g.n.z();
@@ -1041,7 +1046,7 @@ bool System::compute_forces(bool kick, bool drift) {
           wb->wy[e] = w_rel.y();
           wb->wz[e] = w_rel.z();
           wb->pc[e] = reinterpret_cast<const double*>(&pc);
-          wb->state[e] = reinterpret_cast<double*>(&st);
+          wb->state[e] = reinterpret_cast<double*>(st);
           wb_particle[e] = static_cast<std::uint32_t>(i);
           wb_wall[e] = wi;
           wb->count = e + 1;
