@@ -8,7 +8,9 @@
 # Environment: STEPS (timed block, default 2000), WARMUP (200), PHYS_TIME (simulated seconds of
 # the physics check, default 0.6; 0 skips it), AVG_FROM (average the free surface from this
 # time on, default 0.3), FRAME_EVERY (0.01 s), PHYS_NP (threads/ranks of the physics check, 2),
-# REPS (rounds of the four timings, default 1; medians reported), WORK (scratch folder, default
+# REPS (rounds of the timings, default 1; medians reported), CEILING (1: also time two
+# 1-thread flowlayer runs at once, the most two cores of this host give this work without any
+# sharing between threads; 0 skips it; default 1), WORK (scratch folder, default
 # BUILD_DIR/side_by_side), OMP_WAIT_POLICY (default: libgomp's own on an idle machine, passive
 # when the load average is above 0.5 at the start).
 #
@@ -31,7 +33,8 @@ PHYS_TIME=${PHYS_TIME:-0.6}
 AVG_FROM=${AVG_FROM:-0.3}
 FRAME_EVERY=${FRAME_EVERY:-0.01}
 PHYS_NP=${PHYS_NP:-2}  # threads / ranks of the physics check (1 on a loaded machine)
-REPS=${REPS:-1}        # rounds of the four timings (medians are reported; 3 on a noisy host)
+REPS=${REPS:-1}        # rounds of the timings (medians are reported; 3 on a noisy host)
+CEILING=${CEILING:-1}  # also time two 1-thread runs at once (the host's 2-core ceiling)
 work=${WORK:-$(cd "$build" && pwd)/side_by_side}
 mkdir -p "$work"
 cd "$work"
@@ -90,11 +93,23 @@ fl_time() {  # threads -> particle-steps/s
   sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s.*/\1/p' "fl_time_t$1.log" | head -1
 }
 
+fl_pair() {  # two 1-thread runs at the same time -> the sum of their particle-steps/s
+  # Both time the same block while the other runs (they start together; the one that ends first
+  # leaves the other a short tail alone, so the sum is at most slightly high). No data, cache
+  # line or barrier is shared between them: what two threads could reach at best on this host.
+  "$bin" run --bed bed.dump --steps "$STEPS" --warmup "$WARMUP" --threads 1 > fl_pair_a.log &
+  local other=$!
+  "$bin" run --bed bed.dump --steps "$STEPS" --warmup "$WARMUP" --threads 1 > fl_pair_b.log
+  wait "$other"
+  cat fl_pair_a.log fl_pair_b.log | sed -n 's/.* s wall, \([0-9.e+]*\) particle-steps\/s.*/\1/p' |
+    awk '{ s += $1; n++ } END { if (n == 2) printf "%.6g\n", s; else exit 1 }'
+}
+
 echo "== timing $STEPS steps after $WARMUP warm-up steps (dt = $dt s, skin = $skin m), one code after the other, $REPS round(s)"
-# Each round runs the four timings in turn (flowlayer 1, LIGGGHTS 1, flowlayer 2, LIGGGHTS 2), so a
-# drift of the host's speed hits both codes alike within a round; the table gives each round and
-# the medians over the rounds.
-fl1s=() lig1s=() fl2s=() lig2s=()
+# Each round runs the timings in turn (flowlayer 1, LIGGGHTS 1, flowlayer 2, LIGGGHTS 2, and with
+# CEILING two flowlayer 1-thread runs at once), so a drift of the host's speed hits both codes
+# alike within a round; the table gives each round and the medians over the rounds.
+fl1s=() lig1s=() fl2s=() lig2s=() pairs=()
 for ((round = 1; round <= REPS; ++round)); do
   fl1s+=("$(fl_time 1)")
   read -r lig lig_wall < <(lig_time 1)
@@ -104,9 +119,15 @@ for ((round = 1; round <= REPS; ++round)); do
   read -r lig lig_wall < <(lig_time 2)
   lig2s+=("$lig")
   echo "LIGGGHTS 2 ranks: ${lig_wall} s, $lig particle-steps/s" >&2
+  if ((CEILING)); then
+    pairs+=("$(fl_pair)")
+    echo "flowlayer, two 1-thread runs at once: ${pairs[-1]} particle-steps/s in all" >&2
+  fi
 done
 median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]) }'; }
 fl1=$(median "${fl1s[@]}") lig1=$(median "${lig1s[@]}") fl2=$(median "${fl2s[@]}") lig2=$(median "${lig2s[@]}")
+pair=0
+if ((CEILING)); then pair=$(median "${pairs[@]}"); fi
 
 if awk -v t="$PHYS_TIME" 'BEGIN { exit !(t > 0) }'; then
   echo "== physics check: ${PHYS_TIME} s at 60 rpm from rest, free surface averaged from t = $AVG_FROM s every $FRAME_EVERY s ($PHYS_NP threads / ranks)"
@@ -127,8 +148,11 @@ fi
 echo "== result ($(date -u +%Y-%m-%dT%H:%M:%SZ), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
 if ((REPS > 1)); then
   for ((k = 0; k < REPS; ++k)); do
-    awk -v r=$((k + 1)) -v f1="${fl1s[k]}" -v l1="${lig1s[k]}" -v f2="${fl2s[k]}" -v l2="${lig2s[k]}" 'BEGIN {
-      printf "round %d: 1 thread %.4g vs %.4g (%.2f), 2 threads %.4g vs %.4g (%.2f), our 2-vs-1 %.2f\n", r, f1, l1, f1 / l1, f2, l2, f2 / l2, f2 / f1 }'
+    awk -v r=$((k + 1)) -v f1="${fl1s[k]}" -v l1="${lig1s[k]}" -v f2="${fl2s[k]}" -v l2="${lig2s[k]}" \
+        -v p="${pairs[k]:-0}" 'BEGIN {
+      printf "round %d: 1 thread %.4g vs %.4g (%.2f), 2 threads %.4g vs %.4g (%.2f), our 2-vs-1 %.2f", r, f1, l1, f1 / l1, f2, l2, f2 / l2, f2 / f1
+      if (p > 0) printf ", two 1-thread runs at once %.4g (host ceiling %.2f)", p, p / f1
+      printf "\n" }'
   done
   echo "medians over $REPS rounds:"
 fi
@@ -137,6 +161,10 @@ awk -v f1="$fl1" -v l1="$lig1" -v f2="$fl2" -v l2="$lig2" 'BEGIN {
   printf "%-28s %14.4g %14.4g %8.2f\n", "1 thread / 1 rank  [ps/s]", f1, l1, f1 / l1
   printf "%-28s %14.4g %14.4g %8.2f\n", "2 threads / 2 ranks [ps/s]", f2, l2, f2 / l2
   printf "%-28s %14.2f %14.2f\n", "2-vs-1 scaling", f2 / f1, l2 / l1 }'
+if ((CEILING)); then
+  awk -v f1="$fl1" -v f2="$fl2" -v p="$pair" 'BEGIN {
+    printf "%-28s %14.4g %14s  (host ceiling 2-vs-1 %.2f; our 2 threads reach %.0f %% of it)\n", "two 1-thread runs [ps/s]", p, "", p / f1, 100 * f2 / p }'
+fi
 if [[ -n ${fl_angle:-} ]]; then
   awk -v a="$fl_angle" -v b="$lig_angle" 'BEGIN { d = a - b; if (d < 0) d = -d
     printf "%-28s %14.2f %14.2f %8s  (|diff| = %.2f deg, %s)\n", "dynamic angle [deg]", a, b, "", d, d <= 1 ? "agree within 1 deg" : "DIFFER by more than 1 deg" }'
