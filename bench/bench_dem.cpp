@@ -1,7 +1,8 @@
-// flowlayer — Google Benchmark kernels of the DEM core: the contact law per pair, the
-// neighbour build, and one full step of a dense bed, so that a regression in any of them is
-// visible. Run: build/bench/bench_dem [--benchmark_filter=...]. items_per_second is pairs/s
-// (contact law), particles/s (neighbour build) or particle-steps/s (step).
+// flowlayer — Google Benchmark kernels of the DEM core: the contact law per pair, the wall law
+// (one at a time and in AVX2 lanes), the neighbour build, and one full step of a dense bed, so
+// that a regression in any of them is visible. Run: build/bench/bench_dem
+// [--benchmark_filter=...]. items_per_second is pairs/s (contact law), contacts/s (wall law),
+// particles/s (neighbour build) or particle-steps/s (step).
 //
 // The bed: spheres on a simple-cubic lattice of spacing s, radii 0.5 s x (1.0005 .. 1.005)
 // (six overlapping neighbours each, about the coordination of a settled random bed), in a box
@@ -9,6 +10,7 @@
 // time step.
 #include "dem/contact.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/pair_kernel_simd.hpp"
 #include "dem/system.hpp"
 #include "dem/timestep.hpp"
 
@@ -90,6 +92,83 @@ void BM_ContactLaw(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "paper law" : "LIGGGHTS-parity law");
 }
 BENCHMARK(BM_ContactLaw)->Arg(0)->Arg(1);
+
+/// Wall contacts with the paper's law: one at a time (hertz_mindlin, arg 0) or in AVX2 lanes,
+/// 64 per batch as System's pass queues them (simd::wall_law_avx2, arg 1). The same inputs and
+/// histories for both, so their items/s (contacts/s) compare directly.
+void BM_WallLaw(benchmark::State& state) {
+  namespace simd = fl::dem::simd;
+  const bool lanes = state.range(0) == 1;
+  if (lanes && !simd::simd_kernel_available()) {
+    state.SkipWithError("this CPU or build has no AVX2 kernel");
+    return;
+  }
+  const fl::dem::ContactLaw law;
+  const fl::dem::PairConstants pc =
+      fl::dem::make_pair_constants(kNaBH4.youngs_modulus(), kNaBH4.poisson, 77e9, 0.29, 0.5, 0.5, 0.1);
+  constexpr unsigned kBatch = simd::WallBatch::kCapacity;
+  constexpr unsigned kContacts = 16 * kBatch;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<fl::dem::ContactGeometry> geo(kContacts);
+  std::vector<Vec3> vrel(kContacts), wrel(kContacts);
+  std::vector<fl::dem::ContactState> st(kContacts);
+  for (unsigned k = 0; k < kContacts; ++k) {
+    auto& g = geo[k];
+    g.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    g.delta = 1e-6 * (1.5 + u(rng));
+    g.R_star = 8e-4;
+    g.m_star = 2e-6;
+    g.I_r = 2e-12;
+    g.arm_i = g.R_star - 0.5 * g.delta;
+    g.arm_j = 0.0;
+    vrel[k] = 0.05 * Vec3(u(rng), u(rng), u(rng));
+    wrel[k] = 20.0 * Vec3(u(rng), u(rng), u(rng));
+  }
+  std::vector<simd::WallBatch> batches(kContacts / kBatch);
+  const double dt = 5e-6;
+  for (auto _ : state) {
+    Vec3 sum = Vec3::Zero();
+    if (!lanes) {
+      for (unsigned k = 0; k < kContacts; ++k) {
+        const auto out = fl::dem::hertz_mindlin(law, pc, geo[k], vrel[k], wrel[k], dt, st[k]);
+        sum += out.force_i + out.torque_i;
+      }
+    } else {
+      for (unsigned b = 0; b < batches.size(); ++b) {
+        simd::WallBatch& wb = batches[b];
+        for (unsigned e = 0; e < kBatch; ++e) {
+          const unsigned k = b * kBatch + e;
+          const auto& g = geo[k];
+          wb.nx[e] = g.n.x();
+          wb.ny[e] = g.n.y();
+          wb.nz[e] = g.n.z();
+          wb.delta[e] = g.delta;
+          wb.R[e] = g.R_star;
+          wb.Ms[e] = g.m_star;
+          wb.Ir[e] = g.I_r;
+          wb.arm[e] = g.arm_i;
+          wb.vx[e] = vrel[k].x();
+          wb.vy[e] = vrel[k].y();
+          wb.vz[e] = vrel[k].z();
+          wb.wx[e] = wrel[k].x();
+          wb.wy[e] = wrel[k].y();
+          wb.wz[e] = wrel[k].z();
+          wb.pc[e] = reinterpret_cast<const double*>(&pc);  // 5 doubles, as System passes them
+          wb.state[e] = reinterpret_cast<double*>(&st[k]);  // shear xyz, roll xyz
+        }
+        wb.count = kBatch;
+        simd::wall_law_avx2(simd::Law::Paper, wb, dt, law.lambda_r, law.eta_r);
+        for (unsigned e = 0; e < kBatch; ++e)
+          sum += Vec3(wb.fx[e] + wb.tx[e], wb.fy[e] + wb.ty[e], wb.fz[e] + wb.tz[e]);
+      }
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * kContacts);
+  state.SetLabel(lanes ? "AVX2 lanes, 64 per batch (with the queueing)" : "one at a time");
+}
+BENCHMARK(BM_WallLaw)->Arg(0)->Arg(1);
 
 void BM_NeighbourBuild(benchmark::State& state) {
   const Lattice l = lattice(static_cast<std::size_t>(state.range(0)));
