@@ -136,49 +136,56 @@ TEST(SimdKernel, WallContactsInAVX2LanesAreBitIdenticalIncludingFullBatchesAndTw
   // A monolayer of 2,025 spinning, sliding spheres squeezed between a floor (one half steel, one
   // half glass) and a steel ceiling: two wall contacts per sphere. With one thread a pass chunk
   // holds ~127 spheres, so more wall contacts than one batch of the vector wall law holds (64);
-  // the lanes mix pair constants (glass without rolling friction) and sliding contacts.
+  // the lanes mix pair constants (glass without rolling friction) and sliding contacts. Also
+  // with periodic x and y, where the pair kernel is the scalar one and the wall law still runs
+  // in lanes.
   if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
   constexpr double r = 0.0007;
-  const auto build = [](bool simd) {
-    SystemConfig cfg;
-    cfg.domain.lo = Vec3(-0.05, -0.05, -0.005);
-    cfg.domain.hi = Vec3(0.05, 0.05, 0.01);
-    cfg.simd = simd;
-    cfg.threads = 1;
-    auto sys = std::make_unique<System>(cfg);
-    const int a = sys->add_material(Material{"A", 1047.0, 3.3e6, 0.227});
-    const int steel = sys->add_material(Material{"steel", 7900.0, 77e9, 0.29});
-    const int glass = sys->add_material(Material{"glass", 2500.0, 60e9, 0.23});
-    sys->set_interaction(a, a, Interaction{0.5, 0.5, 0.3});
-    sys->set_interaction(a, steel, Interaction{0.5, 0.2, 0.2});  // low friction: wall contacts slide
-    sys->set_interaction(a, glass, Interaction{0.6, 0.6, 0.0});  // no rolling friction on glass
-    sys->add_wall(
-        Wall::rectangle("steel floor", Vec3(-0.025, 0.0, 0.0), Vec3::UnitZ(), Vec3::UnitX(), 0.025, 0.05, steel));
-    sys->add_wall(
-        Wall::rectangle("glass floor", Vec3(0.025, 0.0, 0.0), Vec3::UnitZ(), Vec3::UnitX(), 0.025, 0.05, glass));
-    sys->add_wall(Wall::plane("ceiling", Vec3(0.0, 0.0, 1.99 * r), -Vec3::UnitZ(), steel));  // 0.5 % overlaps
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int iy = 0; iy < 45; ++iy)
-      for (int ix = 0; ix < 45; ++ix) {
-        const Vec3 x(-0.0445 + 0.002 * ix + 1e-4 * u(rng), -0.0445 + 0.002 * iy + 1e-4 * u(rng), 0.995 * r);
-        sys->add_particle(x, Vec3(0.2 * u(rng), 0.2 * u(rng), 0.0), r, a);
-      }
-    auto& w = sys->particles_mutable().angular_velocity;
-    for (auto& wi : w) wi = Vec3(300.0 * u(rng), 300.0 * u(rng), 300.0 * u(rng));
-    sys->set_timestep_fraction(0.3, r, a);
-    return sys;
-  };
-  auto v = build(true);
-  auto s = build(false);
-  std::size_t least = SIZE_MAX;
-  for (int block = 0; block < 40; ++block) {
-    v->advance(10);
-    s->advance(10);
-    least = std::min(least, v->last_stats().wall_contacts);
+  for (const bool periodic : {false, true}) {
+    const auto build = [periodic](bool simd) {
+      SystemConfig cfg;
+      cfg.domain.lo = Vec3(-0.05, -0.05, -0.005);
+      cfg.domain.hi = Vec3(0.05, 0.05, 0.01);
+      cfg.domain.periodic = {periodic, periodic, false};
+      cfg.simd = simd;
+      cfg.threads = 1;
+      auto sys = std::make_unique<System>(cfg);
+      const int a = sys->add_material(Material{"A", 1047.0, 3.3e6, 0.227});
+      const int steel = sys->add_material(Material{"steel", 7900.0, 77e9, 0.29});
+      const int glass = sys->add_material(Material{"glass", 2500.0, 60e9, 0.23});
+      sys->set_interaction(a, a, Interaction{0.5, 0.5, 0.3});
+      sys->set_interaction(a, steel, Interaction{0.5, 0.2, 0.2});  // low friction: wall contacts slide
+      sys->set_interaction(a, glass, Interaction{0.6, 0.6, 0.0});  // no rolling friction on glass
+      sys->add_wall(
+          Wall::rectangle("steel floor", Vec3(-0.025, 0.0, 0.0), Vec3::UnitZ(), Vec3::UnitX(), 0.025, 0.05, steel));
+      sys->add_wall(
+          Wall::rectangle("glass floor", Vec3(0.025, 0.0, 0.0), Vec3::UnitZ(), Vec3::UnitX(), 0.025, 0.05, glass));
+      sys->add_wall(Wall::plane("ceiling", Vec3(0.0, 0.0, 1.99 * r), -Vec3::UnitZ(), steel));  // 0.5 % overlaps
+      std::mt19937 rng(7);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      for (int iy = 0; iy < 45; ++iy)
+        for (int ix = 0; ix < 45; ++ix) {
+          const Vec3 x(-0.0445 + 0.002 * ix + 1e-4 * u(rng), -0.0445 + 0.002 * iy + 1e-4 * u(rng), 0.995 * r);
+          sys->add_particle(x, Vec3(0.2 * u(rng), 0.2 * u(rng), 0.0), r, a);
+        }
+      auto& w = sys->particles_mutable().angular_velocity;
+      for (auto& wi : w) wi = Vec3(300.0 * u(rng), 300.0 * u(rng), 300.0 * u(rng));
+      sys->set_timestep_fraction(0.3, r, a);
+      return sys;
+    };
+    auto v = build(true);
+    auto s = build(false);
+    EXPECT_STREQ(v->pair_kernel(), periodic ? "scalar" : "avx2");
+    std::size_t least = SIZE_MAX;
+    for (int block = 0; block < 40; ++block) {
+      v->advance(10);
+      s->advance(10);
+      least = std::min(least, v->last_stats().wall_contacts);
+    }
+    ASSERT_GT(least, 3500u) << "the monolayer must stay squeezed between floor and ceiling";
+    EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1)
+        << "the AVX2 wall law differs from the scalar one (periodic x, y: " << periodic << ")";
   }
-  ASSERT_GT(least, 3500u) << "the monolayer must stay squeezed between floor and ceiling";
-  EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1) << "the AVX2 wall law differs from the scalar one";
 }
 
 TEST(SimdKernel, TheEnvironmentSwitchTakesZeroOrOneAndNamesABadValue) {
