@@ -58,32 +58,49 @@ Lattice lattice(std::size_t n_target) {
   return l;
 }
 
+/// n contacts with random unit normals, overlaps of 0.5-2.5 um, relative velocities up to
+/// 5 cm/s and spins up to 20 rad/s, no history yet. A pair of two particles of radius 8e-4
+/// (R* = 4e-4, both arms 8e-4) or, with `wall`, a particle of radius 8e-4 on a wall (R* = r,
+/// arm r - delta/2, arm_j = 0).
+struct Contacts {
+  std::vector<fl::dem::ContactGeometry> geo;
+  std::vector<Vec3> vrel, wrel;
+  std::vector<fl::dem::ContactState> st;
+};
+Contacts random_contacts(unsigned n, unsigned seed, bool wall) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Contacts c;
+  c.geo.resize(n);
+  c.vrel.resize(n);
+  c.wrel.resize(n);
+  c.st.resize(n);
+  for (unsigned k = 0; k < n; ++k) {
+    auto& g = c.geo[k];
+    g.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    g.delta = 1e-6 * (1.5 + u(rng));
+    g.R_star = wall ? 8e-4 : 4e-4;
+    g.m_star = 2e-6;
+    g.I_r = wall ? 2e-12 : 1e-12;
+    g.arm_i = wall ? g.R_star - 0.5 * g.delta : 8e-4;
+    g.arm_j = wall ? 0.0 : 8e-4;
+    c.vrel[k] = 0.05 * Vec3(u(rng), u(rng), u(rng));
+    c.wrel[k] = 20.0 * Vec3(u(rng), u(rng), u(rng));
+  }
+  return c;
+}
+
 void BM_ContactLaw(benchmark::State& state) {
   const fl::dem::ContactLaw law = state.range(0) == 0 ? fl::dem::ContactLaw{} : parity_law();
   const fl::dem::PairConstants pc = fl::dem::make_pair_constants(
       kNaBH4.youngs_modulus(), kNaBH4.poisson, kNaBH4.youngs_modulus(), kNaBH4.poisson, 0.5, 0.643, 0.284);
-  constexpr int kPairs = 1024;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<fl::dem::ContactGeometry> geo(kPairs);
-  std::vector<Vec3> vrel(kPairs), wrel(kPairs);
-  std::vector<fl::dem::ContactState> st(kPairs);
-  for (int k = 0; k < kPairs; ++k) {
-    auto& g = geo[k];
-    g.n = Vec3(u(rng), u(rng), u(rng)).normalized();
-    g.delta = 1e-6 * (1.5 + u(rng));
-    g.R_star = 4e-4;
-    g.m_star = 2e-6;
-    g.I_r = 1e-12;
-    g.arm_i = g.arm_j = 8e-4;
-    vrel[k] = 0.05 * Vec3(u(rng), u(rng), u(rng));
-    wrel[k] = 20.0 * Vec3(u(rng), u(rng), u(rng));
-  }
+  constexpr unsigned kPairs = 1024;
+  Contacts c = random_contacts(kPairs, 3, false);
   const double dt = 5e-6;
   for (auto _ : state) {
     Vec3 sum = Vec3::Zero();
-    for (int k = 0; k < kPairs; ++k) {
-      const auto out = fl::dem::hertz_mindlin(law, pc, geo[k], vrel[k], wrel[k], dt, st[k]);
+    for (unsigned k = 0; k < kPairs; ++k) {
+      const auto out = fl::dem::hertz_mindlin(law, pc, c.geo[k], c.vrel[k], c.wrel[k], dt, c.st[k]);
       sum += out.force_i + out.torque_i;
     }
     benchmark::DoNotOptimize(sum);
@@ -108,30 +125,14 @@ void BM_WallLaw(benchmark::State& state) {
       fl::dem::make_pair_constants(kNaBH4.youngs_modulus(), kNaBH4.poisson, 77e9, 0.29, 0.5, 0.5, 0.1);
   constexpr unsigned kBatch = simd::WallBatch::kCapacity;
   constexpr unsigned kContacts = 16 * kBatch;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<fl::dem::ContactGeometry> geo(kContacts);
-  std::vector<Vec3> vrel(kContacts), wrel(kContacts);
-  std::vector<fl::dem::ContactState> st(kContacts);
-  for (unsigned k = 0; k < kContacts; ++k) {
-    auto& g = geo[k];
-    g.n = Vec3(u(rng), u(rng), u(rng)).normalized();
-    g.delta = 1e-6 * (1.5 + u(rng));
-    g.R_star = 8e-4;
-    g.m_star = 2e-6;
-    g.I_r = 2e-12;
-    g.arm_i = g.R_star - 0.5 * g.delta;
-    g.arm_j = 0.0;
-    vrel[k] = 0.05 * Vec3(u(rng), u(rng), u(rng));
-    wrel[k] = 20.0 * Vec3(u(rng), u(rng), u(rng));
-  }
+  Contacts c = random_contacts(kContacts, 5, true);
   std::vector<simd::WallBatch> batches(kContacts / kBatch);
   const double dt = 5e-6;
   for (auto _ : state) {
     Vec3 sum = Vec3::Zero();
     if (!lanes) {
       for (unsigned k = 0; k < kContacts; ++k) {
-        const auto out = fl::dem::hertz_mindlin(law, pc, geo[k], vrel[k], wrel[k], dt, st[k]);
+        const auto out = fl::dem::hertz_mindlin(law, pc, c.geo[k], c.vrel[k], c.wrel[k], dt, c.st[k]);
         sum += out.force_i + out.torque_i;
       }
     } else {
@@ -139,7 +140,7 @@ void BM_WallLaw(benchmark::State& state) {
         simd::WallBatch& wb = batches[b];
         for (unsigned e = 0; e < kBatch; ++e) {
           const unsigned k = b * kBatch + e;
-          const auto& g = geo[k];
+          const auto& g = c.geo[k];
           wb.nx[e] = g.n.x();
           wb.ny[e] = g.n.y();
           wb.nz[e] = g.n.z();
@@ -148,14 +149,14 @@ void BM_WallLaw(benchmark::State& state) {
           wb.Ms[e] = g.m_star;
           wb.Ir[e] = g.I_r;
           wb.arm[e] = g.arm_i;
-          wb.vx[e] = vrel[k].x();
-          wb.vy[e] = vrel[k].y();
-          wb.vz[e] = vrel[k].z();
-          wb.wx[e] = wrel[k].x();
-          wb.wy[e] = wrel[k].y();
-          wb.wz[e] = wrel[k].z();
-          wb.pc[e] = reinterpret_cast<const double*>(&pc);  // 5 doubles, as System passes them
-          wb.state[e] = reinterpret_cast<double*>(&st[k]);  // shear xyz, roll xyz
+          wb.vx[e] = c.vrel[k].x();
+          wb.vy[e] = c.vrel[k].y();
+          wb.vz[e] = c.vrel[k].z();
+          wb.wx[e] = c.wrel[k].x();
+          wb.wy[e] = c.wrel[k].y();
+          wb.wz[e] = c.wrel[k].z();
+          wb.pc[e] = reinterpret_cast<const double*>(&pc);    // 5 doubles, as System passes them
+          wb.state[e] = reinterpret_cast<double*>(&c.st[k]);  // shear xyz, roll xyz
         }
         wb.count = kBatch;
         simd::wall_law_avx2(simd::Law::Paper, wb, dt, law.lambda_r, law.eta_r);
