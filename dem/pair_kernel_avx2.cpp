@@ -80,23 +80,21 @@ struct V {  ///< three components, four lanes each
                         base[stride * idx[0] + field])};
 }
 
-/// Six doubles per entry (x y z | u v w: ContactState, ForceTorque) as two vectors of lanes.
+/// Six doubles per entry (x y z | u v w: a ContactState) as two vectors of lanes.
 struct Six {
   V a, b;
 };
-[[gnu::always_inline]] inline Six load6(const double* base, const std::uint32_t* idx) {
-  const double* p0 = base + 6 * static_cast<std::size_t>(idx[0]);
-  const double* p1 = base + 6 * static_cast<std::size_t>(idx[1]);
-  const double* p2 = base + 6 * static_cast<std::size_t>(idx[2]);
-  const double* p3 = base + 6 * static_cast<std::size_t>(idx[3]);
-  __m256d r0 = _mm256_loadu_pd(p0), r1 = _mm256_loadu_pd(p1), r2 = _mm256_loadu_pd(p2), r3 = _mm256_loadu_pd(p3);
+/// Six doubles at each of four addresses p[l] as two vectors of lanes.
+[[gnu::always_inline]] inline Six load6(const double* const* p) {
+  __m256d r0 = _mm256_loadu_pd(p[0]), r1 = _mm256_loadu_pd(p[1]), r2 = _mm256_loadu_pd(p[2]),
+          r3 = _mm256_loadu_pd(p[3]);
   transpose4(r0, r1, r2, r3);  // columns: a.x a.y a.z b.x
-  const __m256d q02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p0 + 4)), _mm_loadu_pd(p2 + 4), 1);
-  const __m256d q13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p1 + 4)), _mm_loadu_pd(p3 + 4), 1);
+  const __m256d q02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0] + 4)), _mm_loadu_pd(p[2] + 4), 1);
+  const __m256d q13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[1] + 4)), _mm_loadu_pd(p[3] + 4), 1);
   return {{{r0}, {r1}, {r2}}, {{r3}, {_mm256_unpacklo_pd(q02, q13)}, {_mm256_unpackhi_pd(q02, q13)}}};
 }
-/// The first `count` lanes of s back to their entries (the same layout as load6).
-[[gnu::always_inline]] inline void store6(double* base, const std::uint32_t* idx, const Six& s, unsigned count) {
+/// The first `count` lanes of s back to their addresses (the same layout as load6).
+[[gnu::always_inline]] inline void store6(double* const* p, const Six& s, unsigned count) {
   __m256d r0 = s.a.x.v, r1 = s.a.y.v, r2 = s.a.z.v, r3 = s.b.x.v;
   transpose4(r0, r1, r2, r3);
   const __m256d q02 = _mm256_unpacklo_pd(s.b.y.v, s.b.z.v);  // y0 z0 y2 z2
@@ -105,10 +103,13 @@ struct Six {
   const __m128d tails[4] = {_mm256_castpd256_pd128(q02), _mm256_castpd256_pd128(q13), _mm256_extractf128_pd(q02, 1),
                             _mm256_extractf128_pd(q13, 1)};
   for (unsigned l = 0; l < count; ++l) {
-    double* p = base + 6 * static_cast<std::size_t>(idx[l]);
-    _mm256_storeu_pd(p, rows[l]);
-    _mm_storeu_pd(p + 4, tails[l]);
+    _mm256_storeu_pd(p[l], rows[l]);
+    _mm_storeu_pd(p[l] + 4, tails[l]);
   }
+}
+/// Entries idx[l] of an array of six doubles each (ContactState): their addresses.
+[[gnu::always_inline]] inline void six_at(double* base, const std::uint32_t* idx, double* (&p)[4]) {
+  for (int l = 0; l < 4; ++l) p[l] = base + 6 * static_cast<std::size_t>(idx[l]);
 }
 
 // ---- the law -------------------------------------------------------------------------------
@@ -263,7 +264,9 @@ template <bool kEpsd2>
     in.c = {gather1(a.pc, ml, 5, 0), gather1(a.pc, ml, 5, 1), gather1(a.pc, ml, 5, 2), gather1(a.pc, ml, 5, 3),
             gather1(a.pc, ml, 5, 4)};
   }
-  in.st = load6(a.state, kk);
+  double* st_at[4];
+  six_at(a.state, kk, st_at);
+  in.st = load6(st_at);
   const LawOut r = law_core<kEpsd2>(sc, in);
   const D& k_n = r.k_n;
   const D& Ms = in.Ms;
@@ -271,7 +274,7 @@ template <bool kEpsd2>
   const V& torque_i = r.torque_i;
   const V& torque_j = r.torque_j;
 
-  store6(a.state, kk, r.st, count);
+  store6(st_at, r.st, count);
 
   // The stiffest contact, lane by lane in the list's order (as the scalar kernel).
   alignas(32) double kn_l[4], ms_l[4];
@@ -435,29 +438,6 @@ KernelStats rows(const PairRowsFlat& a, std::size_t r0, std::size_t r1, double* 
   return out;
 }
 
-/// Six doubles at each of four addresses (ContactState) as two vectors of lanes; and back.
-[[gnu::always_inline]] inline Six load6p(double* const* p) {
-  __m256d r0 = _mm256_loadu_pd(p[0]), r1 = _mm256_loadu_pd(p[1]), r2 = _mm256_loadu_pd(p[2]),
-          r3 = _mm256_loadu_pd(p[3]);
-  transpose4(r0, r1, r2, r3);  // columns: a.x a.y a.z b.x
-  const __m256d q02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0] + 4)), _mm_loadu_pd(p[2] + 4), 1);
-  const __m256d q13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[1] + 4)), _mm_loadu_pd(p[3] + 4), 1);
-  return {{{r0}, {r1}, {r2}}, {{r3}, {_mm256_unpacklo_pd(q02, q13)}, {_mm256_unpackhi_pd(q02, q13)}}};
-}
-[[gnu::always_inline]] inline void store6p(double* const* p, const Six& s, unsigned count) {
-  __m256d r0 = s.a.x.v, r1 = s.a.y.v, r2 = s.a.z.v, r3 = s.b.x.v;
-  transpose4(r0, r1, r2, r3);
-  const __m256d q02 = _mm256_unpacklo_pd(s.b.y.v, s.b.z.v);
-  const __m256d q13 = _mm256_unpackhi_pd(s.b.y.v, s.b.z.v);
-  const __m256d rows[4] = {r0, r1, r2, r3};
-  const __m128d tails[4] = {_mm256_castpd256_pd128(q02), _mm256_castpd256_pd128(q13), _mm256_extractf128_pd(q02, 1),
-                            _mm256_extractf128_pd(q13, 1)};
-  for (unsigned l = 0; l < count; ++l) {
-    _mm256_storeu_pd(p[l], rows[l]);
-    _mm_storeu_pd(p[l] + 4, tails[l]);
-  }
-}
-
 /// The batch's wall contacts, four at a time (arm_j = 0: the wall takes no torque).
 template <bool kEpsd2>
 void walls(WallBatch& b, double dt, double lambda_r, double eta_r) {
@@ -488,9 +468,9 @@ void walls(WallBatch& b, double dt, double lambda_r, double eta_r) {
     const double* const* pc = b.pc + h;
     const auto field = [pc](int f) { return D{_mm256_set_pd(pc[3][f], pc[2][f], pc[1][f], pc[0][f])}; };
     in.c = {field(0), field(1), field(2), field(3), field(4)};
-    in.st = load6p(b.state + h);
+    in.st = load6(b.state + h);
     const LawOut r = law_core<kEpsd2>(sc, in);
-    store6p(b.state + h, r.st, count - h < 4 ? count - h : 4);
+    store6(b.state + h, r.st, count - h < 4 ? count - h : 4);
     st(b.fx + h, r.force.x);
     st(b.fy + h, r.force.y);
     st(b.fz + h, r.force.z);

@@ -550,12 +550,12 @@ bool parity_law(const ContactLaw& l) {
   return l.attractive_normal && l.tangential_damping && l.rolling == RollingModel::C && !l.history_keep_magnitude &&
          l.rolling_stiffness == RollingStiffness::Epsd2;
 }
-bool use_vector_kernel(const ContactLaw& l, bool periodic, bool simd) {
-  return !periodic && simd && (paper_law(l) || parity_law(l)) && simd::simd_kernel_available();
-}
 /// The wall contacts' law in AVX2 lanes (simd::wall_law_avx2): with either law, in any domain.
 bool use_vector_wall_law(const ContactLaw& l, bool simd) {
   return simd && (paper_law(l) || parity_law(l)) && simd::simd_kernel_available();
+}
+bool use_vector_kernel(const ContactLaw& l, bool periodic, bool simd) {
+  return !periodic && use_vector_wall_law(l, simd);
 }
 
 template <bool kPeriodic>
@@ -979,16 +979,19 @@ bool System::compute_forces(bool kick, bool drift) {
     std::array<ContactState, simd::WallBatch::kCapacity> wb_scratch;  // for contacts without a free slot
     std::array<std::uint32_t, simd::WallBatch::kCapacity> wb_particle{};
     std::array<int, simd::WallBatch::kCapacity> wb_wall{};
+    // A wall contact's result on particle i (after its pair sums, in the contacts' order).
+    const auto add_wall_contact = [&](std::size_t i, int wi, double k_n, const Vec3& f, const Vec3& t) {
+      const detail::Stiffest here{k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
+      if (stiffer(here, my_stiff)) my_stiff = here;
+      force[i] += f;
+      torque[i] += t;
+    };
     const auto flush_walls = [&]() {
       if (wb == nullptr || wb->count == 0) return;
       simd::wall_law_avx2(wall_simd_law, *wb, dt, law.lambda_r, law.eta_r);
-      for (unsigned e = 0; e < wb->count; ++e) {
-        const std::size_t i = wb_particle[e];
-        const detail::Stiffest here{wb->kn[e] / mass[i], static_cast<std::uint32_t>(i), 0, wb_wall[e]};
-        if (stiffer(here, my_stiff)) my_stiff = here;
-        force[i] += Vec3(wb->fx[e], wb->fy[e], wb->fz[e]);
-        torque[i] += Vec3(wb->tx[e], wb->ty[e], wb->tz[e]);
-      }
+      for (unsigned e = 0; e < wb->count; ++e)
+        add_wall_contact(wb_particle[e], wb_wall[e], wb->kn[e], Vec3(wb->fx[e], wb->fy[e], wb->fz[e]),
+                         Vec3(wb->tx[e], wb->ty[e], wb->tz[e]));
       wb->count = 0;
     };
     // The wall contacts of particle i with the walls of its mask (and every wall from the 33rd).
@@ -1056,10 +1059,7 @@ bool System::compute_forces(bool kick, bool drift) {
         ContactState scratch;
         ContactState& st = slot >= 0 ? my[slot].state : scratch;
         const ContactForces out = wall_contact_law(law, pc, g, v_rel, w_rel, dt, st);
-        const detail::Stiffest here{out.k_n / mass[i], static_cast<std::uint32_t>(i), 0, wi};
-        if (stiffer(here, my_stiff)) my_stiff = here;
-        force[i] += out.force_i;
-        torque[i] += out.torque_i;
+        add_wall_contact(i, wi, out.k_n, out.force_i, out.torque_i);
       }
     };
     while (next_chunk()) {
