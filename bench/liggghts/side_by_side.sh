@@ -22,6 +22,10 @@
 # history + rolling epsd2; flowlayer in its LIGGGHTS-parity configuration). Differences that
 # remain are listed in doc/performance.md.
 set -euo pipefail
+REPS=${REPS:-1}        # rounds of the timings (medians are reported; 3 on a noisy host)
+CEILING=${CEILING:-1}  # also time two 1-thread runs at once (the host's 2-core ceiling)
+[[ $CEILING == 0 || $CEILING == 1 ]] || { echo "side_by_side: CEILING='$CEILING': must be 0 or 1" >&2; exit 2; }
+[[ $REPS =~ ^[1-9][0-9]*$ ]] || { echo "side_by_side: REPS='$REPS': must be a whole number >= 1" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
 bin=$(cd "$build" && pwd)/bench/bench_drum_side
@@ -33,8 +37,6 @@ PHYS_TIME=${PHYS_TIME:-0.6}
 AVG_FROM=${AVG_FROM:-0.3}
 FRAME_EVERY=${FRAME_EVERY:-0.01}
 PHYS_NP=${PHYS_NP:-2}  # threads / ranks of the physics check (1 on a loaded machine)
-REPS=${REPS:-1}        # rounds of the timings (medians are reported; 3 on a noisy host)
-CEILING=${CEILING:-1}  # also time two 1-thread runs at once (the host's 2-core ceiling)
 work=${WORK:-$(cd "$build" && pwd)/side_by_side}
 mkdir -p "$work"
 cd "$work"
