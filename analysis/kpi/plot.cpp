@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -28,25 +29,34 @@ namespace fl::kpi {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-constexpr const char* kPackage = "gnuplot-nox";
-
-/// A gnuplot single-quoted string literal ('' stands for a quote).
-std::string gp_quote(const std::string& s) {
+std::string gp_string(const std::string& s) {
   std::string out = "'";
-  for (char c : s) {
-    out += c;
-    if (c == '\'') out += '\'';
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'') {
+      out += "''";  // the only escape a single-quoted gnuplot string has
+    } else if (c == '\n') {
+      out += "\\n";  // shown, not obeyed: a line break would end the command
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += '?';
+    } else {
+      out += c;
+    }
   }
   return out + "'";
 }
+
+namespace {
+
+constexpr const char* kPackage = "gnuplot-nox";
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("NaN"); }
 
 std::string preamble(const std::string& verb, const fs::path& csv, const PlotOptions& o, const std::string& title) {
   std::string s;
-  s += fmt::format("# flowlayer plot {}: generated from {}\n", verb, csv.string());
+  s += fmt::format("# flowlayer plot {}: generated from {}\n", verb, gp_string(csv.string()));
   s += "# Self-contained: the data are in the datablocks below. Edit freely and re-run with\n";
   s += "#   gnuplot THIS_FILE            (writes the PNG named in 'outfile' below)\n";
   s += "#   gnuplot -e \"outfile='x.png'\" THIS_FILE\n";
@@ -61,7 +71,7 @@ std::string preamble(const std::string& verb, const fs::path& csv, const PlotOpt
   s += "set output outfile\n";
   s += "set datafile missing 'NaN'\n";
   s += "set grid\n";
-  s += fmt::format("set title {} noenhanced\n", gp_quote(o.title.empty() ? title : o.title));
+  s += fmt::format("set title {} noenhanced\n", gp_string(o.title.empty() ? title : o.title));
   return s;
 }
 
@@ -94,7 +104,44 @@ std::string read_text(const fs::path& path) {
   return ss.str();
 }
 
-/// Write PNG.gp.partial, run gnuplot with outfile = PNG.partial, and rename both on success.
+/// Names in the output's directory that no user string reaches: gnuplot runs there and sees only
+/// these, so a quote or a line break in the output path cannot become script text.
+struct WorkNames {
+  std::string png, script, log;
+};
+WorkNames work_names() {
+  static std::atomic<unsigned> counter{0};
+  const std::string stem =
+      fmt::format(".flowlayer-plot-{}-{}", static_cast<long>(::getpid()), counter.fetch_add(1));
+  return {stem + ".png.partial", stem + ".gp.partial", stem + ".log"};
+}
+
+/// Run gnuplot on `script` in directory `dir` with outfile = `png`; returns the wait status.
+int run_gnuplot(const fs::path& gnuplot, const fs::path& dir, const WorkNames& n) {
+  const std::string eval = "outfile=" + gp_string(n.png);
+  const std::string gps = gnuplot.string();
+  std::vector<char*> argv = {const_cast<char*>(gps.c_str()), const_cast<char*>("-e"), const_cast<char*>(eval.c_str()),
+                             const_cast<char*>(n.script.c_str()), nullptr};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addchdir_np(&fa, dir.c_str());
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, n.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, gps.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    throw std::runtime_error("cannot run " + gps + ": " + std::strerror(rc) + " (Debian package '" + kPackage + "')");
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) break;
+  }
+  return status;
+}
+
+/// Write the script, run gnuplot on it and move PNG and PNG.gp into place only when it succeeds.
 PlotFiles render(const std::string& script, const fs::path& png) {
   const auto gp = find_gnuplot();
   if (!gp) {
@@ -103,53 +150,37 @@ PlotFiles render(const std::string& script, const fs::path& png) {
                              kPackage + "' (sudo apt-get install " + kPackage + ")");
   }
   if (png.empty()) throw InputError("", 0, "--out", "no output PNG given");
-  if (png.has_parent_path() && !fs::is_directory(png.parent_path())) {
-    throw InputError(png.string(), 0, "--out", "the output directory does not exist", png.parent_path().string());
+  const fs::path dir = png.has_parent_path() ? png.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir)) {
+    throw InputError(png.string(), 0, "--out", "the output directory does not exist", dir.string());
   }
+  if (fs::is_directory(png)) throw InputError(png.string(), 0, "--out", "is a directory, not a PNG file name");
   PlotFiles f{png, fs::path(png.string() + ".gp")};
-  const fs::path png_part(png.string() + ".partial");
-  const fs::path gp_part(f.script.string() + ".partial");
-  const fs::path log(png.string() + ".gnuplot.log");
+  const WorkNames n = work_names();
   std::error_code ec;
   const auto cleanup = [&] {
-    fs::remove(png_part, ec);
-    fs::remove(gp_part, ec);
-    fs::remove(log, ec);
+    for (const auto* name : {&n.png, &n.script, &n.log}) fs::remove(dir / *name, ec);
   };
-  write_text(gp_part, script);
-  const std::string eval = "outfile=" + gp_quote(png_part.string());
-  const std::string gps = gp->string();
-  const std::string scr = gp_part.string();
-  std::vector<char*> argv = {const_cast<char*>(gps.c_str()), const_cast<char*>("-e"), const_cast<char*>(eval.c_str()),
-                             const_cast<char*>(scr.c_str()), nullptr};
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, gps.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    cleanup();
-    throw std::runtime_error("cannot run " + gps + ": " + std::strerror(rc) + " (Debian package '" + kPackage + "')");
-  }
+  write_text(dir / n.script, script);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) break;
+  try {
+    status = run_gnuplot(fs::absolute(*gp), dir, n);
+  } catch (...) {
+    cleanup();
+    throw;
   }
-  const std::string msg = read_text(log);
-  const bool ok =
-      WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(png_part) && fs::file_size(png_part, ec) > 0;
+  const std::string msg = read_text(dir / n.log);
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(dir / n.png) &&
+                  fs::file_size(dir / n.png, ec) > 0;
   if (!ok) {
     cleanup();
-    throw std::runtime_error(fmt::format("gnuplot failed on {} ({}): {}", f.script.string(),
+    throw std::runtime_error(fmt::format("gnuplot failed on the script for {} ({}): {}", f.script.string(),
                                          WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status)) : "killed",
                                          msg.empty() ? "no message" : msg));
   }
-  fs::rename(gp_part, f.script);
-  fs::rename(png_part, png);
-  fs::remove(log, ec);
+  fs::rename(dir / n.script, f.script);
+  fs::rename(dir / n.png, png);
+  fs::remove(dir / n.log, ec);
   return f;
 }
 
@@ -299,16 +330,17 @@ std::string quiver_script(const fs::path& csv, const PlotOptions& o) {
   std::string s =
       preamble("quiver", csv, o,
                fmt::format("Flowing particles (arrows: v x {:.3g} s) and non-flowing particles (black)", scale));
-  s += fmt::format("# non-flowing particles: {0} [mm], z [mm]\n$still << EOD\n", a);
+  s += fmt::format("# non-flowing particles: {0} [mm], z [mm]\n$still << EOD\n", gp_string(a));
   for (const auto& p : still) s += fmt::format("{} {}\n", num(p.x * 1e3), num(p.z * 1e3));
   s += "EOD\n";
-  s += fmt::format("# flowing particles: {0} [mm], z [mm], d{0} [mm], dz [mm] (v x scale), v_norm\n$flow << EOD\n", a);
+  s += fmt::format("# flowing particles: {0} [mm], z [mm], d{0} [mm], dz [mm] (v x scale), v_norm\n$flow << EOD\n",
+                   gp_string(a));
   for (const auto& p : flow) {
     s += fmt::format("{} {} {} {} {}\n", num(p.x * 1e3), num(p.z * 1e3), num(p.vx * scale * 1e3),
                      num(p.vz * scale * 1e3), num(p.vn));
   }
   s += "EOD\n";
-  s += fmt::format("set size ratio -1\nset xlabel '{} [mm]'\nset ylabel 'z [mm]'\n", a);
+  s += fmt::format("set size ratio -1\nset xlabel {} noenhanced\nset ylabel 'z [mm]'\n", gp_string(a + " [mm]"));
   s += "set palette defined (0 '#3b4cc0', 0.5 '#dddddd', 1 '#b40426')\nset cbrange [0:1]\nset cblabel 'v/v_{max}'\n";
   s += "set key top left\n";
   std::string plot = "plot $still using 1:2 with points pt 7 ps 0.35 lc rgb 'black' title 'not flowing'";
@@ -386,7 +418,7 @@ std::string heap_script(const fs::path& csv, const PlotOptions& o) {
   if (panels.empty()) throw InputError(t.path, 0, "", "no data rows");
   std::string s = preamble("heap", csv, o, "Heap surfaces (filled: the bins of the line fit) and fitted lines");
   for (std::size_t k = 0; k < panels.size(); ++k) {
-    s += fmt::format("# {}: s [mm], top [mm], fit [mm], in_fit\n$p{} << EOD\n", panels[k].name, k);
+    s += fmt::format("# {}: s [mm], top [mm], fit [mm], in_fit\n$p{} << EOD\n", gp_string(panels[k].name), k);
     for (const auto& q : panels[k].rows)
       s += fmt::format("{} {} {} {}\n", num(q[0] * 1e3), num(q[1] * 1e3), num(q[2] * 1e3), num(q[3]));
     s += "EOD\n";
@@ -395,13 +427,10 @@ std::string heap_script(const fs::path& csv, const PlotOptions& o) {
   const auto cols = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
   const std::size_t nrows = (n + cols - 1) / cols;
   const std::string title = o.title.empty() ? std::string("Heap surfaces and line fits") : o.title;
-  s += fmt::format("set multiplot layout {},{} title '{}'\n", nrows, cols, title);
+  s += fmt::format("set multiplot layout {},{} title {} noenhanced\n", nrows, cols, gp_string(title));
   s += "set xlabel 's [mm]'\nset ylabel 'top [mm]'\nset key top right font ',8'\n";
   for (std::size_t k = 0; k < n; ++k) {
-    std::string label = panels[k].name;
-    for (char& c : label)
-      if (c == '\'' || c == '_') c = ' ';  // gnuplot: no quotes; '_' would subscript
-    s += fmt::format("set title '{}' font ',9'\n", label);
+    s += fmt::format("set title {} noenhanced font ',9'\n", gp_string(panels[k].name));
     s += fmt::format(
         "plot $p{0} using 1:($4 > 0.5 ? $2 : 1/0) with points pt 7 ps 0.8 lc rgb '#1f4e99' title 'fit bins', \\\n"
         "     $p{0} using 1:($4 > 0.5 ? 1/0 : $2) with points pt 6 ps 0.8 lc rgb '#888888' title 'context', \\\n"

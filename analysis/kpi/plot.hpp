@@ -8,8 +8,8 @@
 //   heap    : heap surfaces with their fitted lines from `flowlayer kpi ledge|incline
 //             --profile-out` (one panel per surface; the fit's bins filled, context bins open).
 // Each plot writes a self-contained gnuplot script (data in datablocks) next to the PNG as
-// PNG.gp, so it can be edited and re-run (`gnuplot PNG.gp`). PNG and script are written to
-// *.partial and renamed only when gnuplot succeeds. Forms and examples: doc/plots.md.
+// PNG.gp, so it can be edited and re-run (`gnuplot PNG.gp`). PNG and script are written under
+// temporary names in the output's directory and renamed only when gnuplot succeeds. Forms and examples: doc/plots.md.
 #pragma once
 
 #include <filesystem>
@@ -43,6 +43,13 @@ PlotFiles plot_layer(const std::filesystem::path& csv, const std::filesystem::pa
 PlotFiles plot_quiver(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 PlotFiles plot_surface(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 PlotFiles plot_heap(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
+
+/// Every user string that reaches a script (titles, labels, column names, paths) goes through
+/// this: a gnuplot single-quoted literal (no backquote or macro expansion inside), ' doubled,
+/// a line break shown as \n, other control characters as '?'. Titles and labels built from it are
+/// set `noenhanced`, so '_', '^' and '{' print as themselves. The output path never reaches the
+/// script: gnuplot runs in the output's directory on names of flowlayer's own.
+std::string gp_string(const std::string& s);
 
 /// The script alone (no gnuplot run), for tests and for --script-only.
 std::string layer_script(const std::filesystem::path& csv, const PlotOptions& o = {});

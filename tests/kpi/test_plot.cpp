@@ -8,7 +8,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <tuple>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -183,6 +186,106 @@ TEST_F(Plot, MalformedCsvFailsCleanlyAndLeavesTheOldPngAlone) {
   EXPECT_THROW(plot_quiver(write("ragged.csv", "id,x,z,vx,vz,v_norm,flowing\n1,0,0,0,0\n"), png), InputError);
   EXPECT_THROW(plot_surface(write("empty.csv", ""), png), InputError);
   EXPECT_EQ(slurp(png), "old");
+}
+
+// gp_string is the one way a user string enters a script: hand-written expected literals.
+TEST(GpString, QuotesDoublesApostrophesAndShowsLineBreaksAsText) {
+  EXPECT_EQ(gp_string("plain"), "'plain'");
+  EXPECT_EQ(gp_string("Operator's run"), "'Operator''s run'");
+  EXPECT_EQ(gp_string("a\nb\rc"), "'a\\nb\\rc'");
+  EXPECT_EQ(gp_string(std::string("t\tx\x01y\x7f", 6)), "'t?x?y?'");
+  EXPECT_EQ(gp_string("`cmd` @m \"q\" \\"), "'`cmd` @m \"q\" \\'");
+}
+
+// Hostile strings in every place a user string reaches: the title, the input and output paths
+// (with a quote and a line break in a directory and a file name), the quiver's column names and
+// the heap's run names. Each payload would create a sentinel file if gnuplot obeyed it.
+class HostilePlot : public Plot {
+ protected:
+  fs::path sentinel(int k) const { return dir / ("PWNED" + std::to_string(k)); }
+  std::string payload(int k) const {
+    const std::string t = sentinel(k).string();
+    switch (k % 4) {
+      case 0: return "x'; system('touch " + t + "'); y='";
+      case 1: return "a\nsystem('touch " + t + "')\n#";
+      case 2: return "`touch " + t + "`";
+      default: return "tail'\n!touch " + t + "\n\\";
+    }
+  }
+  // Payloads in file names cannot hold a '/': they touch a relative name (in gnuplot's directory).
+  void expect_no_sentinel() const {
+    for (int k = 0; k < 16; ++k) EXPECT_FALSE(fs::exists(sentinel(k))) << "payload " << k << " ran";
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      EXPECT_NE(e.path().filename().string().rfind("PWNED", 0), 0u) << e.path();
+      EXPECT_EQ(e.path().filename().string().find(".flowlayer-plot-"), std::string::npos) << e.path();
+    }
+    EXPECT_FALSE(fs::exists("PWNED_REL"));
+  }
+  fs::path hostile_out(int k) const {
+    const fs::path d = dir / ("out'dir\n" + std::to_string(k));
+    fs::create_directories(d);
+    return d / "plot 'x'\nsystem('touch PWNED_REL').png";
+  }
+};
+
+TEST_F(HostilePlot, NoVerbRunsCodeFromTitlesPathsColumnsOrRunNames) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  std::string quiver = "id,x" + payload(3) + ",z,vx" + payload(3) + ",vz,v_norm,flowing\n";
+  quiver.erase(std::remove(quiver.begin(), quiver.end(), '\n'), quiver.end() - 1);
+  for (int i = 0; i < 50; ++i)
+    quiver += std::to_string(i) + "," + std::to_string(0.001 * i) + "," + std::to_string(-0.5 * 0.001 * i) +
+              ",0.1,-0.05,0.5," + (i % 2 ? "1" : "0") + "\n";
+  std::string heap = "run,kpi,time_s,s_m,top_m,in_fit,fit_m\n";
+  for (int r = 0; r < 2; ++r) {
+    std::string run = payload(r == 0 ? 0 : 2);
+    std::replace(run.begin(), run.end(), '\n', ' ');
+    if (run.find(',') != std::string::npos) run = "\"" + run + "\"";
+    for (int i = 0; i < 10; ++i)
+      heap += run + ",psi1,2," + std::to_string(0.003 * i) + "," + std::to_string(0.02 - 0.001 * i) + ",1," +
+              std::to_string(0.02 - 0.001 * i) + "\n";
+  }
+  const std::string surface = "x_m,z_m,sigma_m\n-0.01,0.007,0.0005\n0,0,0.0005\n0.01,-0.007,0.0005\n";
+  using Verb = PlotFiles (*)(const fs::path&, const fs::path&, const PlotOptions&);
+  const std::vector<std::tuple<std::string, std::string, Verb>> verbs = {
+      {"layer", kLayerCsv, &plot_layer},
+      {"quiver", quiver, &plot_quiver},
+      {"surface", surface, &plot_surface},
+      {"heap", heap, &plot_heap}};
+  int k = 0;
+  for (const auto& [name, csv, verb] : verbs) {
+    for (int title = 0; title < 4; ++title, ++k) {
+      SCOPED_TRACE(name + " with title payload " + std::to_string(title));
+      PlotOptions o;
+      o.title = payload(4 + title);
+      const fs::path in = write(name + "'in\nsystem('touch PWNED_REL').csv", csv);
+      const fs::path out = hostile_out(k);
+      const PlotFiles f = verb(in, out, o);
+      expect_png(out);
+      EXPECT_EQ(f.png, out);
+      const std::string gp = slurp(f.script);
+      EXPECT_NE(gp.find(gp_string(o.title)), std::string::npos) << "the title is shown as given";
+      // Every line of the script is a gnuplot line of flowlayer's making: none begins with a payload.
+      std::istringstream lines(gp);
+      for (std::string line; std::getline(lines, line);) {
+        EXPECT_NE(line.rfind("system(", 0), 0u) << line;
+        EXPECT_NE(line.rfind("!touch", 0), 0u) << line;
+      }
+    }
+  }
+  expect_no_sentinel();
+}
+
+TEST_F(Plot, AnApostropheInATitleIsPrintedNotAnError) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  PlotOptions o;
+  o.title = "Operator's run";
+  const auto f = plot_layer(write("layer.csv", kLayerCsv), dir / "layer.png", o);
+  expect_png(dir / "layer.png");
+  EXPECT_NE(slurp(f.script).find("set title 'Operator''s run' noenhanced"), std::string::npos);
+  // Re-running the kept script (as doc/plots.md tells users) draws the same plot again.
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot -e \"outfile='again.png'\" layer.png.gp";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir / "again.png"));
 }
 
 TEST_F(Plot, MissingGnuplotNamesTheDebianPackage) {
