@@ -43,7 +43,7 @@ for seed in $seeds; do
   if [ ! -f "$bed" ]; then
     echo "== bed, seed $seed =="
     "$fl" simulate drum --protocol "$protocol" --seed "$seed" --rotate 0 --threads "$threads" "${fill[@]}" \
-      "${extra[@]}" --save-bed "$bed" --out "$out/fill_s$seed.h5"
+      "${extra[@]}" --overwrite --save-bed "$bed" --out "$out/fill_s$seed.h5"
   fi
   for rpm in $rpms; do
     run="$out/run_s${seed}_${rpm}rpm.h5"

@@ -31,7 +31,7 @@ extra=()
 
 echo "== 1/6 simulate: drum at 60 rpm (quick protocol) =="
 "$fl" simulate drum --protocol quick --rpm 60 --rotate "$rotate" --frame-interval "${FRAME_INTERVAL:-0.02}" \
-  --skip-rotation "$skip" "${extra[@]}" --out "$out/drum.h5"
+  --skip-rotation "$skip" "${extra[@]}" --overwrite --out "$out/drum.h5"
 echo "== 2/6 flowing layer, all 55 velocity intervals =="
 "$fl" layer "$out/drum.h5" --intervals all --out "$out/layer.csv" --quiet
 "$fl" sweep "$out/drum.h5" --intervals all --out "$out/sweep.csv" --quiet

@@ -3,7 +3,11 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/state_file.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 namespace fl::tools {
 
@@ -33,6 +37,13 @@ dem::ContactState get_contact(const std::vector<double>& d, std::size_t row) {
 }
 }  // namespace
 
+std::string new_run_id() {
+  std::random_device rd;
+  std::string id;
+  for (int k = 0; k < 4; ++k) id += fmt::format("{:08x}", static_cast<std::uint32_t>(rd()));
+  return id;
+}
+
 void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   const dem::SystemState& s = c.system;
   io::StateFile f;
@@ -41,6 +52,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   f.text["kind"] = c.kind;
   f.text["setup_kind"] = c.setup_kind;
   f.text["setup_toml"] = c.setup_toml;
+  if (!c.run_id.empty()) f.text["run_id"] = c.run_id;
   f.f64["time"] = s.time;
   f.f64["dt"] = s.dt;
   f.i64["step"] = s.step;
@@ -107,6 +119,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
     throw InputError(file, 0, "/kind", "is a " + c.kind + " file, a " + kind + " file is needed here", c.kind);
   c.setup_kind = f.get_text("setup_kind");
   c.setup_toml = f.get_text("setup_toml");
+  if (f.has("run_id")) c.run_id = f.get_text("run_id");
   dem::SystemState& s = c.system;
   s.time = f.get_f64("time");
   s.dt = f.get_f64("dt");

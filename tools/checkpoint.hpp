@@ -18,6 +18,10 @@ struct Checkpoint {
   std::string kind = "checkpoint";  ///< "checkpoint" (resume a run) or "bed" (start runs from it)
   std::string setup_kind = "drum";  ///< the setup that wrote it
   std::string setup_toml;           ///< the resolved setup (as in the run file)
+  /// Checkpoints: the identity of the run that wrote it, which its OUT.partial also carries
+  /// (io::RunFileOptions::run_id); --resume refuses frames of another run. Empty for beds and
+  /// for checkpoints of flowlayer versions before run identities.
+  std::string run_id;
   dem::SystemState system;
   std::optional<dem::FactoryState> factory;
   // Progress of the run that wrote it (checkpoints only).
@@ -30,6 +34,9 @@ struct Checkpoint {
 
 /// Write atomically (PATH.partial, then rename). Throws std::runtime_error naming the file.
 void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+/// A new run identity: 128 random bits as 32 hex digits.
+std::string new_run_id();
+
 /// Read and check a state file; `kind` ("checkpoint" or "bed", empty = either) must match.
 /// Throws fl::InputError naming the file and field.
 Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string& kind = "");

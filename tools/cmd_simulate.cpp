@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -25,8 +26,27 @@ namespace fl::tools {
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int /*sig*/) { g_interrupted = true; }
+std::atomic<int> g_signal{0};
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+
+/// SIGINT (Ctrl-C), SIGTERM (what a batch scheduler sends at its time limit) and SIGHUP (a
+/// closed terminal) end the run with a checkpoint; the old handlers come back on destruction.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    for (std::size_t k = 0; k < kSignals.size(); ++k) old_[k] = std::signal(kSignals[k], on_stop_signal);
+  }
+  ~StopSignals() {
+    for (std::size_t k = 0; k < kSignals.size(); ++k) std::signal(kSignals[k], old_[k]);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<void (*)(int), 3> old_{};
+};
 
 struct SimulateOptions {
   std::string protocol = "paper";
@@ -43,7 +63,7 @@ struct SimulateOptions {
        checkpoint_given = false;
   double checkpoint_every = 1.0;
   std::optional<double> stop_at;
-  bool resume = false;
+  bool resume = false, overwrite = false;
   std::string save_bed, bed;
 };
 
@@ -94,11 +114,47 @@ void reject_with_resume(const SimulateOptions& o) {
                                                 {o.protocol_given, "--protocol"},
                                                 {o.frame_interval_given, "--frame-interval"},
                                                 {o.skip_given, "--skip-rotation"},
-                                                {!o.save_bed.empty(), "--save-bed"}};
+                                                {!o.save_bed.empty(), "--save-bed"},
+                                                {o.overwrite, "--overwrite"}};
   for (const auto& [set, name] : given)
     if (set)
       throw InputError("", 0, name,
                        "cannot be combined with --resume: the run continues with the setup in its checkpoint");
+}
+
+/// A new run must not take over the frames of an unfinished one that OUT.ckpt still refers to:
+/// refused unless --overwrite, which deletes that checkpoint before the run writes anything (so a
+/// new run that dies before its own first checkpoint leaves no checkpoint pointing at its frames).
+void claim_out(const std::string& out, const std::string& ckpt_file, bool overwrite) {
+  if (!std::filesystem::exists(ckpt_file)) return;
+  if (!overwrite) {
+    std::string what = "holds a checkpoint that";
+    try {
+      const Checkpoint c = load_checkpoint(ckpt_file, "checkpoint");
+      what = fmt::format("holds the checkpoint of an unfinished run (t = {:.4g} s) that", c.system.time);
+    } catch (const std::exception&) {
+      // unreadable: still another run's file, named as such
+    }
+    throw InputError(ckpt_file, 0, "--out",
+                     what + " refers to the frames in " + out +
+                         ".partial: continue that run with `flowlayer simulate " + "drum --out " + out +
+                         " --resume`, or start this one anew with --overwrite (deletes the " +
+                         "checkpoint and those frames)");
+  }
+  std::filesystem::remove(ckpt_file);
+}
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    default:
+      return "a signal";
+  }
 }
 
 /// A bed fixes how it was made (PSD, fill, settling, seed, geometry): the run takes those from
@@ -192,6 +248,7 @@ int run_drum(const SimulateOptions& options) {
   std::filesystem::path out(o.out);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   std::optional<io::RunFileWriter> writer;
+  const std::string run_id = resume ? resume->run_id : new_run_id();
   if (resume) {
     try {
       sys.restore(resume->system, true);
@@ -203,7 +260,16 @@ int run_drum(const SimulateOptions& options) {
     } catch (const std::invalid_argument& e) {
       throw InputError(ckpt_file, 0, "state", e.what());
     }
-    writer.emplace(io::RunFileWriter::resume(out, resume->frames_written));
+    if (run_id.empty()) {
+      throw InputError(ckpt_file, 0, "/run_id",
+                       "is missing: the checkpoint was written before runs carried an identity, so it cannot be "
+                       "matched to " +
+                           o.out + ".partial; start the run anew with --overwrite");
+    }
+    io::RunFileOptions bound;
+    bound.run_id = run_id;
+    bound.expect_setup_text = resume->setup_toml;
+    writer.emplace(io::RunFileWriter::resume(out, resume->frames_written, bound));
     next_frame = resume->next_frame;
     if (o.checkpoint_every > 0.0)
       next_checkpoint = resume->checkpoint_every > 0.0 ? resume->next_checkpoint : sys.time() + o.checkpoint_every;
@@ -219,12 +285,10 @@ int run_drum(const SimulateOptions& options) {
       sim.factory->mark_done();
       if (o.checkpoint_every > 0.0) next_checkpoint = sys.time() + o.checkpoint_every;
     }
-    if (std::filesystem::exists(ckpt_file))
-      fmt::print(stderr,
-                 "flowlayer simulate: note: {} (a checkpoint of an earlier run) will be replaced; use --resume to "
-                 "continue that run instead\n",
-                 ckpt_file);
-    writer.emplace(out, meta);
+    claim_out(o.out, ckpt_file, o.overwrite);
+    io::RunFileOptions identity;
+    identity.run_id = run_id;
+    writer.emplace(out, meta, identity);
   }
 
   fmt::print("flowlayer simulate: rotating drum D = {:.1f} mm, W = {:.1f} mm, {:.4g} g of the Table 4 PSD, {} rpm\n",
@@ -249,6 +313,7 @@ int run_drum(const SimulateOptions& options) {
     c.setup_toml = toml;
     c.system = sys.checkpoint();
     if (std::string(kind) == "checkpoint") {
+      c.run_id = run_id;
       c.factory = sim.factory->state();
       c.frames_written = writer->frames_written();
       c.next_frame = next_frame;
@@ -270,8 +335,7 @@ int run_drum(const SimulateOptions& options) {
     bed_saved = true;
   };
 
-  g_interrupted = false;
-  auto old_handler = std::signal(SIGINT, on_sigint);
+  const StopSignals signals;
   Progress progress("simulate", t_end, "s");
   progress.resume_from(sys.time(), sys.step_count());
   const auto t0 = std::chrono::steady_clock::now();
@@ -316,19 +380,19 @@ int run_drum(const SimulateOptions& options) {
     since_progress += k;
     if (since_progress >= 256) {
       since_progress = 0;
-      if (g_interrupted) break;
+      if (g_signal != 0) break;
       progress.update(sys.time(), sys.step_count());
     }
   }
-  std::signal(SIGINT, old_handler);
-  if (g_interrupted || stopped) {
+  if (g_signal != 0 || stopped) {
     progress.finish(sys.time(), sys.step_count());
     save_checkpoint(ckpt_file, make_checkpoint("checkpoint"));
     fmt::print(stderr,
                "flowlayer simulate: {} at t = {:.4g} s; {} was not touched (frames so far in {}.partial); "
                "checkpoint {}: continue with\n  flowlayer simulate drum --out {} --resume\n",
-               stopped ? "stopped (--stop-at)" : "interrupted", sys.time(), o.out, o.out, ckpt_file, o.out);
-    return stopped ? 0 : 130;
+               stopped ? std::string("stopped (--stop-at)") : std::string("interrupted by ") + signal_name(g_signal),
+               sys.time(), o.out, o.out, ckpt_file, o.out);
+    return stopped ? 0 : 128 + g_signal;
   }
   maybe_save_bed();
   progress.finish(sys.time(), sys.step_count());
@@ -390,6 +454,9 @@ void register_simulate(CLI::App& app) {
                   "Stop at this simulated time [s] with a checkpoint (split a long run; continue with --resume)");
   cmd->add_flag("--resume", o->resume,
                 "Continue the run named by --out from OUT.ckpt (interrupted or stopped), with the setup stored in it");
+  cmd->add_flag("--overwrite", o->overwrite,
+                "Start anew even though OUT.ckpt holds the checkpoint of an unfinished run (deletes it and its "
+                "frames in OUT.partial); without it such a run is refused");
   cmd->add_option("--save-bed", o->save_bed,
                   "Also save the settled bed at the rotation start to this file (reuse it with --bed; --rotate 0 "
                   "makes only the bed)");

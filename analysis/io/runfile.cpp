@@ -54,6 +54,7 @@ std::string hdf5_error_text() {
 namespace {
 
 constexpr const char* kFormatName = "flowlayer-run";
+constexpr const char* kPartialId = "partial_id";
 constexpr int kVersion = 1;
 constexpr hsize_t kChunkRows = 32768;
 
@@ -477,6 +478,33 @@ class RunFileReader final : public FrameReader {
 
 // ---------------------------------------------------------------- writer
 
+namespace {
+
+/// resume(): the partial file must be the run's own (options.run_id) and hold its setup.
+void check_identity(const OpenedRun& r, const std::string& file, const RunFileOptions& options) {
+  if (!options.run_id.empty()) {
+    std::string id;
+    const std::string field = std::string("/@") + kPartialId;
+    if (!read_attr_string(r.file.get(), "", kPartialId, id, file)) {
+      throw InputError(file, 0, field,
+                       "is missing: this file was not written by run " + options.run_id + " (the checkpoint's run)");
+    }
+    if (id != options.run_id) {
+      throw InputError(
+          file, 0, field,
+          "belongs to another run: the file is run " + id + "'s, the checkpoint is run " + options.run_id + "'s", id);
+    }
+  }
+  if (options.expect_setup_text) {
+    const analysis::SetupMeta stored = read_setup(r.file.get(), file);
+    if (stored.setup_text != *options.expect_setup_text) {
+      throw InputError(file, 0, "/setup/setup_toml", "differs from the setup of the run being resumed");
+    }
+  }
+}
+
+}  // namespace
+
 struct RunFileWriter::Impl {
   fs::path path;
   fs::path partial;
@@ -508,6 +536,7 @@ RunFileWriter::RunFileWriter(const fs::path& path, const analysis::SetupMeta& se
   write_attr(f, "", "format", std::string(kFormatName), m.file);
   write_attr(f, "", "version", kVersion, m.file);
   write_attr(f, "", "software", std::string("flowlayer"), m.file);
+  if (!options.run_id.empty()) write_attr(f, "", kPartialId, options.run_id, m.file);
   {
     H5Id g(H5Gcreate2(f, "setup", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     if (!g.valid()) write_fail(m.file, "cannot create group '/setup'");
@@ -594,6 +623,9 @@ void RunFileWriter::close() {
   Impl& m = *impl_;
   if (m.closed) return;
   m.frames.reset();
+  if (H5Aexists(m.file_id.get(), kPartialId) > 0 && H5Adelete(m.file_id.get(), kPartialId) < 0) {
+    write_fail(m.file, std::string("cannot remove the attribute '/@") + kPartialId + "'");
+  }
   if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush");
   if (!m.file_id.reset()) write_fail(m.file, "cannot close");
   const fs::path xdmf = xdmf_sidecar_path(m.path);
@@ -618,6 +650,11 @@ RunFileWriter RunFileWriter::resume(const fs::path& path, long keep_frames, cons
   m->file = m->partial.string();
   m->options = options;
   std::error_code ec;
+  if (!options.run_id.empty() && !fs::exists(m->partial, ec)) {
+    throw InputError(m->file, 0, std::string("/@") + kPartialId,
+                     "does not exist: the frames of run " + options.run_id +
+                         " are gone (a complete run file carries no run identity to resume)");
+  }
   if (!fs::exists(m->partial, ec)) {
     if (!fs::exists(final_path, ec)) {
       throw InputError(final_path.string(), 0, "", "no run file to resume (neither it nor its .partial exists)");
@@ -626,6 +663,7 @@ RunFileWriter RunFileWriter::resume(const fs::path& path, long keep_frames, cons
     if (ec) throw std::runtime_error(final_path.string() + ": cannot copy to " + m->file + ": " + ec.message());
   }
   OpenedRun r = open_run(m->partial, true);
+  check_identity(r, m->file, options);
   if (keep_frames < 0) keep_frames = r.count;
   if (keep_frames > r.count) {
     throw InputError(m->file, 0, "/frames",

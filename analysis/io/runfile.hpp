@@ -15,6 +15,8 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <string>
 
 namespace fl::io {
 
@@ -22,6 +24,13 @@ struct RunFileOptions {
   /// deflate level 0..9 (0: contiguous, uncompressed datasets). Chunked + shuffle + deflate is
   /// read by h5py, HDF5 tools and ParaView's XDMF readers with the standard HDF5 build.
   int compression = 4;
+  /// The identity of the run that writes the file (empty: none). While the run is in progress it
+  /// is stored in PATH.partial as the root attribute `partial_id` (close() removes it, so complete
+  /// runs of the same setup stay comparable with h5diff); resume() with an identity refuses a
+  /// partial file of another run before it changes anything.
+  std::string run_id;
+  /// resume() only: when set, the setup stored in the file must be this text.
+  std::optional<std::string> expect_setup_text;
 };
 
 /// Writes a run file without ever leaving a corrupt file in place of a good one: data goes to
@@ -43,7 +52,10 @@ class RunFileWriter {
   /// or "PATH.partial": the partial file is used when it exists (an interrupted run), else
   /// PATH is copied to PATH.partial (PATH itself stays untouched until close()). The setup
   /// stored in the file is kept. Throws fl::InputError if the file is not a readable run file,
-  /// has fewer than keep_frames frames, or a kept frame is incomplete.
+  /// has fewer than keep_frames frames, or a kept frame is incomplete; with options.run_id, if
+  /// the partial file is not that run's (its `partial_id` differs or is missing; both named), and
+  /// with options.expect_setup_text, if its stored setup differs — in both cases before any
+  /// frame is deleted.
   static RunFileWriter resume(const std::filesystem::path& path, long keep_frames, const RunFileOptions& options = {});
 
   /// Append one frame (validated first: fl::InputError; an empty frame: std::invalid_argument).

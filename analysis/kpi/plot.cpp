@@ -111,8 +111,7 @@ struct WorkNames {
 };
 WorkNames work_names() {
   static std::atomic<unsigned> counter{0};
-  const std::string stem =
-      fmt::format(".flowlayer-plot-{}-{}", static_cast<long>(::getpid()), counter.fetch_add(1));
+  const std::string stem = fmt::format(".flowlayer-plot-{}-{}", static_cast<long>(::getpid()), counter.fetch_add(1));
   return {stem + ".png.partial", stem + ".gp.partial", stem + ".log"};
 }
 
@@ -170,8 +169,8 @@ PlotFiles render(const std::string& script, const fs::path& png) {
     throw;
   }
   const std::string msg = read_text(dir / n.log);
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(dir / n.png) &&
-                  fs::file_size(dir / n.png, ec) > 0;
+  const bool ok =
+      WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(dir / n.png) && fs::file_size(dir / n.png, ec) > 0;
   if (!ok) {
     cleanup();
     throw std::runtime_error(fmt::format("gnuplot failed on the script for {} ({}): {}", f.script.string(),

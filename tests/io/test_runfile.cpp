@@ -328,6 +328,54 @@ TEST_F(RunFileT, ResumeRefusesToKeepMoreFramesThanTheFileHas) {
   EXPECT_THROW((void)RunFileWriter::resume(tmp("missing.h5"), 0), InputError);
 }
 
+// A partial file carries the identity of the run writing it: resume() with another identity, or
+// with another setup, is refused before a frame is deleted; close() drops the identity, so two
+// complete runs of one setup hold the same attributes.
+TEST_F(RunFileT, ResumeRefusesThePartialFileOfAnotherRunBeforeDeletingAnything) {
+  const auto path = tmp("run.h5");
+  const SetupMeta setup = drum_setup();
+  RunFileOptions a;
+  a.run_id = "aaaa";
+  {
+    RunFileWriter w(path, setup, a);
+    w.append(make_frame(5, 0.1, 1, false, false, 30));
+    w.append(make_frame(5, 0.2, 2, false, false, 31));
+  }  // interrupted
+  const std::string before = read_text(tmp("run.h5.partial"));
+  RunFileOptions b;
+  b.run_id = "bbbb";
+  try {
+    (void)RunFileWriter::resume(path, 1, b);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "/@partial_id");
+    EXPECT_EQ(e.value(), "aaaa");
+    EXPECT_NE(std::string(e.what()).find("bbbb"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_text(tmp("run.h5.partial")), before);
+  RunFileOptions other_setup = a;
+  other_setup.expect_setup_text = setup.setup_text + "\n# another setup\n";
+  EXPECT_THROW((void)RunFileWriter::resume(path, 1, other_setup), InputError);
+  EXPECT_EQ(read_text(tmp("run.h5.partial")), before);
+  RunFileOptions same = a;
+  same.expect_setup_text = setup.setup_text;
+  {
+    RunFileWriter w = RunFileWriter::resume(path, 1, same);
+    EXPECT_EQ(w.frames_written(), 1);
+    w.close();
+  }
+  EXPECT_EQ(read_all(path).size(), 1u);
+  // The complete file has no identity left: resuming it as run aaaa finds no partial file.
+  EXPECT_THROW((void)RunFileWriter::resume(path, -1, a), InputError);
+  EXPECT_FALSE(std::filesystem::exists(tmp("run.h5.partial")));
+  // ... and a partial file without an identity is not any run's.
+  {
+    RunFileWriter w(tmp("anon.h5"), setup);
+    w.append(make_frame(5, 0.1, 1, false, false, 32));
+  }
+  EXPECT_THROW((void)RunFileWriter::resume(tmp("anon.h5"), 1, a), InputError);
+}
+
 TEST_F(RunFileT, AppendRejectsEmptyAndInvalidFrames) {
   RunFileWriter w(tmp("run.h5"), SetupMeta{});
   EXPECT_THROW(w.append(Frame{}), std::invalid_argument);

@@ -10,11 +10,11 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <tuple>
-#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 namespace fl::kpi {
 namespace {
@@ -206,10 +206,14 @@ class HostilePlot : public Plot {
   std::string payload(int k) const {
     const std::string t = sentinel(k).string();
     switch (k % 4) {
-      case 0: return "x'; system('touch " + t + "'); y='";
-      case 1: return "a\nsystem('touch " + t + "')\n#";
-      case 2: return "`touch " + t + "`";
-      default: return "tail'\n!touch " + t + "\n\\";
+      case 0:
+        return "x'; system('touch " + t + "'); y='";
+      case 1:
+        return "a\nsystem('touch " + t + "')\n#";
+      case 2:
+        return "`touch " + t + "`";
+      default:
+        return "tail'\n!touch " + t + "\n\\";
     }
   }
   // Payloads in file names cannot hold a '/': they touch a relative name (in gnuplot's directory).
@@ -246,11 +250,10 @@ TEST_F(HostilePlot, NoVerbRunsCodeFromTitlesPathsColumnsOrRunNames) {
   }
   const std::string surface = "x_m,z_m,sigma_m\n-0.01,0.007,0.0005\n0,0,0.0005\n0.01,-0.007,0.0005\n";
   using Verb = PlotFiles (*)(const fs::path&, const fs::path&, const PlotOptions&);
-  const std::vector<std::tuple<std::string, std::string, Verb>> verbs = {
-      {"layer", kLayerCsv, &plot_layer},
-      {"quiver", quiver, &plot_quiver},
-      {"surface", surface, &plot_surface},
-      {"heap", heap, &plot_heap}};
+  const std::vector<std::tuple<std::string, std::string, Verb>> verbs = {{"layer", kLayerCsv, &plot_layer},
+                                                                         {"quiver", quiver, &plot_quiver},
+                                                                         {"surface", surface, &plot_surface},
+                                                                         {"heap", heap, &plot_heap}};
   int k = 0;
   for (const auto& [name, csv, verb] : verbs) {
     for (int title = 0; title < 4; ++title, ++k) {

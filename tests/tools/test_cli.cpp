@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -443,6 +444,81 @@ TEST_F(Cli, StoppedAndResumedRunEqualsTheUninterruptedOneBitForBit) {
     EXPECT_EQ(fa[k].id, fb[k].id);
     EXPECT_TRUE(same_bits(fa[k].position, fb[k].position)) << "frame " << k;
     EXPECT_TRUE(same_bits(fa[k].velocity, fb[k].velocity)) << "frame " << k;
+  }
+}
+
+// Run A stops with a checkpoint. Run B with the same --out is refused (A's frames and checkpoint
+// untouched) unless --overwrite; then A's checkpoint put back beside B's frames — what a run B
+// that died before its first checkpoint left behind before checkpoints were bound to their run —
+// is refused by --resume, naming both runs, and B's frames are kept.
+TEST_F(Cli, ACheckpointResumesOnlyItsOwnRunAndANewRunDoesNotTakeOverAnUnfinishedOnesFrames) {
+  const fs::path out = dir_ / "run.h5";
+  const std::string ckpt = out.string() + ".ckpt", partial = out.string() + ".partial";
+  Result r = run(std::string(kTinyDrum) + " --out '" + out.string() + "' --stop-at 0.13");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string a_ckpt = slurp(ckpt), a_partial = slurp(partial);
+  ASSERT_FALSE(a_ckpt.empty());
+  const std::string b_args =
+      "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.1 --seed 1 --frame-interval 0.002 "
+      "--threads 1 --checkpoint-every 0.05 --rotate 0.04 --rpm 5 --out '" +
+      out.string() + "'";
+  r = run(b_args + " --stop-at 0.125");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find(ckpt), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unfinished run (t = 0.13 s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(ckpt), a_ckpt) << "the refused run changed the checkpoint";
+  EXPECT_EQ(slurp(partial), a_partial) << "the refused run changed the unfinished run's frames";
+  r = run(b_args + " --stop-at 0.125 --overwrite");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string b_partial = slurp(partial);
+  EXPECT_NE(b_partial, a_partial);
+  std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << a_ckpt;  // A's checkpoint beside B's frames
+  r = run("simulate drum --out '" + out.string() + "' --resume");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("partial_id"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("belongs to another run"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(partial), b_partial) << "a refused resume changed the frames";
+  EXPECT_FALSE(fs::exists(out));
+  // --overwrite cannot be combined with --resume.
+  r = run("simulate drum --out '" + out.string() + "' --resume --overwrite");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+}
+
+// SIGTERM (a batch scheduler's time limit) and SIGHUP end a run with a checkpoint like Ctrl-C:
+// exit 128 + the signal, the resume command printed, and the resumed run equals the
+// uninterrupted one bit for bit.
+TEST_F(Cli, SigtermAndSighupWriteACheckpointAndTheResumedRunEqualsTheUninterruptedOne) {
+  const fs::path a = dir_ / "a.h5";
+  const std::string args = std::string(kTinyBase) + " --rotate 0.3";
+  Result r = run(args + " --out '" + a.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const auto& [sig, name] : {std::pair{SIGTERM, "SIGTERM"}, std::pair{SIGHUP, "SIGHUP"}}) {
+    SCOPED_TRACE(name);
+    const fs::path b = dir_ / (std::string(name) + ".h5");
+    const std::string cmd = "'" + exe() + "' " + args + " --out '" + b.string() + "' >'" + (dir_ / "o.txt").string() +
+                            "' 2>'" + (dir_ / "e.txt").string() + "' & pid=$!; " + "while [ ! -e '" + b.string() +
+                            ".partial' ]; do sleep 0.01; done; sleep 0.3; kill -" + std::string(name).substr(3) +
+                            " $pid; wait $pid";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run ended before the signal came";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    const std::string err = slurp(dir_ / "e.txt");
+    EXPECT_NE(err.find(std::string("interrupted by ") + name), std::string::npos) << err;
+    EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+    ASSERT_TRUE(fs::exists(b.string() + ".ckpt"));
+    r = run("simulate drum --out '" + b.string() + "' --resume");
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto fa = read_all(a), fb = read_all(b);
+    ASSERT_EQ(fa.size(), fb.size());
+    for (std::size_t k = 0; k < fa.size(); ++k) {
+      EXPECT_EQ(fa[k].time, fb[k].time);
+      EXPECT_TRUE(same_bits(fa[k].position, fb[k].position)) << "frame " << k;
+      EXPECT_TRUE(same_bits(fa[k].velocity, fb[k].velocity)) << "frame " << k;
+    }
   }
 }
 
