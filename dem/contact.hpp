@@ -3,7 +3,7 @@
 // spring–dashpot, Ai et al. 2011).
 //
 // Reference: van Benten, Padding, Schott, "Modelling free-flowing sodium borohydride in the
-// dense flow regime using DEM" (the paper in shared/paper), eqs. 1–13. SI units.
+// dense flow regime using DEM", eqs. 1–13. SI units.
 //
 // Sign conventions: n is the unit normal pointing from j to i; delta > 0 is the overlap;
 // v_rel is the velocity of i relative to j at the contact point; the returned force acts on i
@@ -54,7 +54,7 @@ inline double beta_from_restitution(double e, RestitutionMapping mapping = Resti
     const double l = std::log(e);
     return -l / std::sqrt(l * l + M_PI * M_PI);
   }
-  // Thornton et al. (2013), as used in yade's Chung–Ooi scripts (shared/notes/physics-facts.md §3.4).
+  // Thornton et al. (2013), as used in yade's Chung–Ooi scripts (yade merge request 919).
   // The fit gives the damping ratio for c_n = 2 beta sqrt(m* k_n) with the tangent stiffness;
   // our damping carries the extra sqrt(5/6), so divide it out.
   // The fit does not reach beta = 0 at e = 1; above e = 0.93 eq. 7 is within 0.25 % of the

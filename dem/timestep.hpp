@@ -1,6 +1,6 @@
 // flowlayer DEM — the Rayleigh time step.
 //   T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766)
-// for the smallest particle (DEcalioc getRayleigh.m; shared/notes/physics-facts.md §7). The
+// for the smallest particle (DEcalioc, DEcalioc/infrastructure/getRayleigh.m). The
 // integration step is a fraction of T_R (paper: 40 % ledge, 60 % drum and incline).
 #pragma once
 

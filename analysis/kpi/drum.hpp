@@ -7,8 +7,8 @@
 //         -> cohesive index (sum of per-column population std / cropped diameter, x 800 / D_px),
 //            dynamic angle of repose (averaged interface at +-D/10 from the drum axis),
 //            free-surface profile (metres) with a cubic and a piecewise-linear fit.
-// Convention: BenDJenkins/granudrum_analysis (commit 1dc19f90), as described in
-// shared/notes/physics-facts.md §1.2; ASTM D8648 itself was not available (not verified).
+// Convention: BenDJenkins/granudrum_analysis (granudrum_analysis.py, commit 1dc19f90); ASTM
+// D8648 itself was not available (not verified).
 // Formulas, parameters and the differences from that code: doc/kpi.md.
 #pragma once
 

@@ -44,7 +44,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 # On a shared 2-core machine waiting threads / ranks must sleep instead of spinning: a spinning
 # waiter steals the core its partner needs (measured: 6x slower OpenMP steps at load 8). On an
 # idle machine libgomp's default (spin a while, then sleep) is faster: 2 threads 0.99-1.20e7 vs
-# 0.89-1.10e7 particle-steps/s with passive, 3 interleaved rounds (doc/performance.md, session 6).
+# 0.89-1.10e7 particle-steps/s with passive, 3 interleaved rounds (doc/performance.md, 1.7).
 if [[ -z ${OMP_WAIT_POLICY:-} ]] && awk -v l="$(cut -d' ' -f1 /proc/loadavg)" 'BEGIN { exit !(l > 0.5) }'; then
   export OMP_WAIT_POLICY=passive
 fi

@@ -1,5 +1,6 @@
 // Normal impacts: Chung & Ooi (2011) tests 1–3 against closed-form Hertz theory, restitution
-// mapping, energy conservation for e = 1. Inputs: shared/notes/physics-facts.md §4.
+// mapping, energy conservation for e = 1. Inputs: as reconstructed by yade's Chung & Ooi
+// benchmark scripts (Test1.py…Test4.py) and the PySPH DEM examples (chung_test_*.py).
 #include <gtest/gtest.h>
 
 #include <array>

@@ -1,6 +1,7 @@
 // Oblique impacts: Chung & Ooi (2011) tests 4–8 against rigid-body impulse theory in the
 // gross-sliding regime and against the qualitative Maw et al. (1976) behaviour below it.
-// Inputs: shared/notes/physics-facts.md §4.
+// Inputs: as reconstructed by yade's Chung & Ooi benchmark scripts and the PySPH DEM examples
+// (chung_test_*.py).
 //
 // Frame: the plane is z = 0 (normal +z), the sphere moves in the xz plane, spin about y.
 // The contact point of a sphere on the plane is at -R z, so its velocity is
