@@ -6,6 +6,10 @@ add_library(flowlayer_sim
   cli_util.cpp
   heap_setup.cpp
   checkpoint.cpp
+  ${PROJECT_SOURCE_DIR}/sim/driver.cpp
+  ${PROJECT_SOURCE_DIR}/sim/drum_run.cpp
+  ${PROJECT_SOURCE_DIR}/sim/ledge_run.cpp
+  ${PROJECT_SOURCE_DIR}/sim/incline_run.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io
@@ -17,6 +21,7 @@ add_executable(flowlayer
   cmd_analysis.cpp
   cmd_kpi.cpp
   cmd_heap.cpp
+  run_control.cpp
 )
 target_link_libraries(flowlayer PRIVATE flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
   fmt::fmt tomlplusplus::tomlplusplus flowlayer_warnings)

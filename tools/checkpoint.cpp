@@ -13,6 +13,7 @@ namespace fl::tools {
 
 namespace {
 constexpr const char* kFormat = "flowlayer-state";
+constexpr const char* kProgress = "progress_";
 
 io::StateFile::F64Array vec3s(const std::vector<dem::Vec3>& v) {
   io::StateFile::F64Array a{std::vector<double>(3 * v.size()), 3};
@@ -64,6 +65,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   f.f64["next_checkpoint"] = c.next_checkpoint;
   f.f64["frame_interval"] = c.frame_interval;
   f.f64["checkpoint_every"] = c.checkpoint_every;
+  for (const auto& [name, value] : c.setup_progress) f.f64[kProgress + name] = value;
   f.i64_arrays["id"] = {s.particles.id, 1};
   f.f64_arrays["position"] = vec3s(s.particles.position);
   f.f64_arrays["velocity"] = vec3s(s.particles.velocity);
@@ -135,6 +137,8 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   c.next_checkpoint = f.get_f64("next_checkpoint");
   c.frame_interval = f.get_f64("frame_interval");
   c.checkpoint_every = f.get_f64("checkpoint_every");
+  for (const auto& [name, value] : f.f64)
+    if (name.rfind(kProgress, 0) == 0) c.setup_progress[name.substr(std::string(kProgress).size())] = value;
   s.particles.id = f.get_i64_array("id", 1);
   const std::size_t n = s.particles.id.size();
   s.particles.position = to_vec3s(f.get_f64_array("position", 3, n));

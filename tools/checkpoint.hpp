@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -22,6 +23,9 @@ struct Checkpoint {
   /// (io::RunFileOptions::run_id); --resume refuses frames of another run. Empty for beds and
   /// for checkpoints of flowlayer versions before run identities.
   std::string run_id;
+  /// Checkpoints: the setup's own progress (the ledge's count of leavers, the incline's escaped
+  /// mass, ...), stored as `progress_<name>` attributes.
+  std::map<std::string, double> setup_progress;
   dem::SystemState system;
   std::optional<dem::FactoryState> factory;
   // Progress of the run that wrote it (checkpoints only).

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
@@ -38,6 +39,19 @@ void write_file_atomic(const std::string& path, const std::string& text, const s
     }
   }
   fs::rename(partial, path);
+}
+
+std::string read_setup_file(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw InputError(path, 0, "--setup-file", "does not exist");
+  if (std::filesystem::is_directory(st)) throw InputError(path, 0, "--setup-file", "is a directory, not a setup file");
+  if (!std::filesystem::is_regular_file(st)) throw InputError(path, 0, "--setup-file", "is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) throw InputError(path, 0, "--setup-file", "cannot be read");
+  return text.str();
 }
 
 }  // namespace fl::tools

@@ -11,6 +11,10 @@ inline constexpr const char* kCmdLine = "command line";
 /// A finite number from an option's text; fl::InputError naming the option and the text.
 double parse_number(const std::string& text, const std::string& option);
 
+/// The text of a setup file. fl::InputError naming the file when it does not exist, is a
+/// directory or another non-regular file, or cannot be read.
+std::string read_setup_file(const std::string& path);
+
 /// Write `text` to PATH.partial and rename it onto PATH, so PATH is either the old file or the
 /// complete new one. fl::InputError naming the option if it cannot be opened.
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option);

@@ -9,10 +9,15 @@
 #include "analysis/kpi/stats.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
+#include "sim/driver.hpp"
+#include "sim/incline_run.hpp"
+#include "sim/ledge_run.hpp"
+#include "tools/checkpoint.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/heap_setup.hpp"
 #include "tools/progress.hpp"
+#include "tools/run_control.hpp"
 #include "tools/snapshot.hpp"
 
 #include <fmt/core.h>
@@ -38,17 +43,6 @@ namespace fl::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_heap_sigint(int /*sig*/) { g_stop = true; }
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the setup file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// Compare a simulated mean (+- CI) with every entry of the measured/reference files that has
 /// this setup and KPI name and whose numeric conditions include `where` (datasets/measured/,
@@ -93,6 +87,7 @@ struct LedgeOptions {
   std::optional<double> frames_from;
   int threads = 0;
   std::uint64_t seed = 1;
+  RunControl control;
 };
 
 dem::LedgeParams ledge_params(const LedgeOptions& o) {
@@ -124,7 +119,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
-  if (!o.setup_file.empty()) p = ledge_from_toml(read_text(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = ledge_from_toml(read_setup_file(o.setup_file), o.setup_file, p);
   if (o.width_over_d50) {
     // Table A.1: the mass (and the rate, for a ~1 s fill) scale with the width.
     const double w = *o.width_over_d50 * dem::kLedgeD50;
@@ -148,16 +143,65 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   return p;
 }
 
+/// The driver's options for a heap setup's run (frames from `first_frame` on).
+sim::DriverOptions driver_options(const std::string& out, const RunControl& c, double frame_interval,
+                                  double first_frame, const char* verb) {
+  if (!(frame_interval > 0.0))
+    throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(frame_interval));
+  c.check();
+  sim::DriverOptions d;
+  d.out = out;
+  d.frame_interval = frame_interval;
+  d.first_frame = first_frame;
+  d.checkpoint_every = c.checkpoint_every;
+  d.stop_at = c.stop_at;
+  d.overwrite = c.overwrite;
+  d.verb = verb;
+  return d;
+}
+
+/// Run (or resume) a heap setup through the driver; on a stop or a signal, print where the
+/// frames are and the resume command. Returns the exit status, or -1 for a complete run.
+int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<Checkpoint>& resume, const RunControl& c,
+          sim::DriverResult& r) {
+  if (resume) {
+    sim::restore_checkpoint(run, *resume, d.out);
+    fmt::print("  resuming {} at t = {:.4g} s (step {}, {} frames kept)\n", sim::checkpoint_path(d.out).string(),
+               run.system().time(), run.system().step_count(), resume->frames_written);
+    std::fflush(stdout);
+    r = sim::run_resumed(run, *resume, d, c.checkpoint_given);
+  } else {
+    r = sim::run_fresh(run, d);
+  }
+  if (r.end == sim::DriverResult::End::Complete) return -1;
+  fmt::print(stderr,
+             "flowlayer simulate {}: {} at t = {:.4g} s; {} was not touched (frames so far in {}.partial); "
+             "checkpoint {}: continue with\n  flowlayer simulate {} --out {} --resume\n",
+             d.verb,
+             r.end == sim::DriverResult::End::Stopped ? std::string("stopped (--stop-at)")
+                                                      : std::string("interrupted by ") + sim::signal_name(r.signal),
+             run.system().time(), d.out.string(), d.out.string(), sim::checkpoint_path(d.out).string(), d.verb,
+             d.out.string());
+  return r.exit_code();
+}
+
+std::optional<Checkpoint> load_resume(const std::string& out, const RunControl& c) {
+  if (!c.resume) return std::nullopt;
+  return load_checkpoint(sim::checkpoint_path(out), "checkpoint");
+}
+
 int run_ledge(const LedgeOptions& o) {
-  const dem::LedgeParams p = ledge_params(o);
-  if (!(o.frame_interval > 0.0))
-    throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(o.frame_interval));
-  dem::LedgeSim sim = dem::build_ledge(p);
-  dem::System& sys = *sim.system;
-  dem::LedgeRun run(sim);
-  const std::string toml = ledge_to_toml(p);
-  const analysis::SetupMeta meta = ledge_meta(p, toml);
-  const double frames_from = o.frames_from.value_or(p.hatch_time);
+  const std::optional<Checkpoint> resume = load_resume(o.out, o.control);
+  dem::LedgeParams p = resume
+                           ? ledge_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
+                           : ledge_params(o);
+  p.threads = o.threads;
+  sim::DriverOptions d =
+      driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time), "ledge");
+  d.setup_toml = ledge_to_toml(p);
+  d.meta = ledge_meta(p, d.setup_toml);
+  sim::LedgeRun run(p);
+  const dem::System& sys = run.system();
   fmt::print(
       "flowlayer simulate ledge: box {:.0f} x {:.0f} mm (y x z), periodic width {:.2f} mm (W/D50 = {:.3g}), "
       "{:.4g} g at {:.4g} kg/s\n",
@@ -171,42 +215,8 @@ int run_ledge(const LedgeOptions& o) {
              p.particle.shear_modulus * 1e-6, sys.dt(), 100.0 * p.timestep_fraction, p.particle_particle.mu_s,
              p.particle_particle.mu_r);
   std::fflush(stdout);
-
-  fs::path out(o.out);
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  io::RunFileWriter writer(out, meta);
-  g_stop = false;
-  auto old = std::signal(SIGINT, on_heap_sigint);
-  Progress progress("simulate ledge", p.max_time, "s");
-  const auto t0 = std::chrono::steady_clock::now();
-  double next_frame = frames_from;
-  long long particle_steps = 0;
-  while (!run.finished()) {
-    run.step();
-    particle_steps += static_cast<long long>(sys.particles().size());
-    if (sys.time() + 0.5 * sys.dt() >= next_frame && sys.particles().size() > 0) {
-      sys.check_stable();
-      writer.append(snapshot(sys, meta));
-      next_frame += o.frame_interval;
-    }
-    if ((sys.step_count() & 255) == 0) {
-      if (g_stop) break;
-      progress.update(sys.time(), sys.step_count());
-    }
-  }
-  std::signal(SIGINT, old);
-  progress.finish(sys.time(), sys.step_count());
-  if (g_stop) {
-    fmt::print(stderr, "flowlayer simulate ledge: interrupted at t = {:.4g} s; {} was not touched\n", sys.time(),
-               o.out);
-    return 130;
-  }
-  run.remove_leavers();
-  sys.check_stable();
-  writer.append(snapshot(sys, meta));  // the final state, for the sAoR
-  const long frames = writer.frames_written();
-  writer.close();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sim::DriverResult r;
+  if (const int rc = drive(run, d, resume, o.control, r); rc >= 0) return rc;
   double mass = 0.0;
   for (double m : sys.particles().mass) mass += m;
   fmt::print("summary:\n");
@@ -215,11 +225,11 @@ int run_ledge(const LedgeOptions& o) {
              run.last_exit_time());
   fmt::print("  retained         {} particles, {:.4g} g\n", sys.particles().size(), mass * 1e3);
   fmt::print("  left the box     {} particles, {:.4g} g (inserted {:.4g} g)\n", run.left_count(), run.left_mass() * 1e3,
-             sim.factory->inserted_mass() * 1e3);
+             run.factory()->inserted_mass() * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s ({:.3g} M particle-steps/s)\n",
-             sys.time(), sys.step_count(), sys.dt(), wall, static_cast<double>(particle_steps) / wall * 1e-6);
+             sys.time(), sys.step_count(), sys.dt(), r.wall_s, static_cast<double>(r.particle_steps) / r.wall_s * 1e-6);
   print_contact_resolution(sys);
-  fmt::print("  run file         {} ({} frames; the last is the final state)\n", o.out, frames);
+  fmt::print("  run file         {} ({} frames; the last is the final state)\n", o.out, r.frames);
   return 0;
 }
 
@@ -236,6 +246,7 @@ struct InclineOptions {
   std::optional<double> frames_from;
   int threads = 0;
   std::uint64_t seed = 1;
+  RunControl control;
 };
 
 dem::InclineParams incline_params(const InclineOptions& o) {
@@ -266,7 +277,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
-  if (!o.setup_file.empty()) p = incline_from_toml(read_text(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = incline_from_toml(read_setup_file(o.setup_file), o.setup_file, p);
   if (o.rate) p.tilt_rate_deg = *o.rate;
   if (o.periodic_width) {
     // The slice holds the bin's mass per width (fill rate scaled alike).
@@ -292,76 +303,9 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   return p;
 }
 
-int run_incline(const InclineOptions& o) {
-  const dem::InclineParams p = incline_params(o);
-  if (!(o.frame_interval > 0.0))
-    throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(o.frame_interval));
-  dem::InclineSim sim = dem::build_incline(p);
-  dem::System& sys = *sim.system;
-  const std::string toml = incline_to_toml(p);
-  const analysis::SetupMeta meta = incline_meta(p, toml);
-  const double frames_from = o.frames_from.value_or(p.hatch_time());
-  fmt::print("flowlayer simulate incline: {:.4g} g, {}; tilt {:.3g} deg/s to {:.3g} deg ({:.3g} s), {:.3g} s in all\n",
-             p.fill_mass * 1e3,
-             p.periodic_width > 0.0 ? fmt::format("periodic slice {:.1f} mm wide", p.periodic_width * 1e3)
-                                    : std::string("full width with side walls"),
-             p.tilt_rate_deg, p.tilt_angle_deg, p.tilt_time(), p.end_time());
-  fmt::print("  hatch at t = {:.3g} s, tilt from {:.3g} s; G = {:.3g} MPa; dt = {:.4g} s ({:.0f} % of Rayleigh)\n",
-             p.hatch_time(), p.tilt_start(), p.particle.shear_modulus * 1e-6, sys.dt(), 100.0 * p.timestep_fraction);
-  std::fflush(stdout);
-  fs::path out(o.out);
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  io::RunFileWriter writer(out, meta);
-  g_stop = false;
-  auto old = std::signal(SIGINT, on_heap_sigint);
-  Progress progress("simulate incline", p.end_time(), "s");
-  const auto t0 = std::chrono::steady_clock::now();
-  double next_frame = frames_from;
-  bool wrote_tilt_start = false;
-  std::size_t lost = 0;
-  double lost_mass = 0.0;
-  const long long steps_total = std::llround(p.end_time() / sys.dt());
-  const double dmax = p.psd.max_diameter();
-  for (long long s = 0; s < steps_total; ++s) {
-    if (!sim.factory->done()) sim.factory->insert_due(sys);
-    sys.step();
-    const bool at_tilt = !wrote_tilt_start && sys.time() >= p.tilt_start();
-    if ((sys.time() + 0.5 * sys.dt() >= next_frame || at_tilt) && sys.particles().size() > 0) {
-      sys.check_stable();
-      writer.append(snapshot(sys, meta));
-      if (!at_tilt) next_frame += o.frame_interval;
-      wrote_tilt_start = wrote_tilt_start || at_tilt;
-    }
-    if ((s & 255) == 0) {
-      // Particles below the receiving bin's floor have escaped: removed and counted.
-      const auto& part = sys.particles();
-      std::vector<char> flag(part.size(), 0);
-      bool any = false;
-      for (std::size_t i = 0; i < part.size(); ++i) {
-        if (part.position[i].z() < p.receiver_floor() - 4.0 * dmax) {
-          flag[i] = 1;
-          any = true;
-          ++lost;
-          lost_mass += part.mass[i];
-        }
-      }
-      if (any) sys.remove_particles(flag);
-      if (g_stop) break;
-      progress.update(sys.time(), sys.step_count());
-    }
-  }
-  std::signal(SIGINT, old);
-  progress.finish(sys.time(), sys.step_count());
-  if (g_stop) {
-    fmt::print(stderr, "flowlayer simulate incline: interrupted at t = {:.4g} s; {} was not touched\n", sys.time(),
-               o.out);
-    return 130;
-  }
-  sys.check_stable();
-  writer.append(snapshot(sys, meta));
-  const long frames = writer.frames_written();
-  writer.close();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+void print_incline_summary(sim::InclineRun& run, const dem::System& sys, const sim::DriverResult& r,
+                           const std::string& out) {
+  const dem::InclineParams& p = run.params();
   double m_surface = 0.0, m_receiver = 0.0, m_other = 0.0;
   const auto& part = sys.particles();
   for (std::size_t i = 0; i < part.size(); ++i) {
@@ -378,14 +322,39 @@ int run_incline(const InclineOptions& o) {
     }
   }
   fmt::print("summary:\n");
-  fmt::print("  inserted         {:.4g} g ({} particles)\n", sim.factory->inserted_mass() * 1e3,
-             sim.factory->inserted_count());
+  fmt::print("  inserted         {:.4g} g ({} particles)\n", run.factory()->inserted_mass() * 1e3,
+             run.factory()->inserted_count());
   fmt::print("  on the surface   {:.4g} g; in the receiving bin {:.4g} g; elsewhere {:.4g} g; escaped {} ({:.4g} g)\n",
-             m_surface * 1e3, m_receiver * 1e3, m_other * 1e3, lost, lost_mass * 1e3);
+             m_surface * 1e3, m_receiver * 1e3, m_other * 1e3, run.escaped(), run.escaped_mass() * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s\n", sys.time(), sys.step_count(),
-             sys.dt(), wall);
+             sys.dt(), r.wall_s);
   print_contact_resolution(sys);
-  fmt::print("  run file         {} ({} frames)\n", o.out, frames);
+  fmt::print("  run file         {} ({} frames)\n", out, r.frames);
+}
+
+int run_incline(const InclineOptions& o) {
+  const std::optional<Checkpoint> resume = load_resume(o.out, o.control);
+  dem::InclineParams p =
+      resume ? incline_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
+             : incline_params(o);
+  p.threads = o.threads;
+  sim::DriverOptions d =
+      driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time()), "incline");
+  d.setup_toml = incline_to_toml(p);
+  d.meta = incline_meta(p, d.setup_toml);
+  sim::InclineRun run(p);
+  const dem::System& sys = run.system();
+  fmt::print("flowlayer simulate incline: {:.4g} g, {}; tilt {:.3g} deg/s to {:.3g} deg ({:.3g} s), {:.3g} s in all\n",
+             p.fill_mass * 1e3,
+             p.periodic_width > 0.0 ? fmt::format("periodic slice {:.1f} mm wide", p.periodic_width * 1e3)
+                                    : std::string("full width with side walls"),
+             p.tilt_rate_deg, p.tilt_angle_deg, p.tilt_time(), p.end_time());
+  fmt::print("  hatch at t = {:.3g} s, tilt from {:.3g} s; G = {:.3g} MPa; dt = {:.4g} s ({:.0f} % of Rayleigh)\n",
+             p.hatch_time(), p.tilt_start(), p.particle.shear_modulus * 1e-6, sys.dt(), 100.0 * p.timestep_fraction);
+  std::fflush(stdout);
+  sim::DriverResult r;
+  if (const int rc = drive(run, d, resume, o.control, r); rc >= 0) return rc;
+  print_incline_summary(run, sys, r, o.out);
   return 0;
 }
 
@@ -660,7 +629,10 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
     c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
     c->add_option("--seed", o->seed, "Seed of the particle factory (one per repetition)")->capture_default_str();
-    c->callback([o]() {
+    o->control.add_to(c);
+    c->callback([o, c]() {
+      o->control.checkpoint_given = c->count("--checkpoint-every") > 0;
+      if (o->control.resume) reject_with_resume(*c);
       const int rc = run_ledge(*o);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });
@@ -686,7 +658,10 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
     c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
     c->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
-    c->callback([o]() {
+    o->control.add_to(c);
+    c->callback([o, c]() {
+      o->control.checkpoint_given = c->count("--checkpoint-every") > 0;
+      if (o->control.resume) reject_with_resume(*c);
       const int rc = run_incline(*o);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });

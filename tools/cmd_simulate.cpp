@@ -2,9 +2,13 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
 #include "dem/setups/drum.hpp"
+#include "sim/driver.hpp"
+#include "sim/drum_run.hpp"
 #include "tools/checkpoint.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
+#include "tools/run_control.hpp"
 #include "tools/snapshot.hpp"
 
 #include <fmt/core.h>
@@ -26,28 +30,6 @@ namespace fl::tools {
 
 namespace {
 
-std::atomic<int> g_signal{0};
-extern "C" void on_stop_signal(int sig) { g_signal = sig; }
-
-/// SIGINT (Ctrl-C), SIGTERM (what a batch scheduler sends at its time limit) and SIGHUP (a
-/// closed terminal) end the run with a checkpoint; the old handlers come back on destruction.
-class StopSignals {
- public:
-  StopSignals() {
-    g_signal = 0;
-    for (std::size_t k = 0; k < kSignals.size(); ++k) old_[k] = std::signal(kSignals[k], on_stop_signal);
-  }
-  ~StopSignals() {
-    for (std::size_t k = 0; k < kSignals.size(); ++k) std::signal(kSignals[k], old_[k]);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
-  std::array<void (*)(int), 3> old_{};
-};
-
 struct SimulateOptions {
   std::string protocol = "paper";
   std::string out = "drum.h5";
@@ -59,11 +41,8 @@ struct SimulateOptions {
   double skip_rotation = 0.0;
   int threads = 0;
   std::uint64_t seed = 1;
-  bool seed_given = false, protocol_given = false, frame_interval_given = false, skip_given = false,
-       checkpoint_given = false;
-  double checkpoint_every = 1.0;
-  std::optional<double> stop_at;
-  bool resume = false, overwrite = false;
+  bool seed_given = false;
+  RunControl control;
   std::string save_bed, bed;
 };
 
@@ -90,71 +69,8 @@ dem::DrumParams drum_protocol(const std::string& name) {
   throw InputError("", 0, "--protocol", "unknown protocol (choose paper or quick)", name);
 }
 
-std::filesystem::path checkpoint_path(const std::string& out) { return out + ".ckpt"; }
-
 dem::DrumParams drum_params_from_text(const std::string& toml, const std::string& source) {
   return drum_from_toml(toml, source, dem::DrumParams{});
-}
-
-/// --resume takes the whole setup from the checkpoint: any option that would change it is an error.
-void reject_with_resume(const SimulateOptions& o) {
-  const std::pair<bool, const char*> given[] = {{!o.setup_file.empty(), "--setup-file"},
-                                                {o.rpm.has_value(), "--rpm"},
-                                                {o.fill_mass.has_value(), "--fill-mass"},
-                                                {o.fill_rate.has_value(), "--fill-rate"},
-                                                {o.settle.has_value(), "--settle"},
-                                                {o.rotate.has_value(), "--rotate"},
-                                                {o.contact.shear_modulus.has_value(), "--shear-modulus"},
-                                                {o.contact.timestep_fraction.has_value(), "--timestep-fraction"},
-                                                {o.contact.mu_s.has_value(), "--mu-s"},
-                                                {o.contact.mu_r.has_value(), "--mu-r"},
-                                                {o.frames_from.has_value(), "--frames-from"},
-                                                {!o.bed.empty(), "--bed"},
-                                                {o.seed_given, "--seed"},
-                                                {o.protocol_given, "--protocol"},
-                                                {o.frame_interval_given, "--frame-interval"},
-                                                {o.skip_given, "--skip-rotation"},
-                                                {!o.save_bed.empty(), "--save-bed"},
-                                                {o.overwrite, "--overwrite"}};
-  for (const auto& [set, name] : given)
-    if (set)
-      throw InputError("", 0, name,
-                       "cannot be combined with --resume: the run continues with the setup in its checkpoint");
-}
-
-/// A new run must not take over the frames of an unfinished one that OUT.ckpt still refers to:
-/// refused unless --overwrite, which deletes that checkpoint before the run writes anything (so a
-/// new run that dies before its own first checkpoint leaves no checkpoint pointing at its frames).
-void claim_out(const std::string& out, const std::string& ckpt_file, bool overwrite) {
-  if (!std::filesystem::exists(ckpt_file)) return;
-  if (!overwrite) {
-    std::string what = "holds a checkpoint that";
-    try {
-      const Checkpoint c = load_checkpoint(ckpt_file, "checkpoint");
-      what = fmt::format("holds the checkpoint of an unfinished run (t = {:.4g} s) that", c.system.time);
-    } catch (const std::exception&) {
-      // unreadable: still another run's file, named as such
-    }
-    throw InputError(ckpt_file, 0, "--out",
-                     what + " refers to the frames in " + out +
-                         ".partial: continue that run with `flowlayer simulate " + "drum --out " + out +
-                         " --resume`, or start this one anew with --overwrite (deletes the " +
-                         "checkpoint and those frames)");
-  }
-  std::filesystem::remove(ckpt_file);
-}
-
-const char* signal_name(int sig) {
-  switch (sig) {
-    case SIGINT:
-      return "SIGINT";
-    case SIGTERM:
-      return "SIGTERM";
-    case SIGHUP:
-      return "SIGHUP";
-    default:
-      return "a signal";
-  }
 }
 
 /// A bed fixes how it was made (PSD, fill, settling, seed, geometry): the run takes those from
@@ -185,237 +101,131 @@ void adopt_bed(dem::DrumParams& p, const SimulateOptions& o, const dem::DrumPara
   p.particle.density = bed.particle.density;
 }
 
-int run_drum(const SimulateOptions& options) {
-  SimulateOptions o = options;
+/// The drum's parameters: the checkpoint's setup (--resume), or protocol, setup file, options
+/// and bed.
+dem::DrumParams drum_params(SimulateOptions& o, const std::optional<Checkpoint>& resume,
+                            const std::optional<Checkpoint>& bed) {
+  if (resume) return drum_params_from_text(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml");
   dem::DrumParams p = drum_protocol(o.protocol);
-  std::optional<Checkpoint> resume;
-  std::optional<Checkpoint> bed;
-  const std::string ckpt_file = checkpoint_path(o.out).string();
-  if (o.resume) {
-    reject_with_resume(o);
-    resume = load_checkpoint(ckpt_file, "checkpoint");
-    if (resume->setup_kind != "drum")
-      throw InputError(ckpt_file, 0, "/setup_kind", "is not a drum checkpoint", resume->setup_kind);
-    p = drum_params_from_text(resume->setup_toml, ckpt_file + ":/setup_toml");
-    o.frame_interval = resume->frame_interval;
-    if (!o.checkpoint_given) o.checkpoint_every = resume->checkpoint_every;
-  } else {
-    if (!o.setup_file.empty()) {
-      std::ifstream in(o.setup_file);
-      if (!in) throw InputError(o.setup_file, 0, "", "cannot open the setup file");
-      std::ostringstream text;
-      text << in.rdbuf();
-      p = drum_from_toml(text.str(), o.setup_file, p);
-    }
-    if (o.rpm) p.rpm = *o.rpm;
-    if (o.fill_mass) p.fill_mass = *o.fill_mass;
-    if (o.fill_rate) p.fill_rate = *o.fill_rate;
-    if (o.fill_mass || o.fill_rate) p.fill_time = p.fill_mass / p.fill_rate;
-    if (o.settle) p.settle_time = *o.settle;
-    if (o.rotate) p.rotation_time = *o.rotate;
-    o.contact.apply(p);
-    p.seed = o.seed;
-    if (!o.bed.empty()) {
-      bed = load_checkpoint(o.bed, "bed");
-      if (bed->setup_kind != "drum") throw InputError(o.bed, 0, "/setup_kind", "is not a drum bed", bed->setup_kind);
-      adopt_bed(p, o, drum_params_from_text(bed->setup_toml, o.bed + ":/setup_toml"), bed->system.time, o.bed);
-    }
-  }
-  p.threads = o.threads;
+  if (!o.setup_file.empty()) p = drum_from_toml(read_setup_file(o.setup_file), o.setup_file, p);
+  if (o.rpm) p.rpm = *o.rpm;
+  if (o.fill_mass) p.fill_mass = *o.fill_mass;
+  if (o.fill_rate) p.fill_rate = *o.fill_rate;
+  if (o.fill_mass || o.fill_rate) p.fill_time = p.fill_mass / p.fill_rate;
+  if (o.settle) p.settle_time = *o.settle;
+  if (o.rotate) p.rotation_time = *o.rotate;
+  o.contact.apply(p);
+  p.seed = o.seed;
+  if (bed) adopt_bed(p, o, drum_params_from_text(bed->setup_toml, o.bed + ":/setup_toml"), bed->system.time, o.bed);
+  return p;
+}
+
+void check_options(const SimulateOptions& o) {
   if (!(o.frame_interval > 0.0))
     throw InputError("", 0, "--frame-interval", "must be > 0 s", std::to_string(o.frame_interval));
-  if (!(o.checkpoint_every >= 0.0))
-    throw InputError("", 0, "--checkpoint-every", "must be >= 0 s (0 = only on interrupt)",
-                     std::to_string(o.checkpoint_every));
   if (!(o.skip_rotation >= 0.0))
     throw InputError("", 0, "--skip-rotation", "must be >= 0 s", std::to_string(o.skip_rotation));
-  try {
-    p.validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError("", 0, "simulate", e.what());
-  }
+  o.control.check();
+}
 
-  dem::DrumSim sim = dem::build_drum(p);
-  dem::System& sys = *sim.system;
-  const std::string toml = drum_to_toml(p);
-  const analysis::SetupMeta meta = drum_meta(p, toml);
-  const double t_end = p.end_time();
-  if (o.stop_at && !(*o.stop_at > 0.0))
-    throw InputError("", 0, "--stop-at", "must be > 0 s", std::to_string(*o.stop_at));
-
-  double next_frame = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
-  double next_checkpoint = o.checkpoint_every > 0.0 ? o.checkpoint_every : HUGE_VAL;
-  std::filesystem::path out(o.out);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  std::optional<io::RunFileWriter> writer;
-  const std::string run_id = resume ? resume->run_id : new_run_id();
-  if (resume) {
-    try {
-      sys.restore(resume->system, true);
-      if (resume->factory) {
-        sim.factory->restore(*resume->factory);
-      } else {
-        sim.factory->mark_done();
-      }
-    } catch (const std::invalid_argument& e) {
-      throw InputError(ckpt_file, 0, "state", e.what());
-    }
-    if (run_id.empty()) {
-      throw InputError(ckpt_file, 0, "/run_id",
-                       "is missing: the checkpoint was written before runs carried an identity, so it cannot be "
-                       "matched to " +
-                           o.out + ".partial; start the run anew with --overwrite");
-    }
-    io::RunFileOptions bound;
-    bound.run_id = run_id;
-    bound.expect_setup_text = resume->setup_toml;
-    writer.emplace(io::RunFileWriter::resume(out, resume->frames_written, bound));
-    next_frame = resume->next_frame;
-    if (o.checkpoint_every > 0.0)
-      next_checkpoint = resume->checkpoint_every > 0.0 ? resume->next_checkpoint : sys.time() + o.checkpoint_every;
-    else
-      next_checkpoint = HUGE_VAL;
-  } else {
-    if (bed) {
-      try {
-        sys.restore(bed->system, false);  // forces recomputed with this run's contact parameters
-      } catch (const std::invalid_argument& e) {
-        throw InputError(o.bed, 0, "state", e.what());
-      }
-      sim.factory->mark_done();
-      if (o.checkpoint_every > 0.0) next_checkpoint = sys.time() + o.checkpoint_every;
-    }
-    claim_out(o.out, ckpt_file, o.overwrite);
-    io::RunFileOptions identity;
-    identity.run_id = run_id;
-    writer.emplace(out, meta, identity);
-  }
-
+void print_header(const SimulateOptions& o, const dem::DrumParams& p, const dem::System& sys,
+                  const std::optional<Checkpoint>& resume, const std::optional<Checkpoint>& bed, double first_frame) {
   fmt::print("flowlayer simulate: rotating drum D = {:.1f} mm, W = {:.1f} mm, {:.4g} g of the Table 4 PSD, {} rpm\n",
              p.diameter * 1e3, p.width * 1e3, p.fill_mass * 1e3, p.rpm);
   fmt::print(
       "  protocol '{}': fill {:.3g} s, settle {:.3g} s, rotate {:.3g} s; G = {:.3g} MPa; dt = {:.4g} s "
       "({:.0f} % of Rayleigh)\n",
-      o.resume ? "from checkpoint" : o.protocol, p.fill_time, p.settle_time, p.rotation_time,
+      o.control.resume ? "from checkpoint" : o.protocol, p.fill_time, p.settle_time, p.rotation_time,
       p.particle.shear_modulus * 1e-6, sys.dt(), 100.0 * p.timestep_fraction);
   if (resume)
-    fmt::print("  resuming {} at t = {:.4g} s (step {}, {} frames kept)\n", ckpt_file, sys.time(), sys.step_count(),
-               resume->frames_written);
+    fmt::print("  resuming {} at t = {:.4g} s (step {}, {} frames kept)\n", sim::checkpoint_path(o.out).string(),
+               sys.time(), sys.step_count(), resume->frames_written);
   if (bed)
     fmt::print("  starting from the bed {} ({} particles, t = {:.4g} s): rotation starts now\n", o.bed,
                sys.particles().size(), sys.time());
-  fmt::print("  frames every {:.3g} s from t = {:.3g} s to {}\n", o.frame_interval, next_frame, o.out);
+  fmt::print("  frames every {:.3g} s from t = {:.3g} s to {}\n", o.frame_interval, first_frame, o.out);
   std::fflush(stdout);
+}
 
-  const auto make_checkpoint = [&](const char* kind) {
-    Checkpoint c;
-    c.kind = kind;
-    c.setup_toml = toml;
-    c.system = sys.checkpoint();
-    if (std::string(kind) == "checkpoint") {
-      c.run_id = run_id;
-      c.factory = sim.factory->state();
-      c.frames_written = writer->frames_written();
-      c.next_frame = next_frame;
-      c.next_checkpoint = next_checkpoint;
-      c.frame_interval = o.frame_interval;
-      c.checkpoint_every = o.checkpoint_every;
-    }
-    return c;
-  };
-  bool bed_saved = o.save_bed.empty();
-  const auto maybe_save_bed = [&]() {
-    if (bed_saved || sys.time() + 0.5 * sys.dt() < p.rotation_start()) return;
-    if (!sim.factory->done())
-      throw std::runtime_error(
-          "the bed is not complete at the rotation start (filling still running): lengthen --settle");
-    save_checkpoint(o.save_bed, make_checkpoint("bed"));
-    fmt::print("  bed saved: {} ({} particles at t = {:.4g} s)\n", o.save_bed, sys.particles().size(), sys.time());
-    std::fflush(stdout);
-    bed_saved = true;
-  };
-
-  const StopSignals signals;
-  Progress progress("simulate", t_end, "s");
-  progress.resume_from(sys.time(), sys.step_count());
-  const auto t0 = std::chrono::steady_clock::now();
-  long long particle_steps = 0;
-  const double stop_at = o.stop_at.value_or(HUGE_VAL);
-  bool stopped = false;
-  if (!resume && sys.particles().size() > 0 && sys.time() + 0.5 * sys.dt() >= next_frame) {
-    writer->append(snapshot(sys, meta));  // a run from a bed: its first frame is the bed
-    next_frame += o.frame_interval;
-  }
-  // Steps until the loop's own test of an event (`time + dt/2 >= t`) holds, at least 1.
-  const auto steps_to = [&](double t) { return std::max<long long>(1, sys.steps_until(t)); };
-  long long since_progress = 256;
-  while (sys.time() + 0.5 * sys.dt() < t_end) {
-    maybe_save_bed();
-    if (sys.time() + 0.5 * sys.dt() >= stop_at) {
-      stopped = true;
-      break;
-    }
-    // Between events the steps run as one System::advance (the same bits as single steps):
-    // up to one step short of the nearest event (frame, checkpoint, bed, stop, end), so every
-    // event falls on the step it fell on before, and at most 256 steps (progress, Ctrl-C).
-    // While particles are being inserted, the next insertion event is one of the events
-    // (insert_due's own test, time + 1e-12 >= event, cannot hold one step short of it).
-    const bool filling = !sim.factory->done();
-    if (filling) sim.factory->insert_due(sys);
-    long long k = std::min({256LL, steps_to(next_frame), steps_to(next_checkpoint), steps_to(stop_at), steps_to(t_end),
-                            bed_saved ? 256LL : steps_to(p.rotation_start()),
-                            filling ? steps_to(sim.factory->next_event()) : 256LL});
-    k = std::max(1LL, k - 1);
-    sys.advance(k);
-    particle_steps += k * static_cast<long long>(sys.particles().size());
-    if (sys.time() + 0.5 * sys.dt() >= next_frame && sys.particles().size() > 0) {
-      sys.check_stable();
-      writer->append(snapshot(sys, meta));
-      next_frame += o.frame_interval;
-    }
-    if (sys.time() + 0.5 * sys.dt() >= next_checkpoint) {
-      next_checkpoint += o.checkpoint_every;
-      save_checkpoint(ckpt_file, make_checkpoint("checkpoint"));
-    }
-    since_progress += k;
-    if (since_progress >= 256) {
-      since_progress = 0;
-      if (g_signal != 0) break;
-      progress.update(sys.time(), sys.step_count());
-    }
-  }
-  if (g_signal != 0 || stopped) {
-    progress.finish(sys.time(), sys.step_count());
-    save_checkpoint(ckpt_file, make_checkpoint("checkpoint"));
-    fmt::print(stderr,
-               "flowlayer simulate: {} at t = {:.4g} s; {} was not touched (frames so far in {}.partial); "
-               "checkpoint {}: continue with\n  flowlayer simulate drum --out {} --resume\n",
-               stopped ? std::string("stopped (--stop-at)") : std::string("interrupted by ") + signal_name(g_signal),
-               sys.time(), o.out, o.out, ckpt_file, o.out);
-    return stopped ? 0 : 128 + g_signal;
-  }
-  maybe_save_bed();
-  progress.finish(sys.time(), sys.step_count());
-  sys.check_stable();
-  const long frames = writer->frames_written();
-  writer->close();
-  std::error_code ec;
-  std::filesystem::remove(ckpt_file, ec);  // the run is complete: its checkpoint is stale
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
+void print_summary(const SimulateOptions& o, const sim::DrumRun& run, dem::System& sys, const sim::DriverResult& r) {
   const auto& part = sys.particles();
   double mass = 0.0;
   for (double m : part.mass) mass += m;
   fmt::print("summary:\n");
-  fmt::print("  particles        {} ({:.4g} g inserted of {:.4g} g)\n", part.size(), mass * 1e3, p.fill_mass * 1e3);
+  fmt::print("  particles        {} ({:.4g} g inserted of {:.4g} g)\n", part.size(), mass * 1e3,
+             run.params().fill_mass * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s\n", sys.time(), sys.step_count(), sys.dt());
-  fmt::print("  wall time        {:.1f} s ({:.3g} M particle-steps/s)\n", wall,
-             wall > 0.0 ? static_cast<double>(particle_steps) / wall * 1e-6 : 0.0);
+  fmt::print("  wall time        {:.1f} s ({:.3g} M particle-steps/s)\n", r.wall_s,
+             r.wall_s > 0.0 ? static_cast<double>(r.particle_steps) / r.wall_s * 1e-6 : 0.0);
   fmt::print("  contacts at end  {} particle-particle, {} particle-wall\n", sys.last_stats().pair_contacts,
              sys.last_stats().wall_contacts);
   fmt::print("  kinetic energy   {:.4g} J at end\n", sys.kinetic_energy());
   print_contact_resolution(sys);
-  fmt::print("  run file         {} ({} frames; ParaView: {})\n", o.out, frames, io::xdmf_sidecar_path(out).string());
+  fmt::print("  run file         {} ({} frames; ParaView: {})\n", o.out, r.frames,
+             io::xdmf_sidecar_path(o.out).string());
+}
+
+int run_drum(const SimulateOptions& options) {
+  SimulateOptions o = options;
+  const std::string ckpt_file = sim::checkpoint_path(o.out).string();
+  std::optional<Checkpoint> resume, bed;
+  if (o.control.resume) {
+    resume = load_checkpoint(ckpt_file, "checkpoint");
+  } else if (!o.bed.empty()) {
+    bed = load_checkpoint(o.bed, "bed");
+    if (bed->setup_kind != "drum") throw InputError(o.bed, 0, "/setup_kind", "is not a drum bed", bed->setup_kind);
+  }
+  dem::DrumParams p = drum_params(o, resume, bed);
+  p.threads = o.threads;
+  check_options(o);
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", 0, "simulate", e.what());
+  }
+  sim::DrumRun run(p);
+  dem::System& sys = run.system();
+  sim::DriverOptions d;
+  d.out = o.out;
+  d.setup_toml = drum_to_toml(p);
+  d.meta = drum_meta(p, d.setup_toml);
+  d.frame_interval = o.frame_interval;
+  d.first_frame = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
+  d.checkpoint_every = o.control.checkpoint_every;
+  d.stop_at = o.control.stop_at;
+  if (!o.save_bed.empty()) {
+    d.bed_at = p.rotation_start();
+    d.bed_out = o.save_bed;
+  }
+  d.overwrite = o.control.overwrite;
+  d.verb = "drum";
+  if (bed) {
+    try {
+      sys.restore(bed->system, false);  // forces recomputed with this run's contact parameters
+    } catch (const std::invalid_argument& e) {
+      throw InputError(o.bed, 0, "state", e.what());
+    }
+    run.factory()->mark_done();
+  }
+  sim::DriverResult r;
+  if (resume) {
+    sim::restore_checkpoint(run, *resume, o.out);
+    print_header(o, p, sys, resume, bed, resume->next_frame);
+    r = sim::run_resumed(run, *resume, d, o.control.checkpoint_given);
+  } else {
+    print_header(o, p, sys, resume, bed, d.first_frame);
+    r = sim::run_fresh(run, d);
+  }
+  if (r.end != sim::DriverResult::End::Complete) {
+    fmt::print(stderr,
+               "flowlayer simulate: {} at t = {:.4g} s; {} was not touched (frames so far in {}.partial); "
+               "checkpoint {}: continue with\n  flowlayer simulate drum --out {} --resume\n",
+               r.end == sim::DriverResult::End::Stopped ? std::string("stopped (--stop-at)")
+                                                        : std::string("interrupted by ") + sim::signal_name(r.signal),
+               sys.time(), o.out, o.out, ckpt_file, o.out);
+    return r.exit_code();
+  }
+  print_summary(o, run, sys, r);
   return 0;
 }
 
@@ -447,16 +257,7 @@ void register_simulate(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
-  cmd->add_option("--checkpoint-every", o->checkpoint_every,
-                  "Write OUT.ckpt every this many simulated seconds (0 = only on interrupt or --stop-at)")
-      ->capture_default_str();
-  cmd->add_option("--stop-at", o->stop_at,
-                  "Stop at this simulated time [s] with a checkpoint (split a long run; continue with --resume)");
-  cmd->add_flag("--resume", o->resume,
-                "Continue the run named by --out from OUT.ckpt (interrupted or stopped), with the setup stored in it");
-  cmd->add_flag("--overwrite", o->overwrite,
-                "Start anew even though OUT.ckpt holds the checkpoint of an unfinished run (deletes it and its "
-                "frames in OUT.partial); without it such a run is refused");
+  o->control.add_to(cmd);
   cmd->add_option("--save-bed", o->save_bed,
                   "Also save the settled bed at the rotation start to this file (reuse it with --bed; --rotate 0 "
                   "makes only the bed)");
@@ -465,10 +266,8 @@ void register_simulate(CLI::App& app) {
                   "come from the bed)");
   cmd->callback([o, cmd]() {
     o->seed_given = cmd->count("--seed") > 0;
-    o->protocol_given = cmd->count("--protocol") > 0;
-    o->frame_interval_given = cmd->count("--frame-interval") > 0;
-    o->skip_given = cmd->count("--skip-rotation") > 0;
-    o->checkpoint_given = cmd->count("--checkpoint-every") > 0;
+    o->control.checkpoint_given = cmd->count("--checkpoint-every") > 0;
+    if (o->control.resume) reject_with_resume(*cmd);
     const int rc = run_drum(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -92,6 +92,10 @@ InclineSim build_incline(const InclineParams& p) {
   cfg.domain.periodic = {false, periodic, false};
   cfg.law = p.law;
   cfg.threads = p.threads;
+  // No particle moves much faster than a free fall from the highest point to the receiving bin's
+  // floor or the hatch; ten times the larger is an ejected particle (System::check_stable).
+  const double drop = cfg.domain.hi.z() - cfg.domain.lo.z();
+  cfg.max_speed = 10.0 * std::max(std::sqrt(2.0 * 9.81 * drop), p.hatch_speed);
   InclineSim sim;
   sim.params = p;
   sim.system = std::make_unique<System>(cfg);

@@ -59,6 +59,9 @@ LedgeSim build_ledge(const LedgeParams& p) {
   cfg.domain.periodic = {true, false, false};
   cfg.law = p.law;
   cfg.threads = p.threads;
+  // No particle moves much faster than a free fall through the box (sqrt(2 g H) = 2.2 m/s) or
+  // the hatch; ten times the larger is an ejected particle (System::check_stable).
+  cfg.max_speed = 10.0 * std::max(std::sqrt(2.0 * 9.81 * (H + 4.0 * dmax)), p.hatch_speed);
   LedgeSim sim;
   sim.params = p;
   sim.system = std::make_unique<System>(cfg);
@@ -109,13 +112,7 @@ LedgeSim build_ledge(const LedgeParams& p) {
   return sim;
 }
 
-LedgeRun::LedgeRun(LedgeSim& sim) : sim_(sim) {
-  last_exit_ = sim.params.hatch_open_time();
-  // Check for leavers about every millisecond of simulated time (removal rebuilds the list).
-  check_every_ = std::max(1, static_cast<int>(std::lround(1e-3 / sim.system->dt())));
-}
-
-std::vector<char> LedgeRun::leavers(const System& sys, const LedgeParams& p) {
+std::vector<char> ledge_leavers(const System& sys, const LedgeParams& p) {
   const Particles& part = sys.particles();
   const double dmax = p.psd.max_diameter();
   std::vector<char> out(part.size(), 0);
@@ -124,41 +121,6 @@ std::vector<char> LedgeRun::leavers(const System& sys, const LedgeParams& p) {
     out[i] = (x.y() > p.length + dmax || x.z() < -dmax) ? 1 : 0;
   }
   return out;
-}
-
-std::size_t LedgeRun::remove_leavers() {
-  System& sys = *sim_.system;
-  std::vector<char> flag = leavers(sys, sim_.params);
-  std::size_t n = 0;
-  double m = 0.0;
-  for (std::size_t i = 0; i < flag.size(); ++i) {
-    if (flag[i]) {
-      ++n;
-      m += sys.particles().mass[i];
-    }
-  }
-  if (n == 0) return 0;
-  sys.remove_particles(flag);
-  left_count_ += n;
-  left_mass_ += m;
-  last_exit_ = std::max(last_exit_, sys.time());
-  return n;
-}
-
-void LedgeRun::step() {
-  System& sys = *sim_.system;
-  if (!sim_.factory->done()) sim_.factory->insert_due(sys);
-  sys.step();
-  ++steps_;
-  if (steps_ % check_every_ == 0) remove_leavers();
-  const double t = sys.time();
-  if (t >= sim_.params.max_time && !(t - last_exit_ >= sim_.params.quiet_time)) capped_ = true;
-}
-
-bool LedgeRun::finished() const {
-  const double t = sim_.system->time();
-  if (t >= sim_.params.max_time) return true;
-  return t > sim_.params.hatch_open_time() && t - last_exit_ >= sim_.params.quiet_time;
 }
 
 }  // namespace fl::dem

@@ -8,7 +8,7 @@
 // plate above the ledge (z from ledge_height to height, at y = length); it is lifted along +z
 // at `hatch_speed` from t = hatch_time for `hatch_travel`. Particles that leave the box through
 // the opening (past y = length + d_max, or below the floor) are removed and counted by
-// LedgeRun; the run stops when none has left for `quiet_time` (the paper's rule) or at
+// sim::LedgeRun; the run stops when none has left for `quiet_time` (the paper's rule) or at
 // `max_time`. The retained heap is on the side y < ledge_position (Algorithm 1's ledge filter:
 // axis y, sign -1).
 //
@@ -90,34 +90,8 @@ struct LedgeSim {
 /// Build the ledge box (walls, materials, interactions, time step) and its filling factory.
 LedgeSim build_ledge(const LedgeParams& p);
 
-/// Drives a ledge run: filling, settling, hatch, removal of the particles that leave, and the
-/// stop rule. Use step() in a loop until finished().
-class LedgeRun {
- public:
-  explicit LedgeRun(LedgeSim& sim);
-  /// One integration step (with insertion and, every few steps, removal of leavers).
-  void step();
-  /// True when the stop rule (no particle left for quiet_time after the hatch opened) or the
-  /// cap (max_time) is met.
-  [[nodiscard]] bool finished() const;
-  [[nodiscard]] bool capped() const { return capped_; }
-  [[nodiscard]] std::size_t left_count() const { return left_count_; }
-  [[nodiscard]] double left_mass() const { return left_mass_; }
-  /// Time of the last particle leaving (the hatch opening time while none has left).
-  [[nodiscard]] double last_exit_time() const { return last_exit_; }
-  /// Flags particles that are out of the box (past y = length + d_max, or below z = -d_max).
-  [[nodiscard]] static std::vector<char> leavers(const System& sys, const LedgeParams& p);
-  /// Remove the leavers now; returns how many.
-  std::size_t remove_leavers();
-
- private:
-  LedgeSim& sim_;
-  std::size_t left_count_ = 0;
-  double left_mass_ = 0.0;
-  double last_exit_ = 0.0;
-  long long steps_ = 0;
-  int check_every_ = 1;
-  bool capped_ = false;
-};
+/// Flags the particles that are out of the box (past y = length + d_max, or below z = -d_max):
+/// those a ledge run removes and counts (sim::LedgeRun).
+[[nodiscard]] std::vector<char> ledge_leavers(const System& sys, const LedgeParams& p);
 
 }  // namespace fl::dem

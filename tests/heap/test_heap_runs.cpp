@@ -5,6 +5,7 @@
 #include "analysis/heap.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
+#include "sim/ledge_run.hpp"
 #include "tools/snapshot.hpp"
 
 #include <gtest/gtest.h>
@@ -39,12 +40,15 @@ TEST(LedgeRun, ReducedBoxFormsAHeapOfPlausibleAngle) {
   p.max_time = 1.3;
   p.timestep_fraction = 0.4;  // at 60 % the soft 2 mm contacts last only ~4 steps: unstable
   p.threads = 1;
-  auto sim = fl::dem::build_ledge(p);
-  fl::dem::LedgeRun run(sim);
-  while (!run.finished()) run.step();
-  run.remove_leavers();
-  fl::dem::System& s = *sim.system;
-  const double inserted = sim.factory->inserted_mass();
+  fl::sim::LedgeRun run(p);
+  fl::dem::System& s = run.system();
+  while (!run.finished()) {  // the driver's pass, one step at a time
+    if (!run.factory()->done()) run.factory()->insert_due(s);
+    s.step();
+    run.after_steps();
+  }
+  run.finish();
+  const double inserted = run.factory()->inserted_mass();
   double retained = 0.0;
   for (double m : s.particles().mass) retained += m;
   // Mass is conserved: what is in the box plus what left is what was inserted.

@@ -80,7 +80,7 @@ TEST(LedgeSetup, LeaversArePastTheHatchOrBelowTheFloor) {
   s.add_particle(Vec3(0.0, p.length + 0.5 * dmax, 0.01), Vec3::Zero(), r, 0);         // in the opening
   s.add_particle(Vec3(0.0, p.length + 1.5 * dmax, 0.01), Vec3::Zero(), r, 0);         // out
   s.add_particle(Vec3(0.0, p.length + 0.5 * dmax, -1.5 * dmax), Vec3::Zero(), r, 0);  // fell
-  const auto f = fl::dem::LedgeRun::leavers(s, p);
+  const auto f = fl::dem::ledge_leavers(s, p);
   ASSERT_EQ(f.size(), 4u);
   EXPECT_EQ(f[0], 0);
   EXPECT_EQ(f[1], 0);
