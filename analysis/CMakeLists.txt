@@ -13,6 +13,4 @@ add_subdirectory(io)
 include(analysis_sources.cmake)
 
 # KPIs (drum instrument, statistics, measured data): analysis/kpi/.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpi/CMakeLists.txt)
-  add_subdirectory(kpi)
-endif()
+add_subdirectory(kpi)

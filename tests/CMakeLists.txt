@@ -1,12 +1,8 @@
-include(GoogleTest)
-# One test executable per module; each subdirectory lists its files.
+include(${PROJECT_SOURCE_DIR}/cmake/FlowlayerTesting.cmake)
+# One test executable per module; each subdirectory lists its files (flowlayer_add_gtest).
 add_subdirectory(dem)
 add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(tools)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kpi/CMakeLists.txt)
-  add_subdirectory(kpi)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/heap/CMakeLists.txt)
-  add_subdirectory(heap)
-endif()
+add_subdirectory(kpi)
+add_subdirectory(heap)

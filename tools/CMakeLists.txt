@@ -20,7 +20,5 @@ add_executable(flowlayer
 )
 target_link_libraries(flowlayer PRIVATE flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
   fmt::fmt tomlplusplus::tomlplusplus flowlayer_warnings)
-# KPI library (drum CoI/dAoR, statistics, measured data) when present.
-if(TARGET flowlayer_kpi)
-  target_link_libraries(flowlayer PRIVATE flowlayer_kpi)
-endif()
+# KPI library (drum CoI/dAoR, statistics, measured data).
+target_link_libraries(flowlayer PRIVATE flowlayer_kpi)

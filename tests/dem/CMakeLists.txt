@@ -1,4 +1,25 @@
-# Contact-law tests (Chung & Ooi benchmarks and friends) are listed in contact_tests.cmake.
-include(${CMAKE_CURRENT_SOURCE_DIR}/contact_tests.cmake OPTIONAL)
-# Engine tests are listed in engine_tests.cmake.
-include(${CMAKE_CURRENT_SOURCE_DIR}/engine_tests.cmake OPTIONAL)
+# Contact-law tests: analytical Hertz/Mindlin solutions, the Chung & Ooi (2011) benchmark
+# series, and physical-property tests of fl::dem::hertz_mindlin (dem/contact.hpp).
+# Prefix so that `ctest -R contact` selects exactly these tests.
+flowlayer_add_gtest(NAME test_contact PREFIX "contact."
+  SOURCES
+    test_contact_normal.cpp
+    test_contact_oblique.cpp
+    test_contact_properties.cpp
+    test_contact_rolling.cpp
+  LIBS flowlayer_dem)
+
+# Engine tests: neighbour lists, walls, the system step, factory, state, resolution, SIMD kernel.
+# `ctest -j2` runs two tests at once on the 2-core machines; two 2-thread tests together with
+# libgomp's default (spinning) wait took 120 s each instead of 6 s (a spinning waiter holds the
+# core its partner needs). Waiting threads sleep in the tests (doc/performance.md).
+flowlayer_add_gtest(NAME test_engine DISCOVERY_TIMEOUT 60 ENVIRONMENT "OMP_WAIT_POLICY=passive"
+  SOURCES
+    test_neighbours.cpp
+    test_walls.cpp
+    test_system.cpp
+    test_factory.cpp
+    test_state.cpp
+    test_resolution.cpp
+    test_simd_kernel.cpp
+  LIBS flowlayer_dem)

@@ -3,15 +3,13 @@
 # kinematics (hatch, tilt), setup files, and two small reduced runs (a ledge heap; mass
 # conservation through an inclined surface slice), and `flowlayer kpi incline` on a run file
 # with known surfaces.
-add_executable(test_heap
-  test_heap_kpi.cpp
-  test_heap_setups.cpp
-  test_heap_runs.cpp
-  test_heap_cli.cpp
-)
-target_link_libraries(test_heap PRIVATE flowlayer_analysis flowlayer_sim flowlayer_dem GTest::gtest_main
-  flowlayer_warnings)
+flowlayer_add_gtest(NAME test_heap PREFIX "heap." DISCOVERY_TIMEOUT 30
+  SOURCES
+    test_heap_kpi.cpp
+    test_heap_setups.cpp
+    test_heap_runs.cpp
+    test_heap_cli.cpp
+  LIBS flowlayer_analysis flowlayer_sim flowlayer_dem)
 target_compile_definitions(test_heap PRIVATE FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>")
 add_dependencies(test_heap flowlayer)
-gtest_discover_tests(test_heap TEST_PREFIX "heap." DISCOVERY_TIMEOUT 30)

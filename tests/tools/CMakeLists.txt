@@ -1,16 +1,15 @@
 # tests/tools: the built `flowlayer` executable on hand-written snapshots and bad files.
-add_executable(test_tools
-  test_cli.cpp
-  test_setup_file.cpp
-)
-target_link_libraries(test_tools PRIVATE flowlayer_sim GTest::gtest_main flowlayer_warnings)
+# Waiting OpenMP threads sleep: ctest -j2 runs two tests on the 2 cores (tests/dem/CMakeLists.txt).
+flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_POLICY=passive"
+  SOURCES
+    test_cli.cpp
+    test_setup_file.cpp
+  LIBS flowlayer_sim)
 target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
-# Waiting OpenMP threads sleep: ctest -j2 runs two tests on the 2 cores (tests/dem/engine_tests.cmake).
-gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 
 # The README's main job, short: every output present and well formed (needs gnuplot).
 add_test(NAME tools.main_job_smoke
