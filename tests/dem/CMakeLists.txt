@@ -1,7 +1,9 @@
 # Contact-law tests: analytical Hertz/Mindlin solutions, the Chung & Ooi (2011) benchmark
 # series, and physical-property tests of fl::dem::hertz_mindlin (dem/contact.hpp).
-# Prefix so that `ctest -R contact` selects exactly these tests.
-flowlayer_add_gtest(NAME test_contact PREFIX "contact."
+# Prefix so that `ctest -R contact` selects exactly these tests. The parameterised cases are
+# listed under their generated names (contact.Materials/ChungOoiTest1.<test>/Test1_Glass_SphereOnSphere):
+# the parameter value, printed by PrintTo, appears in failure messages, not in ctest's names.
+flowlayer_add_gtest(NAME test_contact PREFIX "contact." NO_PRETTY_VALUES
   SOURCES
     test_contact_normal.cpp
     test_contact_oblique.cpp

@@ -46,6 +46,12 @@ struct Test1Case {
   double f_table, d_table, t_table;  // physics-facts §4 table (rounded)
 };
 
+void PrintTo(const Test1Case& c, std::ostream* os) {
+  *os << c.name << " (";
+  PrintTo(c.mat, os);
+  *os << "; table F_max = " << c.f_table << " N, delta_max = " << c.d_table << " m, t_c = " << c.t_table << " s)";
+}
+
 class ChungOoiTest1 : public ::testing::TestWithParam<Test1Case> {};
 
 TEST_P(ChungOoiTest1, TwoIdenticalSpheresMatchHertzForceOverlapAndContactTime) {
@@ -80,7 +86,7 @@ TEST_P(ChungOoiTest1, TwoIdenticalSpheresMatchHertzForceOverlapAndContactTime) {
 INSTANTIATE_TEST_SUITE_P(Materials, ChungOoiTest1,
                          ::testing::Values(Test1Case{"glass", {48e9, 0.20, 2800}, 10.70e3, 274.1e-6, 40.3e-6},
                                            Test1Case{"limestone", {20e9, 0.25, 2500}, 7.11e3, 368.3e-6, 54.2e-6}),
-                         [](const auto& p) { return std::string(p.param.name); });
+                         [](const auto& p) { return "Test1_" + camel_case(p.param.name) + "_SphereOnSphere"; });
 
 // ---------------------------------------------------------------------------------------------
 // Test 2: elastic normal impact of a sphere (R = 0.1 m, v = 0.2 m/s) on a plane 1000x stiffer
@@ -125,7 +131,7 @@ TEST_P(ChungOoiTest2, SphereOnStiffPlaneMatchesHertzForceOverlapAndContactTime) 
 INSTANTIATE_TEST_SUITE_P(Materials, ChungOoiTest2,
                          ::testing::Values(Test1Case{"Al_alloy", {70e9, 0.30, 2699}, 11.37e3, 49.7e-6, 0.732e-3},
                                            Test1Case{"Mg_alloy", {40e9, 0.35, 1800}, 7.23e3, 52.1e-6, 0.767e-3}),
-                         [](const auto& p) { return std::string(p.param.name); });
+                         [](const auto& p) { return "Test2_" + camel_case(p.param.name) + "_SphereOnStiffPlane"; });
 
 // ---------------------------------------------------------------------------------------------
 // Test 3: normal impact at v_n = 3.9 m/s (R = 2.5 mm) on a plane 1000x stiffer than the sphere,
@@ -182,6 +188,10 @@ struct RestitutionOptions {
   RestitutionMapping mapping;
 };
 
+void PrintTo(const RestitutionOptions& o, std::ostream* os) {
+  *os << o.name << " (" << mapping_name(o.mapping) << (o.attractive ? ", attractive" : ", no attraction") << ")";
+}
+
 class RestitutionWithin2Percent : public ::testing::TestWithParam<RestitutionOptions> {};
 
 TEST_P(RestitutionWithin2Percent, ReboundEqualsInputRestitution) {
@@ -198,7 +208,7 @@ INSTANTIATE_TEST_SUITE_P(
     MeetingOptions, RestitutionWithin2Percent,
     ::testing::Values(RestitutionOptions{"Thornton2013_no_attraction", false, RestitutionMapping::Thornton2013},
                       RestitutionOptions{"LogFormula_attractive", true, RestitutionMapping::LogFormula}),
-    [](const auto& p) { return std::string(p.param.name); });
+    [](const auto& p) { return "Test3_" + camel_case(p.param.name); });
 
 // The paper's default (eq. 7 LogFormula, force clamped at 0) does NOT meet the 2 % check for
 // e <= 0.5: clamping removes the attractive end of the damped force, so less energy is lost

@@ -137,6 +137,12 @@ struct Test5Case {
   Material mat;
 };
 
+void PrintTo(const Test5Case& c, std::ostream* os) {
+  *os << c.name << " (";
+  PrintTo(c.mat, os);
+  *os << ")";
+}
+
 class ChungOoiTest5 : public ::testing::TestWithParam<Test5Case> {};
 
 TEST_P(ChungOoiTest5, RecoilAndSpinVersusNormalisedIncidentAngle) {
@@ -173,7 +179,7 @@ TEST_P(ChungOoiTest5, RecoilAndSpinVersusNormalisedIncidentAngle) {
 INSTANTIATE_TEST_SUITE_P(Materials, ChungOoiTest5,
                          ::testing::Values(Test5Case{"steel", {208e9, 0.30, 7850}},
                                            Test5Case{"polyethylene", {1e9, 0.40, 1400}}),
-                         [](const auto& p) { return std::string(p.param.name); });
+                         [](const auto& p) { return "Test5_" + camel_case(p.param.name) + "_IncidentAngleSweep"; });
 
 // ---------------------------------------------------------------------------------------------
 // Test 6: sphere (R = 0.1 m) on a plane 1000x stiffer, v_n = 0.2 m/s, no tangential velocity,
@@ -188,6 +194,12 @@ struct SpinCase {
   const char* name;
   Material mat;
 };
+
+void PrintTo(const SpinCase& c, std::ostream* os) {
+  *os << c.name << " (";
+  PrintTo(c.mat, os);
+  *os << ")";
+}
 
 struct SpinResult {
   double W, s_out, rebound_deg;
@@ -231,7 +243,7 @@ TEST_P(ChungOoiTest6, SpinningSphereOnPlaneFollowsRigidBodySlidingAtHighSpin) {
 INSTANTIATE_TEST_SUITE_P(Materials, ChungOoiTest6,
                          ::testing::Values(SpinCase{"Al_alloy", {70e9, 0.33, 2700}},
                                            SpinCase{"nylon", {2.5e9, 0.40, 1000}}),
-                         [](const auto& p) { return std::string(p.param.name); });
+                         [](const auto& p) { return "Test6_" + camel_case(p.param.name) + "_SpinningOnPlane"; });
 
 // ---------------------------------------------------------------------------------------------
 // Test 7: two identical spheres (R = 0.1 m) approach at +/-0.2 m/s along z, both spinning at w0
@@ -275,7 +287,7 @@ TEST_P(ChungOoiTest7, TwoSpinningSpheresFollowRigidBodySlidingAtHighSpin) {
 INSTANTIATE_TEST_SUITE_P(Materials, ChungOoiTest7,
                          ::testing::Values(SpinCase{"Al_alloy", {70e9, 0.33, 2700}},
                                            SpinCase{"copper", {120e9, 0.35, 8900}}),
-                         [](const auto& p) { return std::string(p.param.name); });
+                         [](const auto& p) { return "Test7_" + camel_case(p.param.name) + "_TwoSpinningSpheres"; });
 
 // ---------------------------------------------------------------------------------------------
 // Test 8: a small sphere (R1 = 0.1 m, v_n = 0.2 m/s, spin w0) hits a large one (R2 = 0.5 m,
@@ -321,6 +333,6 @@ TEST_P(ChungOoiTest8, SmallOnLargeSphereAgreesWithSphereOnPlane) {
 INSTANTIATE_TEST_SUITE_P(Materials, ChungOoiTest8,
                          ::testing::Values(SpinCase{"Al_alloy", {70e9, 0.33, 2700}},
                                            SpinCase{"nylon", {2.5e9, 0.40, 1000}}),
-                         [](const auto& p) { return std::string(p.param.name); });
+                         [](const auto& p) { return "Test8_" + camel_case(p.param.name) + "_SmallOnLargeSphere"; });
 
 }  // namespace

@@ -17,10 +17,13 @@
 #pragma once
 
 #include <Eigen/Geometry>  // cross(): dem/vec.hpp includes only <Eigen/Core> (see the report)
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
+#include <ostream>
+#include <string>
 
 #include "dem/contact.hpp"
 
@@ -31,6 +34,27 @@ struct Material {
   double nu = 0.0;   ///< Poisson's ratio
   double rho = 0.0;  ///< density [kg/m^3]
 };
+
+/// GoogleTest prints a Material parameter as "E = 4.8e+10 Pa, nu = 0.2, rho = 2800 kg/m^3".
+inline void PrintTo(const Material& m, std::ostream* os) {
+  *os << "E = " << m.E << " Pa, nu = " << m.nu << ", rho = " << m.rho << " kg/m^3";
+}
+
+/// A case name as one word of a GoogleTest parameter name: "Al_alloy" -> "AlAlloy",
+/// "glass" -> "Glass" (each '_'-separated part capitalised, the '_' dropped).
+inline std::string camel_case(const std::string& s) {
+  std::string out;
+  bool up = true;
+  for (char ch : s) {
+    if (ch == '_') {
+      up = true;
+      continue;
+    }
+    out += up ? static_cast<char>(std::toupper(static_cast<unsigned char>(ch))) : ch;
+    up = false;
+  }
+  return out;
+}
 
 inline double sphere_mass(double R, double rho) { return rho * 4.0 / 3.0 * M_PI * R * R * R; }
 
