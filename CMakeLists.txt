@@ -70,6 +70,7 @@ endif()
 
 add_subdirectory(dem)
 add_subdirectory(analysis)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(FLOWLAYER_BUILD_TESTS)

@@ -1,0 +1,10 @@
+# The setup record (which setup, all of its parameters), its one TOML binding, and the
+# protocols as setup files (datasets/setups/KIND.PROTOCOL.toml).
+add_library(flowlayer_setup
+  setup.cpp
+  setup_io.cpp
+)
+target_include_directories(flowlayer_setup PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_setup PUBLIC flowlayer_dem flowlayer_frame
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
+target_compile_definitions(flowlayer_setup PRIVATE FLOWLAYER_SETUPS_DIR="${PROJECT_SOURCE_DIR}/datasets/setups")
