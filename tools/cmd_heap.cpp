@@ -9,6 +9,7 @@
 #include "analysis/kpi/stats.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
+#include "sim/setup_io.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 #include "tools/heap_setup.hpp"
@@ -124,7 +125,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
-  if (!o.setup_file.empty()) p = ledge_from_toml(read_text(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = sim::ledge_from_toml(read_text(o.setup_file), o.setup_file, p);
   if (o.width_over_d50) {
     // Table A.1: the mass (and the rate, for a ~1 s fill) scale with the width.
     const double w = *o.width_over_d50 * dem::kLedgeD50;
@@ -155,7 +156,7 @@ int run_ledge(const LedgeOptions& o) {
   dem::LedgeSim sim = dem::build_ledge(p);
   dem::System& sys = *sim.system;
   dem::LedgeRun run(sim);
-  const std::string toml = ledge_to_toml(p);
+  const std::string toml = sim::to_toml(p);
   const analysis::SetupMeta meta = ledge_meta(p, toml);
   const double frames_from = o.frames_from.value_or(p.hatch_time);
   fmt::print(
@@ -266,7 +267,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
-  if (!o.setup_file.empty()) p = incline_from_toml(read_text(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = sim::incline_from_toml(read_text(o.setup_file), o.setup_file, p);
   if (o.rate) p.tilt_rate_deg = *o.rate;
   if (o.periodic_width) {
     // The slice holds the bin's mass per width (fill rate scaled alike).
@@ -298,7 +299,7 @@ int run_incline(const InclineOptions& o) {
     throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(o.frame_interval));
   dem::InclineSim sim = dem::build_incline(p);
   dem::System& sys = *sim.system;
-  const std::string toml = incline_to_toml(p);
+  const std::string toml = sim::to_toml(p);
   const analysis::SetupMeta meta = incline_meta(p, toml);
   const double frames_from = o.frames_from.value_or(p.hatch_time());
   fmt::print("flowlayer simulate incline: {:.4g} g, {}; tilt {:.3g} deg/s to {:.3g} deg ({:.3g} s), {:.3g} s in all\n",
@@ -421,7 +422,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
   for (const std::string& path : o.runs) {
     const analysis::Frame f = last_frame(path);
     if (f.setup.kind != "ledge") throw InputError(path, 0, "/setup/kind", "is not a ledge run", f.setup.kind);
-    const dem::LedgeParams p = ledge_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
+    const dem::LedgeParams p = sim::ledge_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
     analysis::SurfaceOptions so;
     so.axis = 1;
     so.lo = o.window_lo * p.ledge_position();
@@ -523,7 +524,7 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
     any = true;
     if (!p) {
       if (f.setup.kind != "incline") throw InputError(path, 0, "/setup/kind", "is not an incline run", f.setup.kind);
-      p = incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
+      p = sim::incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
     }
     // The frame written at the tilt start (the first step at or after it) gives Psi_1.
     if (f.time <= p->tilt_start() + 1e-3) {

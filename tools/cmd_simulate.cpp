@@ -2,6 +2,7 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
 #include "dem/setups/drum.hpp"
+#include "sim/setup_io.hpp"
 #include "tools/checkpoint.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
@@ -73,7 +74,7 @@ dem::DrumParams drum_protocol(const std::string& name) {
 std::filesystem::path checkpoint_path(const std::string& out) { return out + ".ckpt"; }
 
 dem::DrumParams drum_params_from_text(const std::string& toml, const std::string& source) {
-  return drum_from_toml(toml, source, dem::DrumParams{});
+  return sim::drum_from_toml(toml, source, dem::DrumParams{});
 }
 
 /// --resume takes the whole setup from the checkpoint: any option that would change it is an error.
@@ -149,7 +150,7 @@ int run_drum(const SimulateOptions& options) {
       if (!in) throw InputError(o.setup_file, 0, "", "cannot open the setup file");
       std::ostringstream text;
       text << in.rdbuf();
-      p = drum_from_toml(text.str(), o.setup_file, p);
+      p = sim::drum_from_toml(text.str(), o.setup_file, p);
     }
     if (o.rpm) p.rpm = *o.rpm;
     if (o.fill_mass) p.fill_mass = *o.fill_mass;
@@ -181,7 +182,7 @@ int run_drum(const SimulateOptions& options) {
 
   dem::DrumSim sim = dem::build_drum(p);
   dem::System& sys = *sim.system;
-  const std::string toml = drum_to_toml(p);
+  const std::string toml = sim::to_toml(p);
   const analysis::SetupMeta meta = drum_meta(p, toml);
   const double t_end = p.end_time();
   if (o.stop_at && !(*o.stop_at > 0.0))

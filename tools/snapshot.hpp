@@ -19,13 +19,4 @@ void print_contact_resolution(const dem::System& sys);
 /// Setup metadata of the drum for Algorithm 1's drum filter.
 analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml);
 
-/// The drum parameters as TOML (stored in run files; readable by drum_from_toml).
-std::string drum_to_toml(const dem::DrumParams& p);
-
-/// Drum parameters from a setup file's TOML text; absent keys keep the defaults of `base`.
-/// Throws fl::InputError naming `source` (the file), the line and the key of any problem
-/// (unknown key, wrong type, impossible value).
-dem::DrumParams drum_from_toml(const std::string& text, const std::string& source,
-                               const dem::DrumParams& base = dem::DrumParams{});
-
 }  // namespace fl::tools

@@ -4,6 +4,7 @@
 #include "analysis/io/runfile.hpp"
 #include "dem/setups/ledge.hpp"
 #include "heap_frames.hpp"
+#include "sim/setup_io.hpp"
 #include "tools/heap_setup.hpp"
 
 #include <gtest/gtest.h>
@@ -55,7 +56,7 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fl::dem::InclineParams p;  // the paper's geometry
-  const std::string toml = fl::tools::incline_to_toml(p);
+  const std::string toml = fl::sim::to_toml(p);
   const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
   const double d = fl::dem::kLedgeD50;
   fl::analysis::Frame heap = plate_heap(p);  // at the tilt start
@@ -177,7 +178,7 @@ TEST(InclineKpiCli, AnEmptyReceivingBinIsAnErrorNamingTheRunAndPsi3) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fl::dem::InclineParams p;
-  const std::string toml = fl::tools::incline_to_toml(p);
+  const std::string toml = fl::sim::to_toml(p);
   const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
   fl::analysis::Frame heap = plate_heap(p);
   heap.setup = meta;

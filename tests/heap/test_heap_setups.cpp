@@ -3,7 +3,7 @@
 #include "analysis/io/error.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
-#include "tools/heap_setup.hpp"
+#include "sim/setup_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -152,7 +152,7 @@ TEST(HeapSetupFile, LedgeRoundTrip) {
   p.ledge_height = 0.01;
   p.particle_wood.mu_s = 0.45;
   p.seed = 7;
-  const auto q = fl::tools::ledge_from_toml(fl::tools::ledge_to_toml(p), "round-trip");
+  const auto q = fl::sim::ledge_from_toml(fl::sim::to_toml(p), "round-trip");
   EXPECT_DOUBLE_EQ(q.width, 0.0304);
   EXPECT_DOUBLE_EQ(q.ledge_height, 0.01);
   EXPECT_DOUBLE_EQ(q.particle_wood.mu_s, 0.45);
@@ -165,7 +165,7 @@ TEST(HeapSetupFile, InclineRoundTrip) {
   p.periodic_width = 0.01;
   p.segment1_bottom_perspex = true;
   p.tilt_rate_deg = 0.556;
-  const auto q = fl::tools::incline_from_toml(fl::tools::incline_to_toml(p), "round-trip");
+  const auto q = fl::sim::incline_from_toml(fl::sim::to_toml(p), "round-trip");
   EXPECT_DOUBLE_EQ(q.periodic_width, 0.01);
   EXPECT_TRUE(q.segment1_bottom_perspex);
   EXPECT_DOUBLE_EQ(q.tilt_rate_deg, 0.556);
@@ -179,13 +179,13 @@ TEST(HeapSetupFile, ShippedFilesAreTheDefaults) {
     std::ostringstream text;
     text << in.rdbuf();
     if (std::string(name) == "ledge") {
-      const auto p = fl::tools::ledge_from_toml(text.str(), path);
+      const auto p = fl::sim::ledge_from_toml(text.str(), path);
       const fl::dem::LedgeParams d;
-      EXPECT_EQ(fl::tools::ledge_to_toml(p), fl::tools::ledge_to_toml(d));
+      EXPECT_EQ(fl::sim::to_toml(p), fl::sim::to_toml(d));
     } else {
-      const auto p = fl::tools::incline_from_toml(text.str(), path);
+      const auto p = fl::sim::incline_from_toml(text.str(), path);
       const fl::dem::InclineParams d;
-      EXPECT_EQ(fl::tools::incline_to_toml(p), fl::tools::incline_to_toml(d));
+      EXPECT_EQ(fl::sim::to_toml(p), fl::sim::to_toml(d));
     }
   }
 }
@@ -193,7 +193,7 @@ TEST(HeapSetupFile, ShippedFilesAreTheDefaults) {
 TEST(HeapSetupFile, ErrorsNameFileLineAndKey) {
   const std::string text = "[geometry]\nlength = 0.2\nlenght = 0.3\n";
   try {
-    (void)fl::tools::ledge_from_toml(text, "bad.toml");
+    (void)fl::sim::ledge_from_toml(text, "bad.toml");
     FAIL() << "no throw";
   } catch (const fl::InputError& e) {
     const std::string w = e.what();
@@ -201,9 +201,9 @@ TEST(HeapSetupFile, ErrorsNameFileLineAndKey) {
     EXPECT_NE(w.find("geometry.lenght"), std::string::npos) << w;
     EXPECT_NE(w.find('3'), std::string::npos) << w;
   }
-  EXPECT_THROW((void)fl::tools::ledge_from_toml("[protocol]\nhatch_speed = \"fast\"\n", "bad.toml"), fl::InputError);
-  EXPECT_THROW((void)fl::tools::ledge_from_toml("[protocol]\nhatch_speed = -1.0\n", "bad.toml"), fl::InputError);
-  EXPECT_THROW((void)fl::tools::incline_from_toml("[setup]\nkind = \"ledge\"\n", "bad.toml"), fl::InputError);
+  EXPECT_THROW((void)fl::sim::ledge_from_toml("[protocol]\nhatch_speed = \"fast\"\n", "bad.toml"), fl::InputError);
+  EXPECT_THROW((void)fl::sim::ledge_from_toml("[protocol]\nhatch_speed = -1.0\n", "bad.toml"), fl::InputError);
+  EXPECT_THROW((void)fl::sim::incline_from_toml("[setup]\nkind = \"ledge\"\n", "bad.toml"), fl::InputError);
 }
 
 }  // namespace

@@ -1,15 +1,15 @@
 // Setup files: the drum setup round-trips through TOML, the shipped file is the paper's
 // drum, and bad files are reported with file, line and key.
 #include "analysis/io/error.hpp"
-#include "tools/snapshot.hpp"
+#include "sim/setup_io.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-using fl::tools::drum_from_toml;
-using fl::tools::drum_to_toml;
+using fl::sim::drum_from_toml;
+using fl::sim::to_toml;
 
 namespace {
 std::string read(const std::string& path) {
@@ -29,7 +29,7 @@ TEST(SetupFile, DrumParametersRoundTripThroughToml) {
   p.law.rolling = fl::dem::RollingModel::A;
   p.psd.classes = {{1.0, 40.0}, {1.5, 60.0}};
   p.seed = 99;
-  const fl::dem::DrumParams q = drum_from_toml(drum_to_toml(p), "roundtrip.toml");
+  const fl::dem::DrumParams q = drum_from_toml(to_toml(p), "roundtrip.toml");
   EXPECT_EQ(q.diameter, p.diameter);
   EXPECT_EQ(q.rpm, p.rpm);
   EXPECT_EQ(q.particle_particle.mu_s, 0.429);
@@ -39,7 +39,7 @@ TEST(SetupFile, DrumParametersRoundTripThroughToml) {
   ASSERT_EQ(q.psd.classes.size(), 2u);
   EXPECT_EQ(q.psd.classes[1].scale, 1.5);
   EXPECT_EQ(q.seed, 99u);
-  EXPECT_EQ(drum_to_toml(q), drum_to_toml(p));
+  EXPECT_EQ(to_toml(q), to_toml(p));
 }
 
 TEST(SetupFile, ShippedDrumFileIsThePapersDrum) {
