@@ -12,6 +12,7 @@
 #include "sim/driver.hpp"
 #include "sim/incline_run.hpp"
 #include "sim/ledge_run.hpp"
+#include "sim/setup_io.hpp"
 #include "tools/checkpoint.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
@@ -119,7 +120,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
-  if (!o.setup_file.empty()) p = ledge_from_toml(read_setup_file(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = sim::ledge_from_toml(sim::read_text_file(o.setup_file), o.setup_file, p);
   if (o.width_over_d50) {
     // Table A.1: the mass (and the rate, for a ~1 s fill) scale with the width.
     const double w = *o.width_over_d50 * dem::kLedgeD50;
@@ -192,13 +193,13 @@ std::optional<Checkpoint> load_resume(const std::string& out, const RunControl& 
 
 int run_ledge(const LedgeOptions& o) {
   const std::optional<Checkpoint> resume = load_resume(o.out, o.control);
-  dem::LedgeParams p = resume
-                           ? ledge_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
-                           : ledge_params(o);
+  dem::LedgeParams p =
+      resume ? sim::ledge_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
+             : ledge_params(o);
   p.threads = o.threads;
   sim::DriverOptions d =
       driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time), "ledge");
-  d.setup_toml = ledge_to_toml(p);
+  d.setup_toml = sim::to_toml(p);
   d.meta = ledge_meta(p, d.setup_toml);
   sim::LedgeRun run(p);
   const dem::System& sys = run.system();
@@ -277,7 +278,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   } else if (o.protocol != "paper") {
     throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
   }
-  if (!o.setup_file.empty()) p = incline_from_toml(read_setup_file(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = sim::incline_from_toml(sim::read_text_file(o.setup_file), o.setup_file, p);
   if (o.rate) p.tilt_rate_deg = *o.rate;
   if (o.periodic_width) {
     // The slice holds the bin's mass per width (fill rate scaled alike).
@@ -335,12 +336,12 @@ void print_incline_summary(sim::InclineRun& run, const dem::System& sys, const s
 int run_incline(const InclineOptions& o) {
   const std::optional<Checkpoint> resume = load_resume(o.out, o.control);
   dem::InclineParams p =
-      resume ? incline_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
+      resume ? sim::incline_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
              : incline_params(o);
   p.threads = o.threads;
   sim::DriverOptions d =
       driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time()), "incline");
-  d.setup_toml = incline_to_toml(p);
+  d.setup_toml = sim::to_toml(p);
   d.meta = incline_meta(p, d.setup_toml);
   sim::InclineRun run(p);
   const dem::System& sys = run.system();
@@ -390,7 +391,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
   for (const std::string& path : o.runs) {
     const analysis::Frame f = last_frame(path);
     if (f.setup.kind != "ledge") throw InputError(path, 0, "/setup/kind", "is not a ledge run", f.setup.kind);
-    const dem::LedgeParams p = ledge_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
+    const dem::LedgeParams p = sim::ledge_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
     analysis::SurfaceOptions so;
     so.axis = 1;
     so.lo = o.window_lo * p.ledge_position();
@@ -492,7 +493,7 @@ InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
     any = true;
     if (!p) {
       if (f.setup.kind != "incline") throw InputError(path, 0, "/setup/kind", "is not an incline run", f.setup.kind);
-      p = incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
+      p = sim::incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
     }
     // The frame written at the tilt start (the first step at or after it) gives Psi_1.
     if (f.time <= p->tilt_start() + 1e-3) {

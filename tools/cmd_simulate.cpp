@@ -4,6 +4,7 @@
 #include "dem/setups/drum.hpp"
 #include "sim/driver.hpp"
 #include "sim/drum_run.hpp"
+#include "sim/setup_io.hpp"
 #include "tools/checkpoint.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
@@ -70,7 +71,7 @@ dem::DrumParams drum_protocol(const std::string& name) {
 }
 
 dem::DrumParams drum_params_from_text(const std::string& toml, const std::string& source) {
-  return drum_from_toml(toml, source, dem::DrumParams{});
+  return sim::drum_from_toml(toml, source, dem::DrumParams{});
 }
 
 /// A bed fixes how it was made (PSD, fill, settling, seed, geometry): the run takes those from
@@ -107,7 +108,7 @@ dem::DrumParams drum_params(SimulateOptions& o, const std::optional<Checkpoint>&
                             const std::optional<Checkpoint>& bed) {
   if (resume) return drum_params_from_text(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml");
   dem::DrumParams p = drum_protocol(o.protocol);
-  if (!o.setup_file.empty()) p = drum_from_toml(read_setup_file(o.setup_file), o.setup_file, p);
+  if (!o.setup_file.empty()) p = sim::drum_from_toml(sim::read_text_file(o.setup_file), o.setup_file, p);
   if (o.rpm) p.rpm = *o.rpm;
   if (o.fill_mass) p.fill_mass = *o.fill_mass;
   if (o.fill_rate) p.fill_rate = *o.fill_rate;
@@ -187,7 +188,7 @@ int run_drum(const SimulateOptions& options) {
   dem::System& sys = run.system();
   sim::DriverOptions d;
   d.out = o.out;
-  d.setup_toml = drum_to_toml(p);
+  d.setup_toml = sim::to_toml(p);
   d.meta = drum_meta(p, d.setup_toml);
   d.frame_interval = o.frame_interval;
   d.first_frame = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
