@@ -5,6 +5,7 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
 #include "analysis/io/runfile.hpp"
+#include "analysis/kpi/heap.hpp"
 #include "analysis/kpi/measured.hpp"
 #include "analysis/kpi/stats.hpp"
 #include "dem/setups/incline.hpp"
@@ -390,53 +391,27 @@ int run_incline(const InclineOptions& o) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// kpi ledge / kpi incline
+// kpi ledge / kpi incline: options and printing; the KPIs are fl::kpi (analysis/kpi/heap.hpp).
 
 struct LedgeKpiOptions {
   std::vector<std::string> runs;
-  double window_lo = 0.1, window_hi = 0.9;  ///< fractions of the retained length (back plate to ledge)
-  std::optional<double> bin_width;
-  double max_speed = std::numeric_limits<double>::infinity();
+  kpi::LedgeKpiOptions opt;
   std::string profile_out;
   std::vector<std::string> compare;
 };
 
-/// The last frame of a run file (the final state) and the setup text.
-analysis::Frame last_frame(const std::string& path) {
-  auto reader = io::open_frames(path);
-  analysis::Frame f, last;
-  bool any = false;
-  while (reader->next(f)) {
-    last = f;
-    any = true;
-  }
-  if (!any) throw InputError(path, 0, "frames", "the run file holds no frame");
-  return last;
-}
-
 int kpi_ledge(const LedgeKpiOptions& o) {
   std::vector<double> angles;
-  std::string profiles = "run,s_m,top_m,fit_m\n";
+  std::string profiles = kpi::kLedgeProfileHeader;
   fmt::print("flowlayer kpi ledge: sAoR = atan|slope| of the least-squares line through the heap surface\n");
   for (const std::string& path : o.runs) {
-    const analysis::Frame f = last_frame(path);
-    if (f.setup.kind != "ledge") throw InputError(path, 0, "/setup/kind", "is not a ledge run", f.setup.kind);
-    const dem::LedgeParams p = ledge_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
-    analysis::SurfaceOptions so;
-    so.axis = 1;
-    so.lo = o.window_lo * p.ledge_position();
-    so.hi = o.window_hi * p.ledge_position();
-    so.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
-    so.z_min = 0.0;
-    so.max_speed = o.max_speed;
-    const analysis::HeapAngle a = analysis::heap_angle(f, so);
-    angles.push_back(a.angle_deg);
+    const kpi::LedgeKpi k = kpi::ledge_kpi(path, o.opt);
+    angles.push_back(k.saor_deg());
     fmt::print(
         "  {}: t = {:.3g} s, {} particles, window y = {:.1f}..{:.1f} mm, {} bins: sAoR = {:.2f} deg (rmse {:.2f} mm)\n",
-        path, f.time, f.size(), so.lo * 1e3, so.hi * 1e3, a.profile.size(), a.angle_deg, a.line.rmse * 1e3);
-    for (std::size_t k = 0; k < a.profile.size(); ++k)
-      profiles += fmt::format("{},{:.6g},{:.6g},{:.6g}\n", path, a.profile.s[k], a.profile.z[k],
-                              a.line.intercept + a.line.slope * a.profile.s[k]);
+        path, k.time, k.particles, k.window.lo * 1e3, k.window.hi * 1e3, k.fit.profile.size(), k.saor_deg(),
+        k.fit.line.rmse * 1e3);
+    profiles += kpi::ledge_profile_rows(path, k);
   }
   const analysis::HeapMeanCI m = analysis::mean_ci95(angles);
   fmt::print("  sAoR   {}\n", ci_text(m));
@@ -447,158 +422,20 @@ int kpi_ledge(const LedgeKpiOptions& o) {
 
 struct InclineKpiOptions {
   std::vector<std::string> runs;
-  double psi3_fraction = 0.6;
-  std::optional<double> bin_width;
-  double initiation_fraction = 0.005, collapse_rate_fraction = 0.5;
+  kpi::InclineKpiOptions opt;
   std::string profile_out;
   std::vector<std::string> compare;
 };
 
-struct InclineKpis {
-  double psi1 = 0.0, psi3 = 0.0;
-  analysis::DischargeAngles discharge;
-  double rate = 0.0;
-  std::string profile_rows;                            ///< --profile-out rows: both surfaces, the fit windows and lines
-  std::optional<analysis::PeakFlanks> psi3_peak;       ///< the Psi_3 window's surface is a tent
-  std::optional<analysis::FallingFlank> psi3_falling;  ///< its flank from the highest bin on
-  double psi3_peak_fraction = 0.0;                     ///< where that bin lies along the receiving bin (0..1)
-};
-
-/// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: the bins the fit used
-/// (in_fit = 1), and for context the bins of [ctx_lo, ctx_hi] outside the fit window on the
-/// same grid (in_fit = 0), in order along s, each with the fitted line's height there.
-std::string profile_rows(const std::string& run, const char* kpi, const analysis::Frame& frame,
-                         const analysis::SurfaceOptions& fit_options, const analysis::HeapAngle& fit, double ctx_lo,
-                         double ctx_hi) {
-  const double bw = fit_options.bin_width;
-  struct Bin {
-    double s, top;
-    int in_fit;
-  };
-  std::vector<Bin> bins;
-  for (std::size_t k = 0; k < fit.profile.size(); ++k) bins.push_back({fit.profile.s[k], fit.profile.z[k], 1});
-  analysis::SurfaceOptions ctx = fit_options;
-  ctx.lo = fit_options.lo - std::floor((fit_options.lo - ctx_lo) / bw) * bw;  // the fit's grid, from ctx_lo on
-  ctx.hi = ctx_hi;
-  if (ctx.lo < ctx.hi) {
-    const analysis::SurfaceProfile c = analysis::heap_surface(frame, ctx);
-    const double eps = 1e-9 * bw;
-    for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.s[k] + 0.5 * bw <= fit_options.lo + eps || c.s[k] - 0.5 * bw >= fit_options.hi - eps)
-        bins.push_back({c.s[k], c.z[k], 0});
-  }
-  std::sort(bins.begin(), bins.end(), [](const Bin& a, const Bin& b) { return a.s < b.s; });
-  std::string out;
-  for (const Bin& b : bins)
-    out += fmt::format("{},{},{:.6g},{:.9g},{:.9g},{},{:.9g}\n", run, kpi, frame.time, b.s, b.top, b.in_fit,
-                       fit.line.intercept + fit.line.slope * b.s);
-  return out;
-}
-
-/// heap_angle() of one KPI's surface, its errors naming the run file, the KPI and the frame
-/// (e.g. a run stopped before the material reached the receiving bin).
-analysis::HeapAngle surface_angle(const std::string& path, const std::string& kpi, const analysis::Frame& frame,
-                                  const analysis::SurfaceOptions& so) {
-  try {
-    return analysis::heap_angle(frame, so);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path, 0, kpi,
-                     fmt::format("no surface to fit in the frame at t = {:.4g} s, x in [{:.1f}, {:.1f}] mm ({}); did "
-                                 "the run end before the material got there?",
-                                 frame.time, so.lo * 1e3, so.hi * 1e3, e.what()));
-  }
-}
-
-InclineKpis incline_kpis(const std::string& path, const InclineKpiOptions& o) {
-  auto reader = io::open_frames(path);
-  analysis::Frame f, before_tilt, last;
-  bool have_before = false, any = false;
-  std::optional<dem::InclineParams> p;
-  // Discharge history: the mass past the gate (surface-frame x), per frame from the tilt start.
-  std::vector<double> ht, hm;
-  std::optional<double> gate;
-  InclineKpis k;
-  double total = 0.0;
-  while (reader->next(f)) {
-    any = true;
-    if (!p) {
-      if (f.setup.kind != "incline") throw InputError(path, 0, "/setup/kind", "is not an incline run", f.setup.kind);
-      p = incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)");
-    }
-    // The frame written at the tilt start (the first step at or after it) gives Psi_1.
-    if (f.time <= p->tilt_start() + 1e-3) {
-      before_tilt = f;
-      have_before = true;
-    }
-    if (f.time >= p->tilt_start() - 1e-9 && have_before) {
-      if (!gate) {
-        // Psi_1 from the frame at the tilt start; the gate is two D50 past its heap's toe.
-        analysis::SurfaceOptions so;
-        so.axis = 0;
-        so.lo = -p->bin_length;
-        so.hi = p->x_end();
-        so.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
-        so.z_min = 0.0;
-        const analysis::SurfaceProfile prof = analysis::heap_surface(before_tilt, so);
-        const auto win = analysis::full_heap_window(prof, 0.0, 2.0 * dem::kLedgeD50, dem::kLedgeD50);
-        analysis::SurfaceOptions s1 = so;
-        s1.lo = win.first;
-        s1.hi = win.second + 0.5 * so.bin_width;
-        const analysis::HeapAngle a1 = surface_angle(path, "Psi_1 (the heap at the tilt start)", before_tilt, s1);
-        k.psi1 = a1.angle_deg;
-        k.profile_rows += profile_rows(path, "psi1", before_tilt, s1, a1, so.lo, so.hi);
-        gate = win.second + 2.0 * dem::kLedgeD50;
-        for (std::size_t i = 0; i < before_tilt.size(); ++i) total += before_tilt.mass[static_cast<Eigen::Index>(i)];
-      }
-      double m = 0.0;
-      for (std::size_t i = 0; i < f.size(); ++i) {
-        const auto r = static_cast<Eigen::Index>(i);
-        const dem::Vec3 x(f.position(r, 0), f.position(r, 1), f.position(r, 2));
-        if (dem::to_surface_frame(*p, x, f.time).x() > *gate) m += f.mass[r];
-      }
-      if (ht.empty() || f.time > ht.back()) {
-        ht.push_back(f.time);
-        hm.push_back(m);
-      }
-    }
-    last = f;
-  }
-  if (!any || !p) throw InputError(path, 0, "frames", "the run file holds no frame");
-  if (!have_before || !gate) throw InputError(path, 0, "frames", "no frame at the tilt start (Psi_1)");
-  analysis::SurfaceOptions s3;
-  s3.axis = 0;
-  const auto w3 = analysis::central_window(p->receiver_x0(), p->receiver_x1(), o.psi3_fraction);
-  s3.lo = w3.first;
-  s3.hi = w3.second;
-  s3.bin_width = o.bin_width.value_or(2.0 * dem::kLedgeD50);
-  s3.z_min = p->receiver_floor();
-  s3.z_max = -p->receiver_drop + 0.05;
-  const analysis::HeapAngle a3 = surface_angle(
-      path, "Psi_3 (the receiving bin's central " + fmt::format("{:.0f}", 100.0 * o.psi3_fraction) + " %)", last, s3);
-  k.psi3 = a3.angle_deg;
-  k.psi3_peak = analysis::interior_peak(a3.profile, dem::kLedgeD50);
-  k.psi3_falling = analysis::falling_flank(a3.profile);
-  if (k.psi3_falling)
-    k.psi3_peak_fraction = (k.psi3_falling->peak_s - p->receiver_x0()) / (p->receiver_x1() - p->receiver_x0());
-  k.profile_rows += profile_rows(path, "psi3", last, s3, a3, p->receiver_x0(), p->receiver_x1());
-  analysis::DischargeOptions d;
-  d.total_mass = total;
-  d.initiation_fraction = o.initiation_fraction;
-  d.collapse_rate_fraction = o.collapse_rate_fraction;
-  k.discharge = analysis::discharge_angles(ht, hm, p->tilt_start(), p->tilt_rate_deg, p->tilt_end(), d);
-  k.rate = p->tilt_rate_deg;
-  return k;
-}
-
 int kpi_incline(const InclineKpiOptions& o) {
   std::vector<double> psi1, psi3, psi2, psimax, rates;
-  std::string profiles = "run,kpi,time_s,s_m,top_m,in_fit,fit_m\n";
+  std::string profiles = kpi::kInclineProfileHeader;
   fmt::print(
       "flowlayer kpi incline: Psi_1 (full heap at the tilt start), Psi_3 (central {:.0f} % of the receiving "
       "bin, final frame), Psi_2 / Psi_max from the discharge history (not for validation)\n",
-      100.0 * o.psi3_fraction);
+      100.0 * o.opt.psi3_fraction);
   for (const std::string& path : o.runs) {
-    const InclineKpis k = incline_kpis(path, o);
+    const kpi::InclineKpi k = kpi::incline_kpi(path, o.opt);
     profiles += k.profile_rows;
     psi1.push_back(k.psi1);
     psi3.push_back(k.psi3);
@@ -696,20 +533,21 @@ void register_heap_commands(CLI::App& app) {
     auto o = std::make_shared<LedgeKpiOptions>();
     CLI::App* c = kpi->add_subcommand("ledge", "Static angle of repose of ledge runs (mean +- 95 % CI)");
     c->add_option("runs", o->runs, "Ledge run files (repetitions); the last frame of each is used")->required();
-    c->add_option("--window-lo", o->window_lo, "Fit window start, fraction of back plate -> ledge")
+    c->add_option("--window-lo", o->opt.window_lo, "Fit window start, fraction of back plate -> ledge")
         ->capture_default_str();
-    c->add_option("--window-hi", o->window_hi, "Fit window end, fraction of back plate -> ledge")
+    c->add_option("--window-hi", o->opt.window_hi, "Fit window end, fraction of back plate -> ledge")
         ->capture_default_str();
-    c->add_option("--bin-width", o->bin_width, "Surface bin width [m] (default 2 D50 = 3.04 mm)");
-    c->add_option("--max-speed", o->max_speed, "Ignore particles faster than this [m/s]");
+    c->add_option("--bin-width", o->opt.bin_width, "Surface bin width [m] (default 2 D50 = 3.04 mm)");
+    c->add_option("--max-speed", o->opt.max_speed, "Ignore particles faster than this [m/s]");
     c->add_option("--profile-out", o->profile_out, "CSV of the surface bins and the fitted line");
     c->add_option("--compare", o->compare,
                   "Measured/reference TOML(s), e.g. datasets/measured/table1_ledge_drum.toml "
                   "datasets/measured/reference_paper_simulations.toml");
     c->callback([o]() {
-      if (!(o->window_lo >= 0.0 && o->window_lo < o->window_hi && o->window_hi <= 1.0))
+      const kpi::LedgeKpiOptions& k = o->opt;
+      if (!(k.window_lo >= 0.0 && k.window_lo < k.window_hi && k.window_hi <= 1.0))
         throw InputError("command line", 0, "--window-lo/--window-hi", "need 0 <= lo < hi <= 1",
-                         std::to_string(o->window_lo) + ", " + std::to_string(o->window_hi));
+                         std::to_string(k.window_lo) + ", " + std::to_string(k.window_hi));
       kpi_ledge(*o);
     });
   }
@@ -717,13 +555,13 @@ void register_heap_commands(CLI::App& app) {
     auto o = std::make_shared<InclineKpiOptions>();
     CLI::App* c = kpi->add_subcommand("incline", "Psi_1, Psi_3 (and Psi_2, Psi_max) of inclined-surface runs");
     c->add_option("runs", o->runs, "Incline run files (repetitions)")->required();
-    c->add_option("--psi3-fraction", o->psi3_fraction, "Central fraction of the receiving bin for Psi_3")
+    c->add_option("--psi3-fraction", o->opt.psi3_fraction, "Central fraction of the receiving bin for Psi_3")
         ->capture_default_str();
-    c->add_option("--bin-width", o->bin_width, "Surface bin width [m] (default 3.04 mm)");
-    c->add_option("--initiation-fraction", o->initiation_fraction,
+    c->add_option("--bin-width", o->opt.bin_width, "Surface bin width [m] (default 3.04 mm)");
+    c->add_option("--initiation-fraction", o->opt.initiation_fraction,
                   "Psi_2: passed mass fraction that marks flow initiation")
         ->capture_default_str();
-    c->add_option("--collapse-rate-fraction", o->collapse_rate_fraction,
+    c->add_option("--collapse-rate-fraction", o->opt.collapse_rate_fraction,
                   "Psi_max: fraction of the peak discharge rate that marks the collapse")
         ->capture_default_str();
     c->add_option("--profile-out", o->profile_out,

@@ -1,4 +1,5 @@
-# KPI library: the GranuDrum-style drum KPIs (cohesive index, dynamic angle, free surface),
+# KPI library: the GranuDrum-style drum KPIs (cohesive index, dynamic angle, free surface), the
+# heap KPIs of the ledge and inclined surface tests (sAoR, Psi_1, Psi_3, discharge history),
 # statistics (mean +- 95 % CI with Student t, relative error, CI checks), the measured-data
 # loader (datasets/measured/) and the gnuplot driver used by `flowlayer plot`.
 # Boost.Math (header-only, Debian libboost-dev) gives the Student-t quantile.
@@ -15,9 +16,10 @@ add_library(flowlayer_kpi
   fit.cpp
   csv_table.cpp
   plot.cpp
+  heap.cpp
 )
 target_include_directories(flowlayer_kpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(flowlayer_kpi SYSTEM PRIVATE ${FLOWLAYER_BOOST_MATH_INCLUDE})
 target_link_libraries(flowlayer_kpi
-  PUBLIC flowlayer_frame
-  PRIVATE flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
+  PUBLIC flowlayer_frame flowlayer_analysis flowlayer_dem
+  PRIVATE flowlayer_io flowlayer_sim tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)

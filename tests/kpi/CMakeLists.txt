@@ -7,6 +7,7 @@ add_executable(test_kpi
   test_measured.cpp
   test_plot.cpp
   test_cli_kpi.cpp
+  test_heap_kpi.cpp
 )
 target_link_libraries(test_kpi PRIVATE flowlayer_kpi flowlayer_io GTest::gtest_main flowlayer_warnings)
 target_compile_definitions(test_kpi PRIVATE
