@@ -1,7 +1,6 @@
 #include "analysis/heap.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -191,32 +190,6 @@ DischargeAngles discharge_angles(std::span<const double> t, std::span<const doub
     }
   }
   return a;
-}
-
-double student_t975(std::size_t dof) {
-  static constexpr std::array<double, 30> kT{12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                             2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                             2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof < 1) bad("Student t needs dof >= 1", 0.0);
-  if (dof <= kT.size()) return kT[dof - 1];
-  return dof <= 60 ? 2.000 + (2.042 - 2.000) * (60.0 - static_cast<double>(dof)) / 30.0 : 1.960;
-}
-
-HeapMeanCI mean_ci95(std::span<const double> v) {
-  if (v.empty()) bad("mean: no values", 0.0);
-  HeapMeanCI r;
-  r.n = v.size();
-  for (double x : v) {
-    if (!std::isfinite(x)) bad("mean: non-finite value", x);
-    r.mean += x;
-  }
-  r.mean /= static_cast<double>(r.n);
-  if (r.n < 2) return r;
-  double ss = 0.0;
-  for (double x : v) ss += (x - r.mean) * (x - r.mean);
-  r.sd = std::sqrt(ss / static_cast<double>(r.n - 1));
-  r.half_width = student_t975(r.n - 1) * r.sd / std::sqrt(static_cast<double>(r.n));
-  return r;
 }
 
 }  // namespace fl::analysis

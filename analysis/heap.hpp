@@ -2,8 +2,9 @@
 // Tables 1, 2, 11, 12): the static angle of repose as the slope of the least-squares (least
 // RMSE) line through the material-air surface of the projected heap, as the experiments' image
 // analysis does; Psi_1 over the full heap width; Psi_3 over the central 60 % of the receiving
-// bin; Psi_2 (flow initiation) and Psi_max (collapse) from the discharge history; mean +- 95 %
-// CI over repetitions. Conventions and every open choice: doc/heap.md.
+// bin; Psi_2 (flow initiation) and Psi_max (collapse) from the discharge history. The KPIs of
+// whole runs, and their mean +- 95 % CI over repetitions, are fl::kpi (analysis/kpi/heap.hpp,
+// stats.hpp). Conventions and every open choice: doc/heap.md.
 //
 // The surface: particles are projected onto the vertical plane spanned by `axis` (0 = x, 1 = y)
 // and z; along `axis` the window is cut into bins of `bin_width`, and in each bin the surface
@@ -120,17 +121,5 @@ struct DischargeAngles {
 /// times or total_mass <= 0.
 DischargeAngles discharge_angles(std::span<const double> t, std::span<const double> passed_mass, double tilt_start,
                                  double tilt_rate_deg, double tilt_end, const DischargeOptions& options);
-
-/// Mean +- the half-width of the 95 % Student-t confidence interval (n - 1 dof); half_width is
-/// absent for one value. (Own table of t_{0.975, dof} for dof 1..30, the normal value beyond.)
-struct HeapMeanCI {
-  double mean = 0.0;
-  std::optional<double> half_width;
-  double sd = 0.0;
-  std::size_t n = 0;
-};
-HeapMeanCI mean_ci95(std::span<const double> values);
-/// t_{0.975, dof}: 12.706 (1), 4.303 (2), 3.182 (3), 2.776 (4), ... Throws for dof < 1.
-double student_t975(std::size_t dof);
 
 }  // namespace fl::analysis

@@ -55,7 +55,7 @@ std::string read_text(const std::string& path) {
 /// this setup and KPI name and whose numeric conditions include `where` (datasets/measured/,
 /// loaded through fl::kpi::load_measured; the paper's numbers are never re-typed here).
 void compare(const std::vector<std::string>& files, const std::string& setup, const std::string& name,
-             const std::map<std::string, double>& where, const analysis::HeapMeanCI& sim) {
+             const std::map<std::string, double>& where, const kpi::MeanCI& sim) {
   for (const std::string& file : files) {
     const kpi::MeasuredData data = kpi::load_measured(file);
     int matched = 0;
@@ -76,7 +76,7 @@ void compare(const std::vector<std::string>& files, const std::string& setup, co
   }
 }
 
-std::string ci_text(const analysis::HeapMeanCI& m) {
+std::string ci_text(const kpi::MeanCI& m) {
   return m.half_width ? fmt::format("{:.2f} +- {:.2f} deg (n = {})", m.mean, *m.half_width, m.n)
                       : fmt::format("{:.2f} deg (n = 1, no CI)", m.mean);
 }
@@ -413,7 +413,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
         k.fit.line.rmse * 1e3);
     profiles += kpi::ledge_profile_rows(path, k);
   }
-  const analysis::HeapMeanCI m = analysis::mean_ci95(angles);
+  const kpi::MeanCI m = kpi::mean_ci(angles);
   fmt::print("  sAoR   {}\n", ci_text(m));
   compare(o.compare, "ledge", "sAoR", {}, m);
   if (!o.profile_out.empty()) write_file_atomic(o.profile_out, profiles, "--profile-out");
@@ -460,11 +460,11 @@ int kpi_incline(const InclineKpiOptions& o) {
           pk.peak_s * 1e3, pk.low_side_deg, pk.high_side_deg);
     }
   }
-  const auto m1 = analysis::mean_ci95(psi1), m3 = analysis::mean_ci95(psi3);
+  const auto m1 = kpi::mean_ci(psi1), m3 = kpi::mean_ci(psi3);
   fmt::print("  Psi_1   {}\n", ci_text(m1));
   fmt::print("  Psi_3   {}\n", ci_text(m3));
-  if (!psi2.empty()) fmt::print("  Psi_2   {}\n", ci_text(analysis::mean_ci95(psi2)));
-  if (!psimax.empty()) fmt::print("  Psi_max {}\n", ci_text(analysis::mean_ci95(psimax)));
+  if (!psi2.empty()) fmt::print("  Psi_2   {}\n", ci_text(kpi::mean_ci(psi2)));
+  if (!psimax.empty()) fmt::print("  Psi_max {}\n", ci_text(kpi::mean_ci(psimax)));
   const std::map<std::string, double> where{{"tilt_rate_deg_s", rates.front()}};
   for (double r : rates)
     if (std::abs(r - rates.front()) > 1e-9)

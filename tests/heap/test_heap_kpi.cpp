@@ -231,18 +231,4 @@ TEST(DischargeAngles, FromAKnownHistory) {
   EXPECT_FALSE(none.psi_max_deg);
 }
 
-TEST(HeapMeanCI, StudentTInterval) {
-  // 1, 2, 3: mean 2, sd 1, half width t(0.975, 2) / sqrt(3) = 4.303 / 1.732.
-  const std::vector<double> v{1.0, 2.0, 3.0};
-  const auto m = fl::analysis::mean_ci95(v);
-  EXPECT_DOUBLE_EQ(m.mean, 2.0);
-  EXPECT_NEAR(m.sd, 1.0, 1e-15);
-  ASSERT_TRUE(m.half_width);
-  EXPECT_NEAR(*m.half_width, 4.303 / std::sqrt(3.0), 1e-12);
-  const std::vector<double> one{5.0};
-  EXPECT_FALSE(fl::analysis::mean_ci95(one).half_width);
-  EXPECT_NEAR(fl::analysis::student_t975(4), 2.776, 1e-12);
-  EXPECT_NEAR(fl::analysis::student_t975(1000), 1.960, 1e-12);
-}
-
 }  // namespace

@@ -29,6 +29,18 @@ TEST(StudentT, QuantilesMatchPrintedTables) {
   EXPECT_NEAR(student_t_quantile(0.975, 1e7), 1.960, 5e-4);  // the normal limit
 }
 
+TEST(StudentT, QuantilesMatchSixDigitTables) {
+  // t_{0.975, dof} as six-decimal t tables print it.
+  EXPECT_NEAR(student_t_quantile(0.975, 1), 12.706205, 5e-7);
+  EXPECT_NEAR(student_t_quantile(0.975, 2), 4.302653, 5e-7);
+  EXPECT_NEAR(student_t_quantile(0.975, 3), 3.182446, 5e-7);
+  EXPECT_NEAR(student_t_quantile(0.975, 4), 2.776445, 5e-7);
+  EXPECT_NEAR(student_t_quantile(0.975, 10), 2.228139, 5e-7);
+  // The 95 % CI of 1, 2, 3 (s = 1): 4.302653 / sqrt(3).
+  const auto c = mean_ci(std::vector<double>{1.0, 2.0, 3.0});
+  EXPECT_NEAR(*c.half_width, 4.302653 / std::sqrt(3.0), 5e-7);
+}
+
 TEST(StudentT, InvalidArgumentsThrow) {
   EXPECT_THROW(student_t_quantile(1.0, 3), std::invalid_argument);
   EXPECT_THROW(student_t_quantile(0.975, 0), std::invalid_argument);
