@@ -5,6 +5,7 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
 #include "analysis/io/runfile.hpp"
+#include "analysis/kpi/compare.hpp"
 #include "analysis/kpi/heap.hpp"
 #include "analysis/kpi/measured.hpp"
 #include "analysis/kpi/stats.hpp"
@@ -51,28 +52,29 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-/// Compare a simulated mean (+- CI) with every entry of the measured/reference files that has
+/// Compare simulated means (+- CI) with every entry of the measured/reference files that has
 /// this setup and KPI name and whose numeric conditions include `where` (datasets/measured/,
-/// loaded through fl::kpi::load_measured; the paper's numbers are never re-typed here).
-void compare(const std::vector<std::string>& files, const std::string& setup, const std::string& name,
-             const std::map<std::string, double>& where, const kpi::MeanCI& sim) {
+/// loaded through fl::kpi::load_measured; the paper's numbers are never re-typed here): one
+/// table per file, as every `kpi` verb prints it (analysis/kpi/compare.hpp).
+void compare(const std::vector<std::string>& files, const std::string& setup,
+             const std::vector<std::pair<std::string, kpi::MeanCI>>& sims, const std::map<std::string, double>& where) {
   for (const std::string& file : files) {
     const kpi::MeasuredData data = kpi::load_measured(file);
-    int matched = 0;
-    for (const kpi::MeasuredKpi* k : data.find(name, where)) {
-      if (k->setup != setup) continue;
-      ++matched;
-      const double rel = kpi::relative_error(sim.mean, k->mean);
-      const double rel_ci =
-          kpi::relative_error_ci(sim.mean, sim.half_width.value_or(0.0), k->mean, k->ci95.value_or(0.0));
-      const std::string table = k->attributes.count("table") ? " Table " + k->attributes.at("table") : "";
-      fmt::print("  {:<5} vs {}{} [{}]: {:.2f}{} deg; relative error {:.1f} % ({}), accounting for the CIs {:.1f} %\n",
-                 name, fs::path(file).filename().string(), table, k->condition, k->mean,
-                 k->ci95 ? fmt::format(" +- {:.2f}", *k->ci95) : std::string(), 100.0 * rel,
-                 rel < kpi::kValidationTolerance ? "< 5 %: validated" : ">= 5 %: not validated", 100.0 * rel_ci);
+    std::string out = kpi::comparison_header(file, data);
+    for (const auto& [name, sim] : sims) {
+      int matched = 0;
+      for (const kpi::MeasuredKpi* k : data.find(name, where)) {
+        if (k->setup != setup) continue;
+        ++matched;
+        std::string label = name;
+        if (!k->condition.empty()) label += " " + k->condition;
+        if (k->attributes.count("table")) label += " (Tab. " + k->attributes.at("table") + ")";
+        out += kpi::comparison_row(label, sim, *k);
+      }
+      if (matched == 0)
+        out += kpi::comparison_missing(name, "no " + setup + " entry for these conditions in this file");
     }
-    if (matched == 0)
-      fmt::print("  {:<5} vs {}: no {} entry for these conditions\n", name, fs::path(file).filename().string(), setup);
+    fmt::print("{}", out);
   }
 }
 
@@ -415,7 +417,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
   }
   const kpi::MeanCI m = kpi::mean_ci(angles);
   fmt::print("  sAoR   {}\n", ci_text(m));
-  compare(o.compare, "ledge", "sAoR", {}, m);
+  compare(o.compare, "ledge", {{"sAoR", m}}, {});
   if (!o.profile_out.empty()) write_file_atomic(o.profile_out, profiles, "--profile-out");
   return 0;
 }
@@ -469,8 +471,7 @@ int kpi_incline(const InclineKpiOptions& o) {
   for (double r : rates)
     if (std::abs(r - rates.front()) > 1e-9)
       fmt::print("  note: the runs mix tilting rates; the comparison uses {:.3g} deg/s\n", rates.front());
-  compare(o.compare, "incline", "Psi1", where, m1);
-  compare(o.compare, "incline", "Psi3", where, m3);
+  compare(o.compare, "incline", {{"Psi1", m1}, {"Psi3", m3}}, where);
   if (!o.profile_out.empty()) write_file_atomic(o.profile_out, profiles, "--profile-out");
   return 0;
 }

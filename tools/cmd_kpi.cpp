@@ -3,6 +3,7 @@
 // (gnuplot: layer, quiver, surface). Conventions: doc/kpi.md; plot forms: doc/plots.md.
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
+#include "analysis/kpi/compare.hpp"
 #include "analysis/kpi/drum.hpp"
 #include "analysis/kpi/measured.hpp"
 #include "analysis/kpi/plot.hpp"
@@ -32,10 +33,7 @@ namespace fs = std::filesystem;
 using fl::InputError;
 
 std::string fmt_num(double v, int prec = 4) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, prec) : "undefined"; }
-std::string fmt_ci(double mean, std::optional<double> half, int prec = 4) {
-  if (!half) return fmt_num(mean, prec);
-  return fmt::format("{} ± {}", fmt_num(mean, prec), fmt_num(*half, 2));
-}
+using kpi::format_ci;
 
 // ---------------------------------------------------------------------------------------------
 // kpi drum
@@ -169,20 +167,6 @@ std::string profile_csv(const std::vector<RunResult>& runs) {
   return s;
 }
 
-void compare_line(const std::string& label, const std::vector<double>& sim, const kpi::MeasuredKpi& m) {
-  const auto ci = kpi::mean_ci(sim);
-  const auto ag = kpi::agreement(ci.mean, ci.half_width, m.mean, m.ci95.value_or(0.0));
-  std::string verdict = m.ci95 ? (ag.agrees ? (ag.used_overlap ? "CI overlap" : "within CI")
-                                            : (ag.used_overlap ? "no CI overlap" : "outside CI"))
-                               : "no measured CI";
-  fmt::print("  {:<16} {:>18}   {:>18}   {:>9}   {}{}\n", label, fmt_ci(ci.mean, ci.half_width), fmt_ci(m.mean, m.ci95),
-             fmt::format("{:.1f} %", 100.0 * ag.relative_error), verdict,
-             ag.relative_error < kpi::kValidationTolerance ? "; < 5 %" : "");
-  if (m.uncertain)
-    fmt::print("  {:<16} (the measured entry is marked uncertain: {})\n", "",
-               m.attributes.count("note") ? m.attributes.at("note") : "see the file");
-}
-
 void run_kpi_drum(const KpiArgs& a) {
   std::vector<RunResult> runs;
   if (a.windows < 1) throw InputError(kCmdLine, 0, "--windows", "must be >= 1", std::to_string(a.windows));
@@ -231,28 +215,29 @@ void run_kpi_drum(const KpiArgs& a) {
   if (runs.size() > 1) {
     const auto c = kpi::mean_ci(coi);
     fmt::print("  mean ± 95 % CI over {} repetitions (Student t, n-1 = {}): CoI {}", runs.size(), runs.size() - 1,
-               fmt_ci(c.mean, c.half_width));
+               format_ci(c.mean, c.half_width));
     if (daor.size() > 1) {
       const auto d = kpi::mean_ci(daor);
-      fmt::print(", dAoR {} deg", fmt_ci(d.mean, d.half_width));
+      fmt::print(", dAoR {} deg", format_ci(d.mean, d.half_width));
     }
     fmt::print("\n");
   }
   if (!a.compare.empty()) {
     const auto m = kpi::load_measured(a.compare);
     if (!rpm) throw InputError(kCmdLine, 0, "--rpm", "needed for --compare: the run files give no rpm");
-    fmt::print("compared with {} ({})\n", a.compare, m.provenance());
-    fmt::print("  {:<16} {:>18}   {:>18}   {:>9}   {}\n", "KPI", "simulated", "measured", "rel. err.", "agreement");
+    fmt::print("{}", kpi::comparison_header(a.compare, m));
     const auto mc = m.find("CoI", {{"rpm", *rpm}});
     if (mc.empty()) throw InputError(a.compare, 0, "CoI", fmt::format("no entry for rpm = {}", *rpm));
     if (mc.size() > 1)
       throw InputError(a.compare, mc[1]->line, "CoI", fmt::format("several entries for rpm = {}", *rpm));
-    compare_line(fmt::format("CoI @ {} rpm", fmt_num(*rpm)), coi, *mc.front());
+    fmt::print("{}", kpi::comparison_row(fmt::format("CoI @ {} rpm", fmt_num(*rpm)), kpi::mean_ci(coi), *mc.front()));
     const auto md = m.find("dAoR", {{"rpm", *rpm}});
     if (md.size() == 1 && !daor.empty()) {
-      compare_line(fmt::format("dAoR @ {} rpm", fmt_num(*rpm)), daor, *md.front());
+      fmt::print("{}",
+                 kpi::comparison_row(fmt::format("dAoR @ {} rpm", fmt_num(*rpm)), kpi::mean_ci(daor), *md.front()));
     } else {
-      fmt::print("  {:<16} no measured value in this file (the paper does not use the dAoR as a KPI, §2.2)\n", "dAoR");
+      fmt::print("{}", kpi::comparison_missing(
+                           "dAoR", "no measured value in this file (the paper does not use the dAoR as a KPI, §2.2)"));
     }
   }
   if (!a.profile_out.empty()) write_file_atomic(a.profile_out, profile_csv(runs), "--profile-out");

@@ -17,6 +17,7 @@ add_library(flowlayer_kpi
   csv_table.cpp
   plot.cpp
   heap.cpp
+  compare.cpp
 )
 target_include_directories(flowlayer_kpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(flowlayer_kpi SYSTEM PRIVATE ${FLOWLAYER_BOOST_MATH_INCLUDE})

@@ -3,12 +3,14 @@
 // (values read through the measured-data loader).
 #include "analysis/kpi/stats.hpp"
 
+#include "analysis/kpi/compare.hpp"
 #include "analysis/kpi/measured.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace fl::kpi {
@@ -117,6 +119,37 @@ TEST(Agreement, WithinAndOverlapRules) {
   EXPECT_TRUE(g.agrees);
   EXPECT_FALSE(g.used_overlap);
   EXPECT_THROW(relative_error(1.0, 0.0), std::invalid_argument);
+}
+
+TEST(ComparisonTable, RowsCarryThePapersCriteria) {
+  MeasuredKpi m;  // the measured sAoR of Table 1: 34.93 +- 0.31 deg
+  m.mean = 34.93;
+  m.ci95 = 0.31;
+  // 35.0 +- 0.5 overlaps [34.62, 35.24]; |35 - 34.93| / 34.93 = 0.2 %.
+  MeanCI sim;
+  sim.mean = 35.0;
+  sim.half_width = 0.5;
+  std::string row = comparison_row("sAoR", sim, m);
+  EXPECT_NE(row.find("35 ± 0.5"), std::string::npos) << row;
+  EXPECT_NE(row.find("34.93 ± 0.31"), std::string::npos) << row;
+  EXPECT_NE(row.find("0.2 %"), std::string::npos) << row;
+  EXPECT_NE(row.find("CI overlap; < 5 %"), std::string::npos) << row;
+  // 40 without a CI lies outside it: 5.07 / 34.93 = 14.5 %; from the interval's end 35.24,
+  // 4.76 / 35.24 = 13.5 %.
+  sim.mean = 40.0;
+  sim.half_width.reset();
+  row = comparison_row("sAoR", sim, m);
+  EXPECT_NE(row.find("14.5 %"), std::string::npos) << row;
+  EXPECT_NE(row.find("13.5 %"), std::string::npos) << row;
+  EXPECT_NE(row.find("outside CI"), std::string::npos) << row;
+  EXPECT_EQ(row.find("< 5 %"), std::string::npos) << row;
+  // No measured CI: said so.
+  m.ci95.reset();
+  EXPECT_NE(comparison_row("sAoR", sim, m).find("no measured CI"), std::string::npos);
+  // An uncertain entry adds its note.
+  m.uncertain = true;
+  m.attributes["note"] = "garbled";
+  EXPECT_NE(comparison_row("sAoR", sim, m).find("uncertain: garbled"), std::string::npos);
 }
 
 }  // namespace
