@@ -8,7 +8,7 @@ add_library(flowlayer_sim
   checkpoint.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io
+target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 
 add_executable(flowlayer

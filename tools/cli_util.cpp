@@ -23,6 +23,14 @@ double parse_number(const std::string& text, const std::string& option) {
   return v;
 }
 
+std::vector<analysis::Interval> parse_interval_list(const std::string& text, const std::string& option) {
+  try {
+    return analysis::parse_intervals(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(kCmdLine, 0, option, e.what(), text);
+  }
+}
+
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option) {
   namespace fs = std::filesystem;
   const std::string partial = path + ".partial";

@@ -1,7 +1,11 @@
-// flowlayer CLI — small helpers shared by the verbs: option-value parsing and atomic writes.
+// flowlayer CLI — small helpers shared by the verbs: option-value parsing (numbers, interval
+// lists) and atomic writes.
 #pragma once
 
+#include "analysis/layer.hpp"
+
 #include <string>
+#include <vector>
 
 namespace fl::tools {
 
@@ -10,6 +14,11 @@ inline constexpr const char* kCmdLine = "command line";
 
 /// A finite number from an option's text; fl::InputError naming the option and the text.
 double parse_number(const std::string& text, const std::string& option);
+
+/// Normalised-speed intervals from an option's text: "all" or "0.1-1.0,0.3-0.7"
+/// (analysis::parse_intervals, 0 <= a < b <= 1); fl::InputError naming the option and the text.
+/// Every verb that takes intervals (layer, sweep, regime, quiver, plot layer) parses them here.
+std::vector<analysis::Interval> parse_interval_list(const std::string& text, const std::string& option);
 
 /// Write `text` to PATH.partial and rename it onto PATH, so PATH is either the old file or the
 /// complete new one. fl::InputError naming the option if it cannot be opened.

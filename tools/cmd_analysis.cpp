@@ -242,14 +242,6 @@ fa::LayerOptions layer_options(const Common& o) {
   return lo;
 }
 
-std::vector<fa::Interval> intervals_of(const std::string& text, const char* option) {
-  try {
-    return fa::parse_intervals(text);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(kCmdLine, 0, option, e.what(), text);
-  }
-}
-
 io::ReadOptions read_options(const Common& o) {
   io::ReadOptions r;
   r.format = io::parse_format(o.format);
@@ -401,7 +393,7 @@ void run_layer(const Common& o, const std::string& profile_path) {
   const fa::LayerOptions lo0 = layer_options(o);
   fa::LayerOptions lo = lo0;
   lo.keep_profiles = !profile_path.empty();
-  const auto ivs = intervals_of(o.intervals, "--intervals");
+  const auto ivs = parse_interval_list(o.intervals, "--intervals");
   fa::LayerAnalysis an(lo);
   Output out(o.out);
   std::unique_ptr<Output> prof;
@@ -480,7 +472,7 @@ void run_layer(const Common& o, const std::string& profile_path) {
 
 void run_sweep(const Common& o) {
   const fa::LayerOptions lo = layer_options(o);
-  const auto ivs = intervals_of(o.intervals, "--intervals");
+  const auto ivs = parse_interval_list(o.intervals, "--intervals");
   fa::LayerAnalysis an(lo);
   fa::SweepAccumulator acc(ivs);
   Output out(o.out);
@@ -526,7 +518,7 @@ void run_sweep(const Common& o) {
 void run_quiver(const Common& o, const std::string& interval, std::optional<long> frame_index,
                 std::optional<double> time) {
   const fa::LayerOptions lo = layer_options(o);
-  const auto ivs = intervals_of(interval, "--interval");
+  const auto ivs = parse_interval_list(interval, "--interval");
   if (ivs.size() != 1) throw InputError(kCmdLine, 0, "--interval", "expected one interval a-b", interval);
   if (frame_index && *frame_index < 0) {
     throw InputError(kCmdLine, 0, "--frame", "must be >= 0", std::to_string(*frame_index));

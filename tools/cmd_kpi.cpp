@@ -262,33 +262,12 @@ struct PlotArgs {
   std::optional<double> arrow_scale;
 };
 
-std::vector<std::pair<double, double>> parse_intervals(const std::string& text) {
-  std::vector<std::pair<double, double>> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto end = text.find(',', start);
-    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    // The separating '-' is one not preceded by an exponent marker.
-    std::size_t dash = std::string::npos;
-    for (std::size_t i = 1; i < item.size(); ++i) {
-      if (item[i] == '-' && item[i - 1] != 'e' && item[i - 1] != 'E') {
-        dash = i;
-        break;
-      }
-    }
-    if (dash == std::string::npos) throw InputError(kCmdLine, 0, "--intervals", "expected a-b[,c-d...]", item);
-    out.emplace_back(parse_number(item.substr(0, dash), "--intervals"),
-                     parse_number(item.substr(dash + 1), "--intervals"));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
-
 kpi::PlotOptions plot_options(const PlotArgs& a) {
   kpi::PlotOptions o;
   o.title = a.title;
-  if (!a.intervals.empty()) o.intervals = parse_intervals(a.intervals);
+  if (!a.intervals.empty())
+    for (const analysis::Interval& iv : parse_interval_list(a.intervals, "--intervals"))
+      o.intervals.emplace_back(iv.vmin, iv.vmax);
   o.arrow_scale = a.arrow_scale;
   if (!a.size.empty()) {
     const auto x = a.size.find('x');
