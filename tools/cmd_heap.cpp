@@ -538,7 +538,8 @@ void register_heap_commands(CLI::App& app) {
         ->capture_default_str();
     c->add_option("--window-hi", o->opt.window_hi, "Fit window end, fraction of back plate -> ledge")
         ->capture_default_str();
-    c->add_option("--bin-width", o->opt.bin_width, "Surface bin width [m] (default 2 D50 = 3.04 mm)");
+    c->add_option("--bin-width", o->opt.bin_width,
+                  "Surface bin width [m] (default 2 D50 of the run's PSD: 3.04 mm for Table 4)");
     c->add_option("--max-speed", o->opt.max_speed, "Ignore particles faster than this [m/s]");
     c->add_option("--profile-out", o->profile_out, "CSV of the surface bins and the fitted line");
     c->add_option("--compare", o->compare,
@@ -558,7 +559,8 @@ void register_heap_commands(CLI::App& app) {
     c->add_option("runs", o->runs, "Incline run files (repetitions)")->required();
     c->add_option("--psi3-fraction", o->opt.psi3_fraction, "Central fraction of the receiving bin for Psi_3")
         ->capture_default_str();
-    c->add_option("--bin-width", o->opt.bin_width, "Surface bin width [m] (default 3.04 mm)");
+    c->add_option("--bin-width", o->opt.bin_width,
+                  "Surface bin width [m] (default 2 D50 of the run's PSD: 3.04 mm for Table 4)");
     c->add_option("--initiation-fraction", o->opt.initiation_fraction,
                   "Psi_2: passed mass fraction that marks flow initiation")
         ->capture_default_str();

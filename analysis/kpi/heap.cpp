@@ -66,9 +66,6 @@ double mass_median_diameter(const Psd& psd) {
 
 namespace {
 
-/// D50 the heap KPIs scale with (bins of 2 D50, toe and plateau tolerances, the gate).
-double run_d50(const dem::Psd& psd) { return dem::kLedgeD50 + 0.0 * psd.base_diameter; }
-
 /// CSV rows "run,kpi,time_s,s_m,top_m,in_fit,fit_m" of a surface: the bins the fit used
 /// (in_fit = 1), and for context the bins of [ctx_lo, ctx_hi] outside the fit window on the
 /// same grid (in_fit = 0), in order along s, each with the fitted line's height there.
@@ -123,7 +120,7 @@ LedgeKpi ledge_kpi(const analysis::Frame& f, const dem::LedgeParams& p, const Le
   LedgeKpi k;
   k.time = f.time;
   k.particles = f.size();
-  k.d50 = run_d50(p.psd);
+  k.d50 = mass_median_diameter(p.psd);
   analysis::SurfaceOptions& so = k.window;
   so.axis = 1;
   so.lo = o.window_lo * p.ledge_position();
@@ -163,7 +160,7 @@ std::string ledge_profile_rows(const std::string& run, const LedgeKpi& k) {
 
 InclineKpiAnalysis::InclineKpiAnalysis(const dem::InclineParams& p, const InclineKpiOptions& o, std::string source)
     : p_(p), o_(o), source_(std::move(source)) {
-  k_.d50 = run_d50(p_.psd);
+  k_.d50 = mass_median_diameter(p_.psd);
   k_.rate = p_.tilt_rate_deg;
   bin_ = o_.bin_width.value_or(2.0 * k_.d50);
 }

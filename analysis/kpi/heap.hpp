@@ -1,8 +1,9 @@
 // flowlayer — the heap KPIs of the ledge test (static angle of repose, sAoR) and of the inclined
 // surface test (Psi_1, Psi_3, and Psi_2 / Psi_max from the discharge history): paper §2.2, §3.2,
 // §3.4, Tables 1, 2, 11, 12. From a frame stream or a run file to one result per run (the mean
-// +- CI over runs is kpi::mean_ci). The surface line fits are analysis/heap.hpp; conventions and
-// every open choice: doc/heap.md.
+// +- CI over runs is kpi::mean_ci). Lengths scale with the D50 of the run's own PSD (bins of
+// 2 D50; the toe, plateau and tent tolerances; the gate). The surface line fits are
+// analysis/heap.hpp; conventions and every open choice: doc/heap.md.
 #pragma once
 
 #include "analysis/frame.hpp"

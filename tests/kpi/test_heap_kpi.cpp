@@ -92,6 +92,22 @@ TEST(LedgeKpi, SaorOfAHeapBuiltAtKnownSlopes) {
   EXPECT_NEAR(k.window.bin_width, 5e-3, 0.0);
 }
 
+TEST(HeapKpis, BinsScaleWithTheD50OfTheRunsPsd) {
+  // The paper's PSD: D50 = 1.52128 mm (hand-computed above), bins of 2 D50.
+  const dem::LedgeParams paper;
+  const LedgeKpi a = ledge_kpi(ledge_heap(paper, 1e-3, 35.0), paper, LedgeKpiOptions{});
+  EXPECT_NEAR(a.d50, 1.862e-3 * (0.644 + 0.269 * (50.0 - 16.195) / 52.559), 1e-9);
+  EXPECT_NEAR(a.window.bin_width, 2.0 * a.d50, 1e-15);
+  // A run with 2.5 mm spheres only: D50 = 2.5 mm, bins of 5 mm, the same angle.
+  dem::LedgeParams mono;
+  mono.psd.base_diameter = 2.5e-3;
+  mono.psd.classes = {dem::PsdClass{1.0, 1.0}};
+  const LedgeKpi b = ledge_kpi(ledge_heap(mono, 2.5e-3, 35.0), mono, LedgeKpiOptions{});
+  EXPECT_DOUBLE_EQ(b.d50, 2.5e-3);
+  EXPECT_DOUBLE_EQ(b.window.bin_width, 5e-3);
+  EXPECT_NEAR(b.saor_deg(), 35.0, 3.0 * 2.5e-3 * std::tan(35.0 * kDeg) / (0.8 * mono.ledge_position()) / kDeg);
+}
+
 TEST(LedgeKpi, FromARunFileUsesItsLastFrameAndSetup) {
   const fs::path dir = fs::temp_directory_path() / ("flowlayer_ledge_kpi_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -281,6 +297,32 @@ TEST(InclineKpi, ErrorsNameTheSource) {
       EXPECT_NE(std::string(e.what()).find("Psi_3"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(InclineKpi, BinsScaleWithTheD50OfTheRunsPsd) {
+  // A run with 2.5 mm spheres only: D50 = 2.5 mm, bins of 5 mm; the toe where the top falls
+  // below 2 D50 = 5 mm, at x_t = 55 mm / tan 30 deg, the gate 2 D50 past the last bin before it
+  // (its centre within 1.5 bins of x_t); the angles as built.
+  dem::InclineParams p;
+  p.psd.base_diameter = 2.5e-3;
+  p.psd.classes = {dem::PsdClass{1.0, 1.0}};
+  const double d = 2.5e-3;
+  InclineKpiAnalysis a(p, InclineKpiOptions{}, "mono");
+  analysis::Frame heap = plate_heap(p, d, 30.0);
+  heap.time = p.tilt_start();
+  a.add(heap);
+  analysis::Frame pile = receiver_pile(p, d, 28.0);
+  pile.time = p.tilt_start() + 1.0;
+  a.add(pile);
+  const InclineKpi k = a.finish();
+  EXPECT_DOUBLE_EQ(k.d50, 2.5e-3);
+  EXPECT_DOUBLE_EQ(k.psi1_window.bin_width, 5e-3);
+  EXPECT_DOUBLE_EQ(k.psi3_window.bin_width, 5e-3);
+  const double L1 = (0.06 - 2.0 * d) / std::tan(30.0 * kDeg);
+  EXPECT_NEAR(k.gate, L1 + 2.0 * d, 1.5 * 2.0 * d);
+  EXPECT_NEAR(k.psi1, 30.0, 2.0 * 3.0 * d * std::tan(30.0 * kDeg) / L1 * std::pow(std::cos(30.0 * kDeg), 2) / kDeg);
+  const double L3 = 0.6 * p.receiver_length;
+  EXPECT_NEAR(k.psi3, 28.0, 3.0 * d * std::tan(28.0 * kDeg) / L3 * std::pow(std::cos(28.0 * kDeg), 2) / kDeg);
 }
 
 }  // namespace
