@@ -52,37 +52,6 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-/// Compare simulated means (+- CI) with every entry of the measured/reference files that has
-/// this setup and KPI name and whose numeric conditions include `where` (datasets/measured/,
-/// loaded through fl::kpi::load_measured; the paper's numbers are never re-typed here): one
-/// table per file, as every `kpi` verb prints it (analysis/kpi/compare.hpp).
-void compare(const std::vector<std::string>& files, const std::string& setup,
-             const std::vector<std::pair<std::string, kpi::MeanCI>>& sims, const std::map<std::string, double>& where) {
-  for (const std::string& file : files) {
-    const kpi::MeasuredData data = kpi::load_measured(file);
-    std::string out = kpi::comparison_header(file, data);
-    for (const auto& [name, sim] : sims) {
-      int matched = 0;
-      for (const kpi::MeasuredKpi* k : data.find(name, where)) {
-        if (k->setup != setup) continue;
-        ++matched;
-        std::string label = name;
-        if (!k->condition.empty()) label += " " + k->condition;
-        if (k->attributes.count("table")) label += " (Tab. " + k->attributes.at("table") + ")";
-        out += kpi::comparison_row(label, sim, *k);
-      }
-      if (matched == 0)
-        out += kpi::comparison_missing(name, "no " + setup + " entry for these conditions in this file");
-    }
-    fmt::print("{}", out);
-  }
-}
-
-std::string ci_text(const kpi::MeanCI& m) {
-  return m.half_width ? fmt::format("{:.2f} +- {:.2f} deg (n = {})", m.mean, *m.half_width, m.n)
-                      : fmt::format("{:.2f} deg (n = 1, no CI)", m.mean);
-}
-
 // ---------------------------------------------------------------------------------------------
 // simulate ledge
 
@@ -394,6 +363,37 @@ int run_incline(const InclineOptions& o) {
 
 // ---------------------------------------------------------------------------------------------
 // kpi ledge / kpi incline: options and printing; the KPIs are fl::kpi (analysis/kpi/heap.hpp).
+
+/// Compare simulated means (+- CI) with every entry of the measured/reference files that has
+/// this setup and KPI name and whose numeric conditions include `where` (datasets/measured/,
+/// loaded through fl::kpi::load_measured; the paper's numbers are never re-typed here): one
+/// table per file, as every `kpi` verb prints it (analysis/kpi/compare.hpp).
+void compare(const std::vector<std::string>& files, const std::string& setup,
+             const std::vector<std::pair<std::string, kpi::MeanCI>>& sims, const std::map<std::string, double>& where) {
+  for (const std::string& file : files) {
+    const kpi::MeasuredData data = kpi::load_measured(file);
+    std::string out = kpi::comparison_header(file, data);
+    for (const auto& [name, sim] : sims) {
+      int matched = 0;
+      for (const kpi::MeasuredKpi* k : data.find(name, where)) {
+        if (k->setup != setup) continue;
+        ++matched;
+        std::string label = name;
+        if (!k->condition.empty()) label += " " + k->condition;
+        if (k->attributes.count("table")) label += " (Tab. " + k->attributes.at("table") + ")";
+        out += kpi::comparison_row(label, sim, *k);
+      }
+      if (matched == 0)
+        out += kpi::comparison_missing(name, "no " + setup + " entry for these conditions in this file");
+    }
+    fmt::print("{}", out);
+  }
+}
+
+std::string ci_text(const kpi::MeanCI& m) {
+  return m.half_width ? fmt::format("{:.2f} +- {:.2f} deg (n = {})", m.mean, *m.half_width, m.n)
+                      : fmt::format("{:.2f} deg (n = 1, no CI)", m.mean);
+}
 
 struct LedgeKpiOptions {
   std::vector<std::string> runs;
