@@ -12,7 +12,7 @@ add_library(flowlayer_sim
   ${PROJECT_SOURCE_DIR}/sim/incline_run.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_setup
+target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis flowlayer_setup
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 
 add_executable(flowlayer

@@ -8,7 +8,8 @@ flowlayer_add_gtest(NAME test_kpi PREFIX "kpi." DISCOVERY_TIMEOUT 30
     test_measured.cpp
     test_plot.cpp
     test_cli_kpi.cpp
-  LIBS flowlayer_kpi flowlayer_io)
+    test_heap_kpi.cpp
+  LIBS flowlayer_kpi flowlayer_io flowlayer_sim flowlayer_setup)
 target_compile_definitions(test_kpi PRIVATE
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
   FLOWLAYER_MEASURED="${PROJECT_SOURCE_DIR}/datasets/measured")
