@@ -65,35 +65,7 @@ struct LedgeOptions {
 };
 
 dem::LedgeParams ledge_params(const LedgeOptions& o) {
-  dem::LedgeParams p;
-  // Softer G at the paper's Rayleigh fraction resolves impacts worse (omega_n dt grows as
-  // G^-1/10 at a fixed fraction; doc/dem.md "Contact resolution"), so the softened protocols
-  // take the fraction that keeps the paper protocol's resolution: 40 % x (G/33 MPa)^(1/10).
-  if (o.protocol == "quick") {
-    p.particle.shear_modulus = 3.3e6;  // G / 10: Rayleigh time x sqrt(10)
-    p.timestep_fraction = 0.32;        // 0.4 x 10^(-1/10)
-  } else if (o.protocol == "reduced") {
-    // The affordable protocol of datasets/results/ledge.md: the box scaled by 1/3 (61 x 83 mm),
-    // W/D50 = 5, G / 100 (time step x 10), 0.3 s fill, hatch at 0.5 s, 0.5 s quiet rule. Its
-    // biases (W/D, time step) are measured there; the scale and G biases are not yet.
-    p.length /= 3.0;
-    p.height /= 3.0;
-    p.ledge_height = 0.004;  // > d_max = 3.58 mm (the 8 mm / 3 would be below it)
-    p.width = 5.0 * dem::kLedgeD50;
-    p.fill_mass = 0.289 / 9.0 * (p.width / 0.0152);
-    p.fill_rate = p.fill_mass / 0.3;
-    p.fill_bottom = 0.055;
-    p.particle.shear_modulus = 0.33e6;
-    p.timestep_fraction = 0.25;  // 0.4 x 100^(-1/10); the 40 % of the first runs: ledge.md
-    p.settle_time = 0.2;
-    p.hatch_time = 0.5;
-    p.hatch_travel = 0.05;
-    p.quiet_time = 0.5;
-    p.max_time = 4.0;
-  } else if (o.protocol != "paper") {
-    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
-  }
-  if (!o.setup_file.empty()) p = sim::ledge_from_toml(sim::read_text_file(o.setup_file), o.setup_file, p);
+  dem::LedgeParams p = protocol_params<dem::LedgeParams>(sim::SetupKind::Ledge, o.protocol, o.setup_file);
   if (o.width_over_d50) {
     // Table A.1: the mass (and the rate, for a ~1 s fill) scale with the width.
     const double w = *o.width_over_d50 * dem::kLedgeD50;
@@ -224,34 +196,7 @@ struct InclineOptions {
 };
 
 dem::InclineParams incline_params(const InclineOptions& o) {
-  dem::InclineParams p;
-  // The softened protocols keep the paper protocol's contact resolution (see ledge_params).
-  if (o.protocol == "quick") {
-    p.particle.shear_modulus = 3.3e6;
-    p.timestep_fraction = 0.45;  // 0.6 x 10^(-1/10) = 0.48, as the drum's quick protocol
-  } else if (o.protocol == "reduced") {
-    // The affordable protocol of datasets/results/incline.md: every length scaled by 1/3, a
-    // periodic slice of W/D50 = 5 (7.6 mm) instead of the walled channel, the bin's mass per
-    // width, G / 100; the tilt rate and the final angle as the paper's (the time scale is not
-    // reduced). Its biases are not yet measured against the full version.
-    const double f = 1.0 / 3.0;
-    for (double* v : {&p.bin_length, &p.bin_height, &p.segment1_length, &p.segment2_length, &p.side_wall_height,
-                      &p.receiver_length, &p.receiver_depth, &p.receiver_drop, &p.receiver_offset, &p.pivot_depth})
-      *v *= f;
-    p.periodic_width = 5.0 * dem::kLedgeD50;
-    p.fill_mass = 0.5 * f * f * (p.periodic_width / p.bin_width);
-    p.fill_rate = p.fill_mass / 0.5;
-    p.fill_bottom = 0.045;
-    p.settle_time = 0.5;
-    p.hatch_travel = 0.25;
-    p.hatch_settle = 1.0;
-    p.after_tilt = 2.0;
-    p.particle.shear_modulus = 0.33e6;
-    p.timestep_fraction = 0.38;  // 0.6 x 100^(-1/10): max omega_n dt 0.86 instead of 1.60 (incline.md)
-  } else if (o.protocol != "paper") {
-    throw InputError("command line", 0, "--protocol", "unknown protocol (choose paper, quick or reduced)", o.protocol);
-  }
-  if (!o.setup_file.empty()) p = sim::incline_from_toml(sim::read_text_file(o.setup_file), o.setup_file, p);
+  dem::InclineParams p = protocol_params<dem::InclineParams>(sim::SetupKind::Incline, o.protocol, o.setup_file);
   if (o.rate) p.tilt_rate_deg = *o.rate;
   if (o.periodic_width) {
     // The slice holds the bin's mass per width (fill rate scaled alike).

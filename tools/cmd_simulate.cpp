@@ -47,29 +47,6 @@ struct SimulateOptions {
   std::string save_bed, bed;
 };
 
-/// The protocols the drum runs on. "paper" is Table 7; "quick" is the reduced protocol of the
-/// main job (softer G, faster fill, short settling and rotation) — its bias against the paper
-/// protocol is measured in datasets/results/ (drum work).
-dem::DrumParams drum_protocol(const std::string& name) {
-  dem::DrumParams p;
-  if (name == "paper") return p;
-  if (name == "quick") {
-    p.particle.shear_modulus = 3.3e6;  // G/10: Rayleigh time x sqrt(10)
-    // 45 %, not the paper's 60 %: the Rayleigh time grows as G^-1/2 but impact contact times only
-    // as G^-2/5, so at G/10 the same fraction resolves the stiffest contacts 10^(1/10) = 1.26x
-    // worse; 0.6 x 10^(-1/10) = 0.48. Measured on a 2 g drum over 5 seeds (doc/dem.md, "Contact
-    // resolution"): max omega_n dt 0.78-0.91 at 45 % vs 0.84-0.99 for the paper protocol and
-    // 1.14-3.4 (one ejection) at 60 %.
-    p.timestep_fraction = 0.45;
-    p.fill_rate = 0.11;  // 0.25 s fill
-    p.fill_time = p.fill_mass / p.fill_rate;
-    p.settle_time = 0.25;
-    p.rotation_time = 1.0;
-    return p;
-  }
-  throw InputError("", 0, "--protocol", "unknown protocol (choose paper or quick)", name);
-}
-
 dem::DrumParams drum_params_from_text(const std::string& toml, const std::string& source) {
   return sim::drum_from_toml(toml, source, dem::DrumParams{});
 }
@@ -107,8 +84,7 @@ void adopt_bed(dem::DrumParams& p, const SimulateOptions& o, const dem::DrumPara
 dem::DrumParams drum_params(SimulateOptions& o, const std::optional<Checkpoint>& resume,
                             const std::optional<Checkpoint>& bed) {
   if (resume) return drum_params_from_text(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml");
-  dem::DrumParams p = drum_protocol(o.protocol);
-  if (!o.setup_file.empty()) p = sim::drum_from_toml(sim::read_text_file(o.setup_file), o.setup_file, p);
+  dem::DrumParams p = protocol_params<dem::DrumParams>(sim::SetupKind::Drum, o.protocol, o.setup_file);
   if (o.rpm) p.rpm = *o.rpm;
   if (o.fill_mass) p.fill_mass = *o.fill_mass;
   if (o.fill_rate) p.fill_rate = *o.fill_rate;

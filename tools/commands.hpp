@@ -1,9 +1,13 @@
 // flowlayer CLI — each verb registers itself on the top-level app.
 #pragma once
 
+#include "sim/setup_io.hpp"
+
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <optional>
+#include <string>
 
 namespace fl::tools {
 
@@ -12,6 +16,15 @@ void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, qui
 void register_kpi_commands(CLI::App& app);       // cmd_kpi.cpp: kpi, plot
 /// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after the two above.
 void register_heap_commands(CLI::App& app);
+
+/// The parameters a run starts from: the protocol's setup (the built-in defaults for "paper",
+/// else the overlay datasets/setups/KIND.PROTOCOL.toml), then the --setup-file if given.
+template <class Params>
+Params protocol_params(sim::SetupKind kind, const std::string& protocol, const std::string& setup_file) {
+  std::optional<std::filesystem::path> file;
+  if (!setup_file.empty()) file = setup_file;
+  return sim::resolve_setup(kind, protocol, file).get<Params>();
+}
 
 /// The particle/contact options every `simulate` setup takes (--shear-modulus,
 /// --timestep-fraction, --mu-s, --mu-r): one registration and one way to apply them.
