@@ -1,5 +1,7 @@
-# The setup record (which setup, all of its parameters), its one TOML binding, and the
-# protocols as setup files (datasets/setups/KIND.PROTOCOL.toml).
+# sim/: running setups. flowlayer_setup is the setup record (which setup, all of its
+# parameters), its one TOML binding, and the protocols as setup files
+# (datasets/setups/KIND.PROTOCOL.toml); flowlayer_sim is the one driver with the setups' parts of
+# a run, checkpoints and beds, snapshots, the run files' setup metadata and progress.
 add_library(flowlayer_setup
   setup.cpp
   setup_io.cpp
@@ -8,3 +10,17 @@ target_include_directories(flowlayer_setup PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_setup PUBLIC flowlayer_dem flowlayer_frame
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 target_compile_definitions(flowlayer_setup PRIVATE FLOWLAYER_SETUPS_DIR="${PROJECT_SOURCE_DIR}/datasets/setups")
+
+add_library(flowlayer_sim
+  driver.cpp
+  drum_run.cpp
+  ledge_run.cpp
+  incline_run.cpp
+  checkpoint.cpp
+  snapshot.cpp
+  run_meta.cpp
+  progress.cpp
+)
+target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis flowlayer_setup
+  PRIVATE fmt::fmt flowlayer_warnings)

@@ -2,8 +2,8 @@
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
-#include "tools/progress.hpp"
-#include "tools/snapshot.hpp"
+#include "sim/progress.hpp"
+#include "sim/snapshot.hpp"
 
 #include <fmt/core.h>
 
@@ -54,7 +54,7 @@ void claim_out(const DriverOptions& o) {
   if (!o.overwrite) {
     std::string what = "holds a checkpoint that";
     try {
-      const tools::Checkpoint c = tools::load_checkpoint(ckpt, "checkpoint");
+      const Checkpoint c = load_checkpoint(ckpt, "checkpoint");
       what = fmt::format("holds the checkpoint of an unfinished run (t = {:.4g} s) that", c.system.time);
     } catch (const std::exception&) {
       // unreadable: still another run's file, named as such
@@ -86,7 +86,7 @@ class Loop {
     if (sys_.particles().size() > 0 && due(next_frame_)) write_frame(false);
   }
 
-  void open_resumed(const tools::Checkpoint& c, bool every_given) {
+  void open_resumed(const Checkpoint& c, bool every_given) {
     io::RunFileOptions bound;
     bound.run_id = run_id_;
     bound.expect_setup_text = c.setup_toml;
@@ -103,7 +103,7 @@ class Loop {
 
   DriverResult run(double progress_from) {
     const StopSignals signals;
-    tools::Progress progress("simulate " + o_.verb, run_.end_time(), "s");
+    Progress progress("simulate " + o_.verb, run_.end_time(), "s");
     progress.resume_from(progress_from, sys_.step_count());
     const auto t0 = std::chrono::steady_clock::now();
     DriverResult r;
@@ -113,7 +113,7 @@ class Loop {
       close();
     } else {
       r.signal = g_signal;
-      tools::save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
+      save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
     }
     r.frames = writer_->frames_written();
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -125,7 +125,7 @@ class Loop {
   /// Steps until the loop's own test of an event (`time + dt/2 >= t`) holds, at least 1.
   [[nodiscard]] std::int64_t steps_to(double t) const { return std::max<std::int64_t>(1, sys_.steps_until(t)); }
 
-  DriverResult::End loop(tools::Progress& progress, long long& particle_steps) {
+  DriverResult::End loop(Progress& progress, long long& particle_steps) {
     dem::Factory* factory = run_.factory();
     std::int64_t since_progress = 256;
     const double stop_at = o_.stop_at.value_or(HUGE_VAL);
@@ -159,14 +159,14 @@ class Loop {
     if ((due(next_frame_) || extra) && sys_.particles().size() > 0) write_frame(extra);
     if (due(next_checkpoint_)) {
       next_checkpoint_ += o_.checkpoint_every;
-      tools::save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
+      save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
     }
   }
 
   /// A frame; an extra one (a setup's) leaves the regular schedule where it is.
   void write_frame(bool extra) {
     sys_.check_stable();
-    writer_->append(tools::snapshot(sys_, o_.meta));
+    writer_->append(snapshot(sys_, o_.meta));
     if (!extra) next_frame_ += o_.frame_interval;
     run_.frame_written(extra);
   }
@@ -177,7 +177,7 @@ class Loop {
     if (factory != nullptr && !factory->done())
       throw std::runtime_error(
           "the bed is not complete at the rotation start (filling still running): lengthen --settle");
-    tools::save_checkpoint(o_.bed_out, checkpoint("bed"));
+    save_checkpoint(o_.bed_out, checkpoint("bed"));
     fmt::print("  bed saved: {} ({} particles at t = {:.4g} s)\n", o_.bed_out.string(), sys_.particles().size(),
                sys_.time());
     std::fflush(stdout);
@@ -188,7 +188,7 @@ class Loop {
     maybe_save_bed();
     if (run_.finish() && sys_.particles().size() > 0) {
       sys_.check_stable();
-      writer_->append(tools::snapshot(sys_, o_.meta));
+      writer_->append(snapshot(sys_, o_.meta));
     }
     sys_.check_stable();
     writer_->close();
@@ -196,8 +196,8 @@ class Loop {
     fs::remove(checkpoint_path(o_.out), ec);  // the run is complete: its checkpoint is stale
   }
 
-  [[nodiscard]] tools::Checkpoint checkpoint(const char* kind) const {
-    tools::Checkpoint c;
+  [[nodiscard]] Checkpoint checkpoint(const char* kind) const {
+    Checkpoint c;
     c.kind = kind;
     c.setup_kind = run_.kind();
     c.setup_toml = o_.setup_toml;
@@ -237,7 +237,7 @@ double progress_value(const std::map<std::string, double>& values, const std::st
 fs::path checkpoint_path(const fs::path& out) { return fs::path(out.string() + ".ckpt"); }
 
 DriverResult run_fresh(SetupRun& run, const DriverOptions& options) {
-  Loop loop(run, options, tools::new_run_id());
+  Loop loop(run, options, new_run_id());
   loop.open_fresh();
   return loop.run(run.system().time());
 }
@@ -255,7 +255,7 @@ const char* signal_name(int sig) {
   }
 }
 
-void restore_checkpoint(SetupRun& run, const tools::Checkpoint& c, const fs::path& out) {
+void restore_checkpoint(SetupRun& run, const Checkpoint& c, const fs::path& out) {
   const std::string file = checkpoint_path(out).string();
   if (c.setup_kind != run.kind())
     throw InputError(file, 0, "/setup_kind", "is not a " + run.kind() + " checkpoint", c.setup_kind);
@@ -281,8 +281,7 @@ void restore_checkpoint(SetupRun& run, const tools::Checkpoint& c, const fs::pat
   run.restore_progress(c.setup_progress, file);
 }
 
-DriverResult run_resumed(SetupRun& run, const tools::Checkpoint& ckpt, DriverOptions options,
-                         bool checkpoint_every_given) {
+DriverResult run_resumed(SetupRun& run, const Checkpoint& ckpt, DriverOptions options, bool checkpoint_every_given) {
   options.frame_interval = ckpt.frame_interval;
   if (!checkpoint_every_given) options.checkpoint_every = ckpt.checkpoint_every;
   Loop loop(run, options, ckpt.run_id);

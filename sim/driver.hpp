@@ -11,7 +11,7 @@
 #include "analysis/frame.hpp"
 #include "dem/factory.hpp"
 #include "dem/system.hpp"
-#include "tools/checkpoint.hpp"
+#include "sim/checkpoint.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -100,12 +100,11 @@ DriverResult run_fresh(SetupRun& run, const DriverOptions& options);
 /// Restore the checkpoint `ckpt` of the run file `out` into `run`: system, factory and the
 /// setup's progress. fl::InputError naming OUT.ckpt when it is another setup's or has no run
 /// identity (written before checkpoints were bound to their run).
-void restore_checkpoint(SetupRun& run, const tools::Checkpoint& ckpt, const std::filesystem::path& out);
+void restore_checkpoint(SetupRun& run, const Checkpoint& ckpt, const std::filesystem::path& out);
 
 /// Continue a run restored from `ckpt`: the frames before the checkpoint are kept (its own
 /// OUT.partial only), the frame interval and, unless given, the checkpoint interval come from it.
-DriverResult run_resumed(SetupRun& run, const tools::Checkpoint& ckpt, DriverOptions options,
-                         bool checkpoint_every_given);
+DriverResult run_resumed(SetupRun& run, const Checkpoint& ckpt, DriverOptions options, bool checkpoint_every_given);
 
 /// "SIGINT", "SIGTERM", "SIGHUP": the name of a signal that ends runs.
 const char* signal_name(int sig);

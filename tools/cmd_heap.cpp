@@ -11,17 +11,17 @@
 #include "analysis/kpi/stats.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
+#include "sim/checkpoint.hpp"
 #include "sim/driver.hpp"
 #include "sim/incline_run.hpp"
 #include "sim/ledge_run.hpp"
+#include "sim/progress.hpp"
+#include "sim/run_meta.hpp"
 #include "sim/setup_io.hpp"
-#include "tools/checkpoint.hpp"
+#include "sim/snapshot.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/heap_setup.hpp"
-#include "tools/progress.hpp"
 #include "tools/run_control.hpp"
-#include "tools/snapshot.hpp"
 
 #include <fmt/core.h>
 
@@ -46,7 +46,6 @@ namespace fl::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
 
 // ---------------------------------------------------------------------------------------------
 // simulate ledge
@@ -108,8 +107,8 @@ sim::DriverOptions driver_options(const std::string& out, const RunControl& c, d
 
 /// Run (or resume) a heap setup through the driver; on a stop or a signal, print where the
 /// frames are and the resume command. Returns the exit status, or -1 for a complete run.
-int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<Checkpoint>& resume, const RunControl& c,
-          sim::DriverResult& r) {
+int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<sim::Checkpoint>& resume,
+          const RunControl& c, sim::DriverResult& r) {
   if (resume) {
     sim::restore_checkpoint(run, *resume, d.out);
     fmt::print("  resuming {} at t = {:.4g} s (step {}, {} frames kept)\n", sim::checkpoint_path(d.out).string(),
@@ -131,13 +130,13 @@ int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<C
   return r.exit_code();
 }
 
-std::optional<Checkpoint> load_resume(const std::string& out, const RunControl& c) {
+std::optional<sim::Checkpoint> load_resume(const std::string& out, const RunControl& c) {
   if (!c.resume) return std::nullopt;
-  return load_checkpoint(sim::checkpoint_path(out), "checkpoint");
+  return sim::load_checkpoint(sim::checkpoint_path(out), "checkpoint");
 }
 
 int run_ledge(const LedgeOptions& o) {
-  const std::optional<Checkpoint> resume = load_resume(o.out, o.control);
+  const std::optional<sim::Checkpoint> resume = load_resume(o.out, o.control);
   dem::LedgeParams p =
       resume ? sim::ledge_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
              : ledge_params(o);
@@ -145,7 +144,7 @@ int run_ledge(const LedgeOptions& o) {
   sim::DriverOptions d =
       driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time), "ledge");
   d.setup_toml = sim::to_toml(p);
-  d.meta = ledge_meta(p, d.setup_toml);
+  d.meta = sim::ledge_meta(p, d.setup_toml);
   sim::LedgeRun run(p);
   const dem::System& sys = run.system();
   fmt::print(
@@ -174,7 +173,7 @@ int run_ledge(const LedgeOptions& o) {
              run.factory()->inserted_mass() * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s ({:.3g} M particle-steps/s)\n",
              sys.time(), sys.step_count(), sys.dt(), r.wall_s, static_cast<double>(r.particle_steps) / r.wall_s * 1e-6);
-  print_contact_resolution(sys);
+  sim::print_contact_resolution(sys);
   fmt::print("  run file         {} ({} frames; the last is the final state)\n", o.out, r.frames);
   return 0;
 }
@@ -247,12 +246,12 @@ void print_incline_summary(sim::InclineRun& run, const dem::System& sys, const s
              m_surface * 1e3, m_receiver * 1e3, m_other * 1e3, run.escaped(), run.escaped_mass() * 1e3);
   fmt::print("  simulated        {:.4g} s in {} steps of {:.4g} s; wall time {:.1f} s\n", sys.time(), sys.step_count(),
              sys.dt(), r.wall_s);
-  print_contact_resolution(sys);
+  sim::print_contact_resolution(sys);
   fmt::print("  run file         {} ({} frames)\n", out, r.frames);
 }
 
 int run_incline(const InclineOptions& o) {
-  const std::optional<Checkpoint> resume = load_resume(o.out, o.control);
+  const std::optional<sim::Checkpoint> resume = load_resume(o.out, o.control);
   dem::InclineParams p =
       resume ? sim::incline_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
              : incline_params(o);
@@ -260,7 +259,7 @@ int run_incline(const InclineOptions& o) {
   sim::DriverOptions d =
       driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time()), "incline");
   d.setup_toml = sim::to_toml(p);
-  d.meta = incline_meta(p, d.setup_toml);
+  d.meta = sim::incline_meta(p, d.setup_toml);
   sim::InclineRun run(p);
   const dem::System& sys = run.system();
   fmt::print("flowlayer simulate incline: {:.4g} g, {}; tilt {:.3g} deg/s to {:.3g} deg ({:.3g} s), {:.3g} s in all\n",

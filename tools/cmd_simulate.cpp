@@ -2,15 +2,16 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
 #include "dem/setups/drum.hpp"
+#include "sim/checkpoint.hpp"
 #include "sim/driver.hpp"
 #include "sim/drum_run.hpp"
+#include "sim/progress.hpp"
+#include "sim/run_meta.hpp"
 #include "sim/setup_io.hpp"
-#include "tools/checkpoint.hpp"
+#include "sim/snapshot.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
-#include "tools/progress.hpp"
 #include "tools/run_control.hpp"
-#include "tools/snapshot.hpp"
 
 #include <fmt/core.h>
 
@@ -81,8 +82,8 @@ void adopt_bed(dem::DrumParams& p, const SimulateOptions& o, const dem::DrumPara
 
 /// The drum's parameters: the checkpoint's setup (--resume), or protocol, setup file, options
 /// and bed.
-dem::DrumParams drum_params(SimulateOptions& o, const std::optional<Checkpoint>& resume,
-                            const std::optional<Checkpoint>& bed) {
+dem::DrumParams drum_params(SimulateOptions& o, const std::optional<sim::Checkpoint>& resume,
+                            const std::optional<sim::Checkpoint>& bed) {
   if (resume) return drum_params_from_text(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml");
   dem::DrumParams p = protocol_params<dem::DrumParams>(sim::SetupKind::Drum, o.protocol, o.setup_file);
   if (o.rpm) p.rpm = *o.rpm;
@@ -106,7 +107,8 @@ void check_options(const SimulateOptions& o) {
 }
 
 void print_header(const SimulateOptions& o, const dem::DrumParams& p, const dem::System& sys,
-                  const std::optional<Checkpoint>& resume, const std::optional<Checkpoint>& bed, double first_frame) {
+                  const std::optional<sim::Checkpoint>& resume, const std::optional<sim::Checkpoint>& bed,
+                  double first_frame) {
   fmt::print("flowlayer simulate: rotating drum D = {:.1f} mm, W = {:.1f} mm, {:.4g} g of the Table 4 PSD, {} rpm\n",
              p.diameter * 1e3, p.width * 1e3, p.fill_mass * 1e3, p.rpm);
   fmt::print(
@@ -137,7 +139,7 @@ void print_summary(const SimulateOptions& o, const sim::DrumRun& run, dem::Syste
   fmt::print("  contacts at end  {} particle-particle, {} particle-wall\n", sys.last_stats().pair_contacts,
              sys.last_stats().wall_contacts);
   fmt::print("  kinetic energy   {:.4g} J at end\n", sys.kinetic_energy());
-  print_contact_resolution(sys);
+  sim::print_contact_resolution(sys);
   fmt::print("  run file         {} ({} frames; ParaView: {})\n", o.out, r.frames,
              io::xdmf_sidecar_path(o.out).string());
 }
@@ -145,11 +147,11 @@ void print_summary(const SimulateOptions& o, const sim::DrumRun& run, dem::Syste
 int run_drum(const SimulateOptions& options) {
   SimulateOptions o = options;
   const std::string ckpt_file = sim::checkpoint_path(o.out).string();
-  std::optional<Checkpoint> resume, bed;
+  std::optional<sim::Checkpoint> resume, bed;
   if (o.control.resume) {
-    resume = load_checkpoint(ckpt_file, "checkpoint");
+    resume = sim::load_checkpoint(ckpt_file, "checkpoint");
   } else if (!o.bed.empty()) {
-    bed = load_checkpoint(o.bed, "bed");
+    bed = sim::load_checkpoint(o.bed, "bed");
     if (bed->setup_kind != "drum") throw InputError(o.bed, 0, "/setup_kind", "is not a drum bed", bed->setup_kind);
   }
   dem::DrumParams p = drum_params(o, resume, bed);
@@ -165,7 +167,7 @@ int run_drum(const SimulateOptions& options) {
   sim::DriverOptions d;
   d.out = o.out;
   d.setup_toml = sim::to_toml(p);
-  d.meta = drum_meta(p, d.setup_toml);
+  d.meta = sim::drum_meta(p, d.setup_toml);
   d.frame_interval = o.frame_interval;
   d.first_frame = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
   d.checkpoint_every = o.control.checkpoint_every;

@@ -4,8 +4,8 @@
 #include "analysis/io/runfile.hpp"
 #include "dem/setups/ledge.hpp"
 #include "heap_frames.hpp"
+#include "sim/run_meta.hpp"
 #include "sim/setup_io.hpp"
-#include "tools/heap_setup.hpp"
 
 #include <gtest/gtest.h>
 
@@ -57,7 +57,7 @@ TEST(InclineKpiCli, ProfileOutHoldsBothSurfacesAndATentIsReportedWithItsFlanks) 
   fs::create_directories(dir);
   const fl::dem::InclineParams p;  // the paper's geometry
   const std::string toml = fl::sim::to_toml(p);
-  const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
+  const fl::analysis::SetupMeta meta = fl::sim::incline_meta(p, toml);
   const double d = fl::dem::kLedgeD50;
   fl::analysis::Frame heap = plate_heap(p);  // at the tilt start
   heap.time = p.tilt_start();
@@ -179,7 +179,7 @@ TEST(InclineKpiCli, AnEmptyReceivingBinIsAnErrorNamingTheRunAndPsi3) {
   fs::create_directories(dir);
   const fl::dem::InclineParams p;
   const std::string toml = fl::sim::to_toml(p);
-  const fl::analysis::SetupMeta meta = fl::tools::incline_meta(p, toml);
+  const fl::analysis::SetupMeta meta = fl::sim::incline_meta(p, toml);
   fl::analysis::Frame heap = plate_heap(p);
   heap.setup = meta;
   const fs::path run = dir / "stopped early.h5";

@@ -6,7 +6,7 @@
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
 #include "sim/ledge_run.hpp"
-#include "tools/snapshot.hpp"
+#include "sim/snapshot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -59,7 +59,7 @@ TEST(LedgeRun, ReducedBoxFormsAHeapOfPlausibleAngle) {
     EXPECT_LT(s.particles().position[i].y(), p.length + p.psd.max_diameter());
     EXPECT_GT(s.particles().position[i].z(), 0.0);
   }
-  const auto frame = fl::tools::snapshot(s, {});
+  const auto frame = fl::sim::snapshot(s, {});
   fl::analysis::SurfaceOptions o;
   o.axis = 1;
   o.lo = 0.1 * p.ledge_position();

@@ -6,9 +6,9 @@
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
-#include "tests/heap/heap_frames.hpp"
+#include "sim/run_meta.hpp"
 #include "sim/setup_io.hpp"
-#include "tools/heap_setup.hpp"
+#include "tests/heap/heap_frames.hpp"
 
 #include <gtest/gtest.h>
 
@@ -115,7 +115,7 @@ TEST(LedgeKpi, FromARunFileUsesItsLastFrameAndSetup) {
   fs::create_directories(dir);
   const dem::LedgeParams p;
   const std::string toml = sim::to_toml(p);
-  const analysis::SetupMeta meta = tools::ledge_meta(p, toml);
+  const analysis::SetupMeta meta = fl::sim::ledge_meta(p, toml);
   analysis::Frame early = ledge_heap(p, 1.52e-3, 20.0), final = ledge_heap(p, 1.52e-3, 35.0);
   early.time = 1.0;
   early.setup = meta;

@@ -4,12 +4,12 @@
 // and resumed equals the uninterrupted run, counters included.
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
+#include "sim/checkpoint.hpp"
 #include "sim/driver.hpp"
 #include "sim/drum_run.hpp"
 #include "sim/incline_run.hpp"
 #include "sim/ledge_run.hpp"
-#include "tools/checkpoint.hpp"
-#include "tools/snapshot.hpp"
+#include "sim/snapshot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -133,13 +133,13 @@ std::vector<Frame> step_by_step(SetupRun& run, const Case& c) {
     run.after_steps();
     const bool extra = run.extra_frame_due();
     if ((due(next_frame) || extra) && sys.particles().size() > 0) {
-      frames.push_back(tools::snapshot(sys, {}));
+      frames.push_back(fl::sim::snapshot(sys, {}));
       if (!extra) next_frame += c.frame_interval;
       run.frame_written(extra);
     }
     run.after_frames();
   }
-  if (run.finish()) frames.push_back(tools::snapshot(sys, {}));
+  if (run.finish()) frames.push_back(fl::sim::snapshot(sys, {}));
   return frames;
 }
 
@@ -228,7 +228,7 @@ TEST_P(Driver, AStoppedAndResumedRunEqualsTheUninterruptedOne) {
     ASSERT_EQ(r.end, DriverResult::End::Stopped);
     EXPECT_FALSE(fs::exists(dir_ / "b.h5"));
   }
-  const tools::Checkpoint ckpt = tools::load_checkpoint(checkpoint_path(d.out), "checkpoint");
+  const fl::sim::Checkpoint ckpt = fl::sim::load_checkpoint(checkpoint_path(d.out), "checkpoint");
   EXPECT_EQ(ckpt.setup_kind, c.name);
   EXPECT_GE(ckpt.system.time + ckpt.system.dt, c.stop_at);
   auto second = c.make();
@@ -247,7 +247,7 @@ INSTANTIATE_TEST_SUITE_P(EverySetup, Driver, ::testing::ValuesIn(cases()),
 TEST(DriverCheckpoint, OfAnotherSetupOrWithoutARunIdentityIsRefused) {
   const fs::path out = fs::temp_directory_path() / "flowlayer_driver_kind.h5";
   LedgeRun ledge(tiny_ledge());
-  tools::Checkpoint c;
+  fl::sim::Checkpoint c;
   c.kind = "checkpoint";
   c.setup_kind = "incline";
   c.run_id = "abc";

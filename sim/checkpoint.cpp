@@ -1,4 +1,4 @@
-#include "tools/checkpoint.hpp"
+#include "sim/checkpoint.hpp"
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/state_file.hpp"
@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <random>
 
-namespace fl::tools {
+namespace fl::sim {
 
 namespace {
 constexpr const char* kFormat = "flowlayer-state";
@@ -183,4 +183,4 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   return c;
 }
 
-}  // namespace fl::tools
+}  // namespace fl::sim

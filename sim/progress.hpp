@@ -1,11 +1,11 @@
-// flowlayer CLI — progress on long work: a bar on a terminal, periodic lines otherwise.
+// flowlayer sim — progress on long work: a bar on a terminal, periodic lines otherwise.
 #pragma once
 
 #include <chrono>
 #include <cstdio>
 #include <string>
 
-namespace fl::tools {
+namespace fl::sim {
 
 class Progress {
  public:
@@ -34,4 +34,4 @@ class Progress {
   long long steps0_ = 0;
 };
 
-}  // namespace fl::tools
+}  // namespace fl::sim

@@ -1,6 +1,17 @@
-#include "tools/heap_setup.hpp"
+#include "sim/run_meta.hpp"
 
-namespace fl::tools {
+namespace fl::sim {
+
+analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml) {
+  analysis::SetupMeta m;
+  m.kind = "drum";
+  m.drum_radius = 0.5 * p.diameter;
+  m.drum_center_x = 0.0;
+  m.drum_center_z = 0.0;
+  m.gravity = 9.81;
+  m.setup_text = setup_toml;
+  return m;
+}
 
 analysis::SetupMeta ledge_meta(const dem::LedgeParams& p, const std::string& setup_toml) {
   analysis::SetupMeta m;
@@ -22,4 +33,4 @@ analysis::SetupMeta incline_meta(const dem::InclineParams& p, const std::string&
   return m;
 }
 
-}  // namespace fl::tools
+}  // namespace fl::sim

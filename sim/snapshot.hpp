@@ -1,13 +1,13 @@
-// flowlayer CLI — turning a DEM system into an analysis Frame (the run file's unit).
+// flowlayer sim — turning a DEM system into an analysis Frame (the run file's unit), and the
+// summary line on the contact resolution of a run.
 #pragma once
 
 #include "analysis/frame.hpp"
-#include "dem/setups/drum.hpp"
 #include "dem/system.hpp"
 
 #include <string>
 
-namespace fl::tools {
+namespace fl::sim {
 
 /// Copy the system's particles into a Frame (time, step, ids, x, v, omega, d, m, material).
 analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup);
@@ -16,7 +16,4 @@ analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setu
 /// (dem::ContactResolution), and a warning on stderr when it went past the explicit limit.
 void print_contact_resolution(const dem::System& sys);
 
-/// Setup metadata of the drum for Algorithm 1's drum filter.
-analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml);
-
-}  // namespace fl::tools
+}  // namespace fl::sim

@@ -1,11 +1,11 @@
-#include "tools/progress.hpp"
+#include "sim/progress.hpp"
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 
-namespace fl::tools {
+namespace fl::sim {
 
 Progress::Progress(std::string label, double total, std::string unit, std::FILE* out)
     : label_(std::move(label)),
@@ -55,4 +55,4 @@ void Progress::print(double done, long long steps, bool final) {
   std::fflush(out_);
 }
 
-}  // namespace fl::tools
+}  // namespace fl::sim

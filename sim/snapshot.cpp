@@ -1,8 +1,8 @@
-#include "tools/snapshot.hpp"
+#include "sim/snapshot.hpp"
 
 #include <fmt/core.h>
 
-namespace fl::tools {
+namespace fl::sim {
 
 void print_contact_resolution(const dem::System& sys) {
   const dem::ContactResolution& r = sys.contact_resolution();
@@ -39,15 +39,4 @@ analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setu
   return f;
 }
 
-analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml) {
-  analysis::SetupMeta m;
-  m.kind = "drum";
-  m.drum_radius = 0.5 * p.diameter;
-  m.drum_center_x = 0.0;
-  m.drum_center_z = 0.0;
-  m.gravity = 9.81;
-  m.setup_text = setup_toml;
-  return m;
-}
-
-}  // namespace fl::tools
+}  // namespace fl::sim

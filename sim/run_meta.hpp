@@ -1,15 +1,19 @@
-// flowlayer CLI — run-file metadata of the ledge and inclined surface tests (doc/heap.md).
-// Their setup files (datasets/setups/ledge.toml, incline.toml) are read and written by
+// flowlayer sim — the setup metadata a run file carries for the analysis (analysis::SetupMeta:
+// Algorithm 1's drum and ledge filters, doc/heap.md); the setup itself is written by
 // sim/setup_io.hpp.
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "dem/setups/drum.hpp"
 #include "dem/setups/incline.hpp"
 #include "dem/setups/ledge.hpp"
 
 #include <string>
 
-namespace fl::tools {
+namespace fl::sim {
+
+/// kind "drum": the drum's axis and radius for Algorithm 1's drum filter.
+analysis::SetupMeta drum_meta(const dem::DrumParams& p, const std::string& setup_toml);
 
 /// kind "ledge"; Algorithm 1's ledge filter keeps the retained side y < ledge position
 /// (axis 1, sign -1).
@@ -17,4 +21,4 @@ analysis::SetupMeta ledge_meta(const dem::LedgeParams& p, const std::string& set
 
 analysis::SetupMeta incline_meta(const dem::InclineParams& p, const std::string& setup_toml);
 
-}  // namespace fl::tools
+}  // namespace fl::sim

@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-namespace fl::tools {
+namespace fl::sim {
 
 struct Checkpoint {
   std::string kind = "checkpoint";  ///< "checkpoint" (resume a run) or "bed" (start runs from it)
@@ -45,4 +45,4 @@ std::string new_run_id();
 /// Throws fl::InputError naming the file and field.
 Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string& kind = "");
 
-}  // namespace fl::tools
+}  // namespace fl::sim
