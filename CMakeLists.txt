@@ -42,6 +42,15 @@ if(NOT tomlplusplus_FOUND)
   endif()
 endif()
 flowlayer_require(tomlplusplus_FOUND libtomlplusplus-dev "toml++")
+find_package(nlohmann_json 3 QUIET CONFIG)
+flowlayer_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
+# The commit a build is made from, stored in campaign records (configure time; "unknown" outside
+# a git checkout).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD OUTPUT_VARIABLE FLOWLAYER_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE flowlayer_git_rc)
+if(NOT flowlayer_git_rc EQUAL 0 OR FLOWLAYER_COMMIT STREQUAL "")
+  set(FLOWLAYER_COMMIT "unknown")
+endif()
 find_package(OpenMP QUIET COMPONENTS CXX)
 flowlayer_require(OpenMP_CXX_FOUND libgomp1 "OpenMP (ships with g++)")
 

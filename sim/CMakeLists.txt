@@ -24,3 +24,19 @@ add_library(flowlayer_sim
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis flowlayer_setup
   PRIVATE fmt::fmt flowlayer_warnings)
+
+# Campaigns: prepared runs (task + setup), their execution through the driver and their records,
+# the local runner.
+add_library(flowlayer_campaign
+  campaign/json_file.cpp
+  campaign/task.cpp
+  campaign/record.cpp
+  campaign/exec.cpp
+  campaign/runner.cpp
+  setup_runs.cpp
+)
+target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup nlohmann_json::nlohmann_json
+  PRIVATE flowlayer_kpi flowlayer_io fmt::fmt flowlayer_warnings)
+target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_VERSION="${PROJECT_VERSION}"
+  FLOWLAYER_COMMIT="${FLOWLAYER_COMMIT}")
