@@ -8,3 +8,11 @@ target_include_directories(flowlayer_setup PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_setup PUBLIC flowlayer_dem flowlayer_frame
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 target_compile_definitions(flowlayer_setup PRIVATE FLOWLAYER_SETUPS_DIR="${PROJECT_SOURCE_DIR}/datasets/setups")
+
+# Designs of experiments.
+add_library(flowlayer_campaign
+  campaign/design.cpp
+)
+target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_campaign PUBLIC flowlayer_setup flowlayer_frame
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)

@@ -1,13 +1,15 @@
 # tests/sim: the simulation layer — the setup record and its one TOML binding (every member
 # round-trips, every contact-law field, errors with file/line/key, the files that exist), the
 # protocols as setup files (each overlay equals the C++ protocol it replaced), and the one driver
-# for every setup (against the step-by-step loop; stopped and resumed against uninterrupted).
+# for every setup (against the step-by-step loop; stopped and resumed against uninterrupted);
+# designs of experiments and campaign files (datasets/campaigns).
 flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
   SOURCES
     test_setup_io.cpp
     test_protocols.cpp
     test_driver.cpp
-  LIBS flowlayer_sim flowlayer_setup flowlayer_io flowlayer_dem
+    test_campaign.cpp
+  LIBS flowlayer_sim flowlayer_campaign flowlayer_setup flowlayer_io flowlayer_dem
   NO_PRETTY_VALUES
 )
 target_compile_definitions(test_sim PRIVATE FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
