@@ -1,7 +1,12 @@
 // sim/campaign: designs of experiments (counts, the Plackett–Burman matrix against the paper's
-// Table B.2 and its orthogonality, Latin hypercube strata and determinism, errors).
+// Table B.2 and its orthogonality, Latin hypercube strata and determinism, errors) and campaign
+// files (every shipped file expands to the paper's run counts, factors reach the resolved
+// setup by their dotted paths, errors name the file, the factor and the value, run ids and
+// setup hashes are stable).
 #include "analysis/io/error.hpp"
+#include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/design.hpp"
+#include "sim/setup_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -146,6 +151,300 @@ TEST(Design, ImpossibleDesignsAreInputErrors) {
     EXPECT_EQ(e.field(), "mu_s");
     EXPECT_NE(e.value().find('1'), std::string::npos);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Campaign files
+
+std::filesystem::path shipped(const std::string& name) { return campaigns_directory() / name; }
+
+double pp_value(const sim::Setup& s, double dem::Interaction::*member) {
+  return std::visit([&](const auto& p) { return p.particle_particle.*member; }, s.params);
+}
+
+TEST(Campaign, ShippedFilesExpandToThePapersCounts) {
+  const auto ledge = expand(read_campaign_file(shipped("ledge_calibration.toml")));
+  const auto drum = expand(read_campaign_file(shipped("drum_calibration.toml")));
+  const auto pb = expand(read_campaign_file(shipped("plackett_burman_drum.toml")));
+  const auto smoke = expand(read_campaign_file(shipped("smoke.toml")));
+  EXPECT_EQ(ledge.size(), 75u);
+  EXPECT_EQ(drum.size(), 75u);
+  EXPECT_EQ(pb.size(), 16u);
+  EXPECT_EQ(smoke.size(), 4u);
+  // Every run id unique within its campaign; ids and hashes as read.
+  for (const auto* runs : {&ledge, &drum, &pb, &smoke}) {
+    std::set<std::string> ids;
+    for (const RunSpec& r : *runs) {
+      EXPECT_TRUE(ids.insert(r.id).second) << r.id;
+      EXPECT_EQ(r.setup_hash, fnv1a64(r.setup_toml));
+      EXPECT_EQ(to_toml(read_setup(r.setup_toml, "resolved")), r.setup_toml);
+    }
+  }
+  // The ledge: 25 points x seeds 1, 2, 3; the paper protocol; sAoR.
+  std::set<std::uint64_t> seeds;
+  for (const RunSpec& r : ledge) {
+    seeds.insert(r.seed);
+    EXPECT_EQ(r.kind, SetupKind::Ledge);
+    EXPECT_EQ(r.kpis, std::vector<std::string>{"saor"});
+  }
+  EXPECT_EQ(seeds, (std::set<std::uint64_t>{1, 2, 3}));
+  // The drum: 25 points at each of 1, 10, 60 rpm.
+  std::map<double, int> per_rpm;
+  for (const RunSpec& r : drum) ++per_rpm[r.setup.get<dem::DrumParams>().rpm];
+  EXPECT_EQ(per_rpm, (std::map<double, int>{{1.0, 25}, {10.0, 25}, {60.0, 25}}));
+  // The smoke campaign's tiny drum.
+  for (const RunSpec& r : smoke) {
+    const auto& p = r.setup.get<dem::DrumParams>();
+    EXPECT_EQ(p.fill_mass, 0.002);
+    EXPECT_EQ(p.rotation_time, 0.5);
+    EXPECT_EQ(p.particle.shear_modulus, 3.3e6);  // the quick protocol
+  }
+}
+
+TEST(Campaign, PlackettBurmanFileIsTablesB1AndB2) {
+  const auto runs = expand(read_campaign_file(shipped("plackett_burman_drum.toml")));
+  ASSERT_EQ(runs.size(), 16u);
+  const std::array<double, 6> lo = {0.25, 0.001, 0.25, 0.25, 0.001, 0.25}, hi = {0.75, 0.5, 0.75, 0.75, 0.5, 0.75};
+  for (const RunSpec& r : runs) {
+    const auto& p = r.setup.get<dem::DrumParams>();
+    const std::array<double, 6> got = {p.particle_plates.restitution, p.particle_plates.mu_r,
+                                       p.particle_plates.mu_s,        p.particle_particle.restitution,
+                                       p.particle_particle.mu_r,      p.particle_particle.mu_s};
+    for (std::size_t k = 0; k < 6; ++k)
+      EXPECT_EQ(got[k], kTableB2[r.point_index][k] > 0 ? hi[k] : lo[k]) << r.id << " column " << k;
+    EXPECT_EQ(p.rpm, r.case_name == "rpm1" ? 1.0 : 60.0);
+  }
+}
+
+TEST(Campaign, FactorsReachTheSetupByTheirPaths) {
+  const Campaign c = read_campaign_file(shipped("ledge_calibration.toml"));
+  const auto runs = expand(c);
+  for (const RunSpec& r : runs) {
+    EXPECT_EQ(pp_value(r.setup, &dem::Interaction::mu_s), r.factors.at("mu_s")) << r.id;
+    EXPECT_EQ(pp_value(r.setup, &dem::Interaction::mu_r), r.factors.at("mu_r")) << r.id;
+    // ...and through the resolved TOML text.
+    const sim::Setup back = read_setup(r.setup_toml, r.id);
+    EXPECT_EQ(pp_value(back, &dem::Interaction::mu_s), r.factors.at("mu_s"));
+  }
+  // Everything else as the protocol resolves it.
+  sim::Setup expected = resolve_setup(SetupKind::Ledge, "paper");
+  auto& e = expected.get<dem::LedgeParams>();
+  e.particle_particle.mu_s = runs[7].factors.at("mu_s");
+  e.particle_particle.mu_r = runs[7].factors.at("mu_r");
+  e.seed = runs[7].seed;
+  EXPECT_EQ(to_toml(expected), runs[7].setup_toml);
+}
+
+const char* kSmall = R"(
+[campaign]
+name = "t"
+seeds = [3, 9]
+
+[design]
+kind = "FACTORIAL_KIND"
+
+[[design.factor]]
+name = "tilt"
+path = "tilt_rate"
+levels = [0.5, 1.5]
+
+[[design.factor]]
+name = "pp_mu_s"
+path = "interactions.particle_particle.mu_s"
+levels = [0.2, 0.4, 0.6]
+
+[[case]]
+name = "inc"
+setup = "incline"
+protocol = "quick"
+kpis = ["psi1", "psi3"]
+[case.overrides]
+protocol.threads = 2
+contact.rolling_model = "A"
+)";
+
+std::string small(const std::string& kind = "full_factorial") {
+  std::string s = kSmall;
+  s.replace(s.find("FACTORIAL_KIND"), 14, kind);
+  return s;
+}
+
+TEST(Campaign, AliasesOverridesAndSeeds) {
+  const auto runs = expand(read_campaign(small(), "small.toml"));
+  ASSERT_EQ(runs.size(), 12u);
+  for (const RunSpec& r : runs) {
+    const auto& p = r.setup.get<dem::InclineParams>();
+    EXPECT_EQ(p.tilt_rate_deg, r.factors.at("tilt"));
+    EXPECT_EQ(p.particle_particle.mu_s, r.factors.at("pp_mu_s"));
+    EXPECT_EQ(p.threads, 2);
+    EXPECT_EQ(p.law.rolling, dem::RollingModel::A);
+    EXPECT_EQ(r.seed, r.repetition == 0 ? 3u : 9u);
+    EXPECT_EQ(p.seed, r.seed);
+    EXPECT_EQ(r.run_index, r.point_index * 2 + r.repetition);
+  }
+  EXPECT_EQ(runs[0].id.rfind("inc-000-", 0), 0u);
+  EXPECT_EQ(runs[11].id.rfind("inc-011-", 0), 0u);
+}
+
+TEST(Campaign, StableIdsAndHashes) {
+  const auto a = expand(read_campaign(small(), "small.toml"));
+  const auto b = expand(read_campaign(small(), "other-name.toml"));
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].id, b[k].id);
+    EXPECT_EQ(a[k].setup_hash, b[k].setup_hash);
+  }
+  // A changed factor value: another id for the runs at that value, the others unchanged.
+  std::string changed = small();
+  changed.replace(changed.find("[0.2, 0.4, 0.6]"), 15, "[0.2, 0.45, 0.6]");
+  const auto c = expand(read_campaign(changed, "small.toml"));
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].factors.at("pp_mu_s") == 0.4) {
+      EXPECT_NE(a[k].id, c[k].id);
+      EXPECT_NE(a[k].setup_hash, c[k].setup_hash);
+    } else {
+      EXPECT_EQ(a[k].id, c[k].id);
+      EXPECT_EQ(a[k].setup_hash, c[k].setup_hash);
+    }
+  }
+  // The same factor values under another seed: another id and hash.
+  EXPECT_NE(a[0].id.substr(8), a[1].id.substr(8));
+  EXPECT_NE(a[0].setup_hash, a[1].setup_hash);
+  // FNV-1a 64 reference values (the algorithm's published test vectors).
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ULL);
+}
+
+/// The InputError of `text`, read and expanded.
+InputError error_of(const std::string& text) {
+  try {
+    (void)expand(read_campaign(text, "bad.toml"));
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+std::string with(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Campaign, ErrorsNameTheFileTheFactorAndTheValue) {
+  // An impossible value reaches read_setup and is blamed on the factor.
+  InputError e = error_of(with(small(), "[0.2, 0.4, 0.6]", "[0.2, -0.4]"));
+  EXPECT_EQ(e.file(), "bad.toml");
+  EXPECT_EQ(e.field(), "pp_mu_s");
+  EXPECT_EQ(e.value(), "-0.4");
+  EXPECT_GT(e.line(), 0);
+  // An unknown setup key.
+  e = error_of(with(small(), "interactions.particle_particle.mu_s", "interactions.particle_particle.mu_z"));
+  EXPECT_EQ(e.file(), "bad.toml");
+  EXPECT_EQ(e.field(), "pp_mu_s");
+  EXPECT_NE(std::string(e.what()).find("not a known setting"), std::string::npos) << e.what();
+  // A key of another setup (the drum's rpm on the incline).
+  e = error_of(with(small(), "path = \"tilt_rate\"", "path = \"rpm\""));
+  EXPECT_EQ(e.field(), "tilt");
+  EXPECT_EQ(e.value(), "0.5");
+  // A bad override.
+  e = error_of(with(small(), "contact.rolling_model = \"A\"", "contact.rolling_model = \"B\""));
+  EXPECT_EQ(e.field(), "case.overrides.contact.rolling_model");
+  EXPECT_EQ(e.value(), "\"B\"");
+  // Impossible designs, named by their factor.
+  e = error_of(with(small(), "[0.2, 0.4, 0.6]", "[]"));
+  EXPECT_EQ(e.field(), "pp_mu_s");
+  e = error_of(with(small(), "levels = [0.2, 0.4, 0.6]", "lo = 0.6\nhi = 0.2\ncount = 3"));
+  EXPECT_EQ(e.field(), "pp_mu_s");
+  EXPECT_EQ(e.file(), "bad.toml");
+  e = error_of(with(small(), "levels = [0.2, 0.4, 0.6]", "lo = 0.1\nhi = nan\ncount = 3"));
+  EXPECT_EQ(e.field(), "design.factor.hi");
+  e = error_of(small("plackett_burman"));  // a 3-level factor in a two-level design
+  EXPECT_EQ(e.field(), "pp_mu_s");
+  // More factors than a Plackett–Burman design of 8 runs has columns.
+  std::string eight = with(small("plackett_burman"), "levels = [0.2, 0.4, 0.6]", "levels = [0.2, 0.4]");
+  for (int k = 0; k < 6; ++k)
+    eight = with(eight, "[[case]]",
+                 "[[design.factor]]\nname = \"x" + std::to_string(k) +
+                     "\"\npath = \"materials.particle.poisson\"\n"
+                     "levels = [0.2, 0.3]\n\n[[case]]");
+  e = error_of(eight);
+  EXPECT_EQ(e.file(), "bad.toml");
+  // Unknown keys, kinds, protocols, KPIs.
+  e = error_of(with(small(), "seeds = [3, 9]", "seeds = [3, 9]\nrepetition = 2"));
+  EXPECT_EQ(e.field(), "campaign.repetition");
+  e = error_of(small("full_fractional"));
+  EXPECT_EQ(e.field(), "design.kind");
+  e = error_of(with(small(), "protocol = \"quick\"", "protocol = \"fast\""));
+  EXPECT_NE(std::string(e.what()).find("fast"), std::string::npos);
+  e = error_of(with(small(), "[\"psi1\", \"psi3\"]", "[\"coi\"]"));
+  EXPECT_EQ(e.field(), "case.kpis");
+  EXPECT_NE(e.value().find("coi"), std::string::npos);
+  // A factor and an override on the same key; the seed as a factor with two seeds.
+  e = error_of(with(small(), "protocol.threads = 2", "protocol.tilt_rate_deg = 2.0"));
+  EXPECT_EQ(e.field(), "case.overrides.protocol.tilt_rate_deg");
+  e = error_of(with(small(), "path = \"tilt_rate\"", "path = \"seed\""));
+  EXPECT_EQ(e.field(), "campaign.seeds");
+}
+
+TEST(Campaign, SeedAsAFactor) {
+  std::string text = with(small(), "seeds = [3, 9]", "repetitions = 1");
+  text = with(text, "path = \"tilt_rate\"\nlevels = [0.5, 1.5]", "path = \"seed\"\nlevels = [11, 12]");
+  const auto runs = expand(read_campaign(text, "seed.toml"));
+  ASSERT_EQ(runs.size(), 6u);
+  for (const RunSpec& r : runs) EXPECT_EQ(static_cast<double>(r.seed), r.factors.at("tilt"));
+  // A seed that is not an integer is the setup's error, blamed on the factor.
+  const InputError e = error_of(with(text, "[11, 12]", "[11.5, 12]"));
+  EXPECT_EQ(e.field(), "tilt");
+  EXPECT_EQ(e.value(), "11.5");
+}
+
+TEST(Campaign, LatinHypercubeAndExplicitFiles) {
+  const std::string lhs = R"(
+[campaign]
+name = "lhs"
+[design]
+kind = "latin_hypercube"
+samples = 6
+seed = 7
+[[design.factor]]
+path = "interactions.particle_particle.mu_r"
+lo = 0.001
+hi = 0.95
+[[case]]
+name = "d"
+setup = "drum"
+)";
+  const auto a = expand(read_campaign(lhs, "lhs.toml"));
+  ASSERT_EQ(a.size(), 6u);
+  for (const RunSpec& r : a)
+    EXPECT_EQ(r.setup.get<dem::DrumParams>().particle_particle.mu_r,
+              r.factors.at("interactions.particle_particle.mu_r"));
+  EXPECT_EQ(a[3].id, expand(read_campaign(lhs, "lhs.toml"))[3].id);
+  const std::string expl = R"(
+[campaign]
+name = "ex"
+[design]
+kind = "explicit"
+points = [[0.643, 0.284], [0.5, 0.1]]
+[[design.factor]]
+name = "s"
+path = "interactions.particle_particle.mu_s"
+[[design.factor]]
+name = "r"
+path = "interactions.particle_particle.mu_r"
+[[case]]
+name = "l"
+setup = "ledge"
+protocol = "reduced"
+)";
+  const auto b = expand(read_campaign(expl, "ex.toml"));
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b[0].setup.get<dem::LedgeParams>().particle_particle.mu_s, 0.643);
+  EXPECT_EQ(b[1].setup.get<dem::LedgeParams>().particle_particle.mu_r, 0.1);
+  EXPECT_THROW((void)read_campaign(with(expl, "[0.5, 0.1]]", "[0.5]]"), "ex.toml"), InputError);
 }
 
 }  // namespace
