@@ -25,9 +25,12 @@ target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis flowlayer_setup
   PRIVATE fmt::fmt flowlayer_warnings)
 
-# Campaigns: prepared runs (task + setup), their execution through the driver and their records,
-# the local runner.
+# Campaigns: designs of experiments and campaign files (datasets/campaigns/*.toml) expanded into
+# runs with resolved setups; prepared runs (task + setup), their execution through the driver and
+# their records; the local runner.
 add_library(flowlayer_campaign
+  campaign/design.cpp
+  campaign/campaign_file.cpp
   campaign/json_file.cpp
   campaign/task.cpp
   campaign/record.cpp
@@ -36,7 +39,7 @@ add_library(flowlayer_campaign
   setup_runs.cpp
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup nlohmann_json::nlohmann_json
-  PRIVATE flowlayer_kpi flowlayer_io fmt::fmt flowlayer_warnings)
-target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_VERSION="${PROJECT_VERSION}"
-  FLOWLAYER_COMMIT="${FLOWLAYER_COMMIT}")
+target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame nlohmann_json::nlohmann_json
+  PRIVATE flowlayer_kpi flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
+target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns"
+  FLOWLAYER_VERSION="${PROJECT_VERSION}" FLOWLAYER_COMMIT="${FLOWLAYER_COMMIT}")

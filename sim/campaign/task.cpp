@@ -1,6 +1,7 @@
 #include "sim/campaign/task.hpp"
 
 #include "analysis/io/error.hpp"
+#include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/json_file.hpp"
 #include "sim/setup_io.hpp"
 
@@ -14,14 +15,7 @@ namespace fl::sim::campaign {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string text_hash(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a 64 offset basis
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;  // FNV-1a 64 prime
-  }
-  return fmt::format("{:016x}", h);
-}
+std::string text_hash(const std::string& text) { return fmt::format("{:016x}", fnv1a64(text)); }
 
 void write_task(const fs::path& run_dir, const Task& t) {
   fs::create_directories(run_dir);

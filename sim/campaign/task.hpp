@@ -28,7 +28,7 @@ struct Task {
   bool keep_run_file = false;      ///< keep runs/ID/run.h5 after the KPIs are taken
 };
 
-/// FNV-1a 64 of the text, as 16 hex digits: the setup's identity in records.
+/// fnv1a64 of the text as 16 hex digits: the setup's identity in tasks and records.
 std::string text_hash(const std::string& text);
 
 /// task.json (and setup.toml beside it) written atomically into `run_dir`.
