@@ -36,6 +36,8 @@ add_library(flowlayer_campaign
   campaign/record.cpp
   campaign/exec.cpp
   campaign/runner.cpp
+  campaign/slurm.cpp
+  campaign/report.cpp
   setup_runs.cpp
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})

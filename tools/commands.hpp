@@ -16,6 +16,7 @@ void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, qui
 void register_kpi_commands(CLI::App& app);       // cmd_kpi.cpp: kpi, plot
 /// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after the two above.
 void register_heap_commands(CLI::App& app);
+void register_campaign_commands(CLI::App& app);  // cmd_campaign.cpp: campaign run|exec|status|slurm|report
 
 /// The parameters a run starts from: the protocol's setup (the built-in defaults for "paper",
 /// else the overlay datasets/setups/KIND.PROTOCOL.toml), then the --setup-file if given.

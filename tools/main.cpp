@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   fl::tools::register_analysis_commands(app);
   fl::tools::register_kpi_commands(app);
   fl::tools::register_heap_commands(app);
+  fl::tools::register_campaign_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,8 @@
 
 #include "sim/campaign/json_file.hpp"
 
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 namespace fl::sim::campaign {
@@ -24,6 +26,32 @@ Record record_for(const Task& t) {
   return r;
 }
 
+namespace {
+
+/// NaN (an undefined KPI) is written as null and read back as NaN.
+json numbers(const std::map<std::string, double>& m) {
+  json j = json::object();
+  for (const auto& [k, v] : m) j[k] = std::isfinite(v) ? json(v) : json(nullptr);
+  return j;
+}
+
+std::map<std::string, double> numbers(const json& j, const char* key, const std::string& file) {
+  if (!j.contains(key) || !j.at(key).is_object()) throw InputError(file, 0, key, "is missing or not an object");
+  std::map<std::string, double> out;
+  for (const auto& [k, v] : j.at(key).items()) {
+    if (v.is_null()) {
+      out[k] = std::numeric_limits<double>::quiet_NaN();
+    } else if (v.is_number()) {
+      out[k] = v.get<double>();
+    } else {
+      throw InputError(file, 0, std::string(key) + "." + k, "is not a number or null", v.dump());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 void write_record(const fs::path& run_dir, const Record& r) {
   const json j = {{"format", "flowlayer-campaign-record"},
                   {"version", 1},
@@ -41,7 +69,7 @@ void write_record(const fs::path& run_dir, const Record& r) {
                   {"wall_s", r.wall_s},
                   {"executions", r.executions},
                   {"simulated_s", r.simulated_s},
-                  {"kpis", r.kpis},
+                  {"kpis", numbers(r.kpis)},
                   {"finished_utc", r.finished_utc}};
   write_text_atomic(run_dir / "record.json", j.dump(2) + "\n");
 }
@@ -66,7 +94,7 @@ std::optional<Record> read_record(const fs::path& run_dir) {
   r.wall_s = json_get<double>(j, "wall_s", f);
   r.executions = json_get<int>(j, "executions", f);
   r.simulated_s = json_get<double>(j, "simulated_s", f);
-  r.kpis = json_get<std::map<std::string, double>>(j, "kpis", f);
+  r.kpis = numbers(j, "kpis", f);
   r.finished_utc = json_get<std::string>(j, "finished_utc", f);
   if (r.status != "done" && r.status != "failed") throw InputError(f, 0, "status", "is not done or failed", r.status);
   return r;

@@ -1,0 +1,166 @@
+// flowlayer campaign — run | exec | status | slurm | report: a campaign file's runs in a
+// directory (doc/campaigns.md), executed by local workers or a Slurm job array, with one small
+// record per run and the tables made from them.
+#include "analysis/io/error.hpp"
+#include "sim/campaign/campaign_file.hpp"
+#include "sim/campaign/exec.hpp"
+#include "sim/campaign/json_file.hpp"
+#include "sim/campaign/report.hpp"
+#include "sim/campaign/runner.hpp"
+#include "sim/campaign/slurm.hpp"
+#include "tools/commands.hpp"
+
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fl::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace cp = sim::campaign;
+
+struct CampaignArgs {
+  std::string file, dir, out, id;
+  int workers = 0;
+  bool retry_failed = false, json = false;
+  cp::SlurmOptions slurm;
+};
+
+/// The frames a run writes and its checkpoint interval, by setup kind.
+cp::Task task_of(const sim::RunSpec& r) {
+  cp::Task t;
+  t.id = r.id;
+  t.case_name = r.case_name;
+  t.setup_toml = r.setup_toml;
+  t.factors = r.factors;
+  t.seed = r.seed;
+  t.kpis = r.kpis;
+  t.frame_interval = r.kind == sim::SetupKind::Drum ? 0.05 : 0.1;
+  return t;
+}
+
+/// Expand FILE and prepare DIR (tasks, ids.txt, the campaign file's copy); returns the run count.
+std::size_t prepare(const CampaignArgs& a) {
+  const sim::Campaign c = sim::read_campaign_file(a.file);
+  std::vector<cp::Task> tasks;
+  for (const auto& r : sim::expand(c)) tasks.push_back(task_of(r));
+  if (tasks.empty()) throw InputError(a.file, 0, "", "the campaign has no runs");
+  cp::prepare(a.dir, tasks);
+  cp::write_text_atomic(fs::path(a.dir) / "campaign.toml", sim::read_text_file(a.file));
+  return tasks.size();
+}
+
+int run(const CampaignArgs& a) {
+  if (a.workers < 0) throw InputError("command line", 0, "--workers", "must be >= 0", std::to_string(a.workers));
+  const std::size_t n = prepare(a);
+  cp::RunnerOptions o;
+  o.workers = a.workers;
+  o.retry_failed = a.retry_failed;
+  fmt::print("flowlayer campaign: {} runs in {}\n", n, a.dir);
+  std::fflush(stdout);
+  const cp::RunnerResult r = cp::run_campaign(a.dir, o);
+  fmt::print("campaign: {} done, {} failed, {} pending{}\n", r.done, r.failed, r.pending,
+             r.interrupted ? " (stopped: continue with the same command)" : "");
+  if (r.interrupted) return 143;
+  return r.failed > 0 || r.pending > 0 ? 1 : 0;
+}
+
+int exec(const CampaignArgs& a) {
+  const fs::path rd = fs::path(a.dir) / "runs" / a.id;
+  if (!fs::exists(rd / "task.json"))
+    throw InputError(rd.string(), 0, "ID", "is not a prepared run of the campaign", a.id);
+  const cp::ExecResult r = cp::execute(rd, "flowlayer campaign exec " + a.dir + " " + a.id);
+  return r.exit_code;
+}
+
+int status(const CampaignArgs& a) {
+  const cp::Status s = cp::campaign_status(a.dir);
+  if (a.json) {
+    const nlohmann::json j = {{"total", s.total},
+                              {"done", s.done},
+                              {"failed", s.failed},
+                              {"resumable", s.resumable},
+                              {"not_started", s.not_started}};
+    fmt::print("{}\n", j.dump());
+  } else {
+    fmt::print("{}: {} runs: {} done, {} failed, {} with a checkpoint, {} not started\n", a.dir, s.total, s.done,
+               s.failed, s.resumable, s.not_started);
+  }
+  return 0;
+}
+
+int slurm(const CampaignArgs& a) {
+  const std::size_t n = prepare(a);
+  cp::write_text_atomic(a.out, cp::slurm_script(a.dir, n, fs::read_symlink("/proc/self/exe"), a.slurm));
+  fmt::print("flowlayer campaign slurm: {} array tasks for {} in {} (submit: sbatch {})\n", n, a.dir, a.out, a.out);
+  return 0;
+}
+
+int report(const CampaignArgs& a) {
+  std::size_t missing = 0;
+  const auto records = cp::load_records(a.dir, &missing);
+  fs::create_directories(a.out);
+  cp::write_text_atomic(fs::path(a.out) / "runs.csv", cp::runs_csv(records));
+  cp::write_text_atomic(fs::path(a.out) / "summary.csv", cp::summary_csv(records));
+  fmt::print("flowlayer campaign report: {} records ({} runs without one) -> {}/runs.csv, {}/summary.csv\n",
+             records.size(), missing, a.out, a.out);
+  return 0;
+}
+
+void add_verb(CLI::App* parent, const char* name, const char* help, const std::shared_ptr<CampaignArgs>& a,
+              int (*fn)(const CampaignArgs&), const std::function<void(CLI::App*)>& options) {
+  CLI::App* c = parent->add_subcommand(name, help);
+  options(c);
+  c->callback([a, fn]() {
+    const int rc = fn(*a);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace
+
+void register_campaign_commands(CLI::App& app) {
+  auto a = std::make_shared<CampaignArgs>();
+  CLI::App* c = app.add_subcommand("campaign", "Designed experiments: run a campaign file's runs, record and tabulate");
+  c->require_subcommand(1);
+  const auto file_dir = [a](CLI::App* v) {
+    v->add_option("file", a->file, "Campaign file (TOML, datasets/campaigns/*.toml)")->required();
+    v->add_option("--dir", a->dir, "Campaign directory (one folder per run, records)")->required();
+  };
+  add_verb(c, "run", "Run every run without a record, one 1-thread worker per core; resumable", a, run,
+           [&](CLI::App* v) {
+             file_dir(v);
+             v->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")->capture_default_str();
+             v->add_flag("--retry-failed", a->retry_failed, "Run the failed runs again");
+           });
+  add_verb(c, "exec", "Execute (or resume) one prepared run and write its record (what workers and Slurm run)", a, exec,
+           [&](CLI::App* v) {
+             v->add_option("dir", a->dir, "Campaign directory")->required();
+             v->add_option("id", a->id, "Run id (a line of DIR/ids.txt)")->required();
+           });
+  add_verb(c, "status", "Runs done, failed, resumable and not started", a, status, [&](CLI::App* v) {
+    v->add_option("dir", a->dir, "Campaign directory")->required();
+    v->add_flag("--json", a->json, "One JSON object");
+  });
+  add_verb(c, "slurm", "Prepare DIR and write a Slurm job-array script running one run per array task", a, slurm,
+           [&](CLI::App* v) {
+             file_dir(v);
+             v->add_option("--out", a->out, "The sbatch script to write")->required();
+             v->add_option("--time", a->slurm.time_limit, "Time limit per array task")->capture_default_str();
+             v->add_option("--partition", a->slurm.partition, "Slurm partition");
+             v->add_option("--max-parallel", a->slurm.max_parallel, "Array tasks at once (0 = no limit)");
+           });
+  add_verb(c, "report", "Tables of the records: REPORT_DIR/runs.csv and summary.csv (mean +- 95 % CI)", a, report,
+           [&](CLI::App* v) {
+             v->add_option("dir", a->dir, "Campaign directory")->required();
+             v->add_option("--out", a->out, "Report directory")->required();
+           });
+}
+
+}  // namespace fl::tools
