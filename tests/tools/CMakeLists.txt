@@ -4,6 +4,7 @@ flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_P
   SOURCES
     test_cli.cpp
     test_setup_file.cpp
+    test_campaign_cli.cpp
   LIBS flowlayer_sim)
 target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
