@@ -14,3 +14,6 @@ include(analysis_sources.cmake)
 
 # KPIs (drum instrument, statistics, measured data): analysis/kpi/.
 add_subdirectory(kpi)
+
+# Calibration (response surfaces, CI regions, their intersection): analysis/calibration/.
+add_subdirectory(calibration)

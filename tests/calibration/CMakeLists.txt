@@ -1,0 +1,7 @@
+# tests/calibration: response surfaces against analytic functions (bilinear, quadratic, exact and
+# brute-force leave-one-out), regions from marching squares against closed-form areas (band,
+# triangle, disk, annulus), and intersections of hand-built shapes (areas and centroids by hand).
+flowlayer_add_gtest(NAME test_calibration PREFIX "calibration."
+  SOURCES
+    test_surface.cpp
+  LIBS flowlayer_calibration)
