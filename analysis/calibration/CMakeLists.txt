@@ -11,6 +11,8 @@ flowlayer_require(FLOWLAYER_BOOST_GEOMETRY_FOUND libboost-dev "Boost.Geometry he
 
 add_library(flowlayer_calibration
   surface.cpp
+  region.cpp
+  intersection.cpp
 )
 target_include_directories(flowlayer_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 # region.hpp and intersection.hpp expose Boost.Geometry types, so its include travels with the target.

@@ -4,4 +4,6 @@
 flowlayer_add_gtest(NAME test_calibration PREFIX "calibration."
   SOURCES
     test_surface.cpp
+    test_region.cpp
+    test_intersection.cpp
   LIBS flowlayer_calibration)
