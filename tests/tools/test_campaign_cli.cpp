@@ -113,11 +113,11 @@ TEST_F(Campaign, KilledRunnerResumesToTheKpisOfAnUninterruptedCampaignAndSlurmTa
 
   // kill -9 of the runner at random moments (seeded), then the same command until it completes.
   std::mt19937 rng(20261222);
-  std::uniform_int_distribution<int> delay_ms(300, 2500);
+  std::uniform_int_distribution<int> delay_ms(200, 1000);
   int kills = 0;
   for (int round = 0; round < 8; ++round) {
-    const std::string cmd = run_cmd("b") + " >>'" + (dir_ / "b.log").string() + "' 2>&1 & pid=$!; sleep " +
-                            std::to_string(delay_ms(rng) / 1000.0) +
+    const std::string cmd = "exec 2>/dev/null; " + run_cmd("b") + " >>'" + (dir_ / "b.log").string() +
+                            "' 2>&1 & pid=$!; sleep " + std::to_string(delay_ms(rng) / 1000.0) +
                             "; kill -9 $pid 2>/dev/null && echo killed; wait $pid";
     if (slurp_cmd(cmd).find("killed") == std::string::npos) break;
     ++kills;
