@@ -5,6 +5,7 @@
 #include "analysis/io/reader.hpp"
 #include "analysis/kpi/compare.hpp"
 #include "analysis/kpi/drum.hpp"
+#include "analysis/kpi/drum_run.hpp"
 #include "analysis/kpi/measured.hpp"
 #include "analysis/kpi/plot.hpp"
 #include "analysis/kpi/stats.hpp"
@@ -12,13 +13,9 @@
 #include "tools/commands.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -29,7 +26,6 @@ namespace fl::tools {
 
 namespace {
 
-namespace fs = std::filesystem;
 using fl::InputError;
 
 std::string fmt_num(double v, int prec = 4) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, prec) : "undefined"; }
@@ -57,37 +53,14 @@ struct KpiArgs {
   std::string drum_center;
 };
 
-/// rpm from the run file's setup TOML ([protocol] rpm, or a top-level rpm).
-std::optional<double> rpm_from_setup(const std::string& text, const std::string& file) {
-  if (text.empty()) return std::nullopt;
-  toml::table t;
-  try {
-    t = toml::parse(text, file + " (setup_toml)");
-  } catch (const toml::parse_error& e) {
-    throw InputError(file, static_cast<long>(e.source().begin.line), "setup_toml",
-                     std::string("cannot parse the setup TOML: ") + std::string(e.description()));
-  }
-  for (const toml::node* n : {t.at_path("protocol.rpm").node(), t.at_path("rpm").node()}) {
-    if (n == nullptr) continue;
-    if (auto v = n->value<double>()) return *v;
-    throw InputError(file, static_cast<long>(n->source().begin.line), "setup_toml: rpm", "is not a number");
-  }
-  return std::nullopt;
-}
-
-struct RunResult {
-  std::string file;
-  kpi::DrumKpiResult r;
-  std::optional<double> rpm;
-};
-
-/// One result per repetition: the file, or each of --windows consecutive time windows of it.
-std::vector<RunResult> run_one(const KpiArgs& a, const std::string& file) {
-  io::ReadOptions ro;
-  ro.format = io::parse_format(a.format);
-  ro.density = a.density;
-  ro.timestep = a.dt;
-  ro.length_scale = a.length_scale;
+/// The library's options from the command line (the reader, a drum for files without one, the
+/// image); fl::InputError naming the option.
+kpi::DrumRunKpiOptions run_options(const KpiArgs& a) {
+  kpi::DrumRunKpiOptions o;
+  o.read.format = io::parse_format(a.format);
+  o.read.density = a.density;
+  o.read.timestep = a.dt;
+  o.read.length_scale = a.length_scale;
   if (a.drum_radius) {
     analysis::SetupMeta m;
     m.kind = "drum";
@@ -98,95 +71,44 @@ std::vector<RunResult> run_one(const KpiArgs& a, const std::string& file) {
       m.drum_center_x = parse_number(a.drum_center.substr(0, c), "--drum-center");
       m.drum_center_z = parse_number(a.drum_center.substr(c + 1), "--drum-center");
     }
-    ro.setup = m;
+    o.read.setup = m;
   }
-  kpi::DrumKpiOptions ko;
-  ko.image_px = a.image_px;
-  ko.crop = a.crop;
-  ko.frames = a.frames;
-  ko.piecewise_segments = a.segments;
+  o.kpi.image_px = a.image_px;
+  o.kpi.crop = a.crop;
+  o.kpi.frames = a.frames;
+  o.kpi.piecewise_segments = a.segments;
   try {
-    ko.validate();
+    o.kpi.validate();
   } catch (const std::invalid_argument& e) {
     throw InputError(kCmdLine, 0, "--image-px/--crop/--frames/--segments", e.what());
   }
-  const int nw = a.windows;
-  const double lo = a.from.value_or(0.0), hi = a.to.value_or(0.0);
-  const double width = nw > 1 ? (hi - lo) / nw : 0.0;
-  std::vector<kpi::DrumKpiAnalysis> an(static_cast<std::size_t>(nw), kpi::DrumKpiAnalysis(ko));
-  auto reader = io::open_frames(file, ro);
-  analysis::Frame f;
-  std::optional<double> rpm;
-  bool first = true;
-  long seen = 0;
-  while (reader->next(f)) {
-    ++seen;
-    if (first) {
-      rpm = rpm_from_setup(f.setup.setup_text, file);
-      first = false;
-    }
-    if (a.from && f.time < *a.from - 1e-12) continue;
-    if (a.to && f.time > *a.to + 1e-12) continue;
-    const int k = nw > 1 ? std::clamp(static_cast<int>(std::floor((f.time - lo + 1e-12) / width)), 0, nw - 1) : 0;
-    an[static_cast<std::size_t>(k)].add(f, file);
-  }
-  if (seen == 0) throw InputError(file, 0, "", "holds no frames");
-  std::vector<RunResult> out;
-  for (int k = 0; k < nw; ++k) {
-    auto& w = an[static_cast<std::size_t>(k)];
-    if (w.frames() == 0) {
-      throw InputError(file, 0, nw > 1 ? "--windows" : "--from/--to",
-                       nw > 1 ? fmt::format("window {} ({:.4g}..{:.4g} s) holds none of the {} frames", k + 1,
-                                            lo + k * width, lo + (k + 1) * width, seen)
-                              : fmt::format("none of the {} frames lies in the time window", seen));
-    }
-    RunResult rr;
-    rr.file = nw > 1 ? fmt::format("{} [{}/{}]", file, k + 1, nw) : file;
-    rr.rpm = rpm;
-    rr.r = w.finish(file);
-    out.push_back(std::move(rr));
-  }
-  return out;
-}
-
-std::string profile_csv(const std::vector<RunResult>& runs) {
-  std::string s = "run,x_m,z_m,sigma_m,n_frames,z_cubic_m,z_piecewise_m\n";
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const auto& r = runs[k].r;
-    for (std::size_t i = 0; i < r.x.size(); ++i) {
-      const double xr = r.x[i] - r.geometry.center_x;
-      s += fmt::format("{},{:.9g},{:.9g},", k, r.x[i], r.z[i]);
-      if (std::isfinite(r.sigma[i])) s += fmt::format("{:.9g}", r.sigma[i]);
-      s += fmt::format(",{},", r.n_frames[i]);
-      if (!r.cubic.empty()) s += fmt::format("{:.9g}", kpi::eval_polynomial(r.cubic, xr));
-      s += ',';
-      if (r.piecewise) s += fmt::format("{:.9g}", (*r.piecewise)(xr));
-      s += '\n';
-    }
-  }
-  return s;
+  o.from = a.from;
+  o.to = a.to;
+  o.windows = a.windows;
+  return o;
 }
 
 void run_kpi_drum(const KpiArgs& a) {
-  std::vector<RunResult> runs;
   if (a.windows < 1) throw InputError(kCmdLine, 0, "--windows", "must be >= 1", std::to_string(a.windows));
   if (a.windows > 1 && !(a.from && a.to && *a.to > *a.from))
     throw InputError(kCmdLine, 0, "--windows", "needs --from and --to (to > from): the range it splits");
+  const kpi::DrumRunKpiOptions o = run_options(a);
+  std::vector<kpi::DrumRunKpi> runs;
   for (const auto& file : a.files)
-    for (auto& r : run_one(a, file)) runs.push_back(std::move(r));
+    for (auto& r : kpi::drum_run_kpis(file, o)) runs.push_back(std::move(r));
   // rpm: --rpm, else the run files' setup.
   std::optional<double> rpm = a.rpm;
   if (!rpm) {
     for (const auto& r : runs) {
       if (!r.rpm) continue;
       if (rpm && std::abs(*rpm - *r.rpm) > 1e-9) {
-        throw InputError(r.file, 0, "setup_toml: rpm", fmt::format("differs from the first file's {} rpm", *rpm),
+        throw InputError(r.run, 0, "setup_toml: rpm", fmt::format("differs from the first file's {} rpm", *rpm),
                          fmt::format("{}", *r.rpm));
       }
       rpm = r.rpm;
     }
   }
-  const auto& r0 = runs.front().r;
+  const auto& r0 = runs.front().kpi;
   fmt::print("flowlayer kpi drum: D = {:.2f} mm, image {} px across D ({:.4g} mm/px), crop {:.3g} %, rpm {}\n",
              2e3 * r0.geometry.radius, r0.image_px, 2e3 * r0.geometry.radius / r0.image_px, 100.0 * r0.crop,
              rpm ? fmt_num(*rpm) : "unknown");
@@ -197,8 +119,8 @@ void run_kpi_drum(const KpiArgs& a) {
              "line [deg]");
   std::vector<double> coi, daor;
   for (const auto& rr : runs) {
-    const auto& r = rr.r;
-    fmt::print("  {:<40} {:>7} {:>16} {:>9} {:>11} {:>12}\n", rr.file,
+    const auto& r = rr.kpi;
+    fmt::print("  {:<40} {:>7} {:>16} {:>9} {:>11} {:>12}\n", rr.run,
                fmt::format("{}/{}", r.frames_used, r.frames_seen),
                fmt::format("{:.4g}..{:.4g}", r.frame_times.front(), r.frame_times.back()), fmt_num(r.coi),
                fmt_num(r.daor_deg), fmt_num(r.line_angle_deg));
@@ -240,12 +162,16 @@ void run_kpi_drum(const KpiArgs& a) {
                            "dAoR", "no measured value in this file (the paper does not use the dAoR as a KPI, §2.2)"));
     }
   }
-  if (!a.profile_out.empty()) write_file_atomic(a.profile_out, profile_csv(runs), "--profile-out");
+  if (!a.profile_out.empty()) {
+    std::string s = kpi::kDrumProfileHeader;
+    for (std::size_t k = 0; k < runs.size(); ++k) s += kpi::drum_profile_rows(k, runs[k].kpi);
+    write_file_atomic(a.profile_out, s, "--profile-out");
+  }
   if (!a.out.empty()) {
     std::string s = "file,rpm,frames_used,frames_seen,t_first,t_last,image_px,crop,coi,daor_deg,line_angle_deg\n";
     for (const auto& rr : runs) {
-      const auto& r = rr.r;
-      s += fmt::format("{},{},{},{},{:.9g},{:.9g},{},{:.9g},{:.9g},{},{:.9g}\n", rr.file,
+      const auto& r = rr.kpi;
+      s += fmt::format("{},{},{},{},{:.9g},{:.9g},{},{:.9g},{:.9g},{},{:.9g}\n", rr.run,
                        rpm ? fmt::format("{:.9g}", *rpm) : "", r.frames_used, r.frames_seen, r.frame_times.front(),
                        r.frame_times.back(), r.image_px, r.crop, r.coi,
                        std::isfinite(r.daor_deg) ? fmt::format("{:.9g}", r.daor_deg) : "", r.line_angle_deg);

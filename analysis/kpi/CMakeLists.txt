@@ -18,6 +18,7 @@ add_library(flowlayer_kpi
   plot.cpp
   heap.cpp
   compare.cpp
+  drum_run.cpp
 )
 target_include_directories(flowlayer_kpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(flowlayer_kpi SYSTEM PRIVATE ${FLOWLAYER_BOOST_MATH_INCLUDE})

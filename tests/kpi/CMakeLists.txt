@@ -9,6 +9,7 @@ flowlayer_add_gtest(NAME test_kpi PREFIX "kpi." DISCOVERY_TIMEOUT 30
     test_plot.cpp
     test_cli_kpi.cpp
     test_heap_kpi.cpp
+    test_drum_run.cpp
   LIBS flowlayer_kpi flowlayer_io flowlayer_sim flowlayer_setup)
 target_compile_definitions(test_kpi PRIVATE
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
