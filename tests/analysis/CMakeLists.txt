@@ -5,4 +5,5 @@ flowlayer_add_gtest(NAME test_analysis DISCOVERY_TIMEOUT 30
     test_regimes.cpp
     test_sweep.cpp
     test_synthetic.cpp
+    test_frame_stats.cpp
   LIBS flowlayer_analysis)
