@@ -9,7 +9,12 @@ target_link_libraries(flowlayer_cli PUBLIC flowlayer_frame flowlayer_analysis PR
 add_executable(flowlayer
   main.cpp
   cmd_simulate.cpp
-  cmd_analysis.cpp
+  analysis_options.cpp
+  cmd_layer.cpp
+  cmd_sweep.cpp
+  cmd_quiver.cpp
+  cmd_inspect.cpp
+  cmd_regime.cpp
   cmd_kpi.cpp
   cmd_heap.cpp
   run_control.cpp

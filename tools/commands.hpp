@@ -11,9 +11,15 @@
 
 namespace fl::tools {
 
-void register_simulate(CLI::App& app);           // cmd_simulate.cpp
-void register_analysis_commands(CLI::App& app);  // cmd_analysis.cpp: layer, quiver, sweep, regime
-void register_kpi_commands(CLI::App& app);       // cmd_kpi.cpp: kpi, plot
+void register_simulate(CLI::App& app);  // cmd_simulate.cpp
+// The analysis verbs, one file each (shared options: analysis_options.hpp); registered in this
+// order, the order of `flowlayer --help`.
+void register_layer(CLI::App& app);         // cmd_layer.cpp
+void register_sweep(CLI::App& app);         // cmd_sweep.cpp
+void register_quiver(CLI::App& app);        // cmd_quiver.cpp
+void register_inspect(CLI::App& app);       // cmd_inspect.cpp
+void register_regime(CLI::App& app);        // cmd_regime.cpp
+void register_kpi_commands(CLI::App& app);  // cmd_kpi.cpp: kpi, plot
 /// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after the two above.
 void register_heap_commands(CLI::App& app);
 

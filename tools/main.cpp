@@ -11,7 +11,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "flowlayer 0.1.0");
   fl::tools::register_simulate(app);
-  fl::tools::register_analysis_commands(app);
+  fl::tools::register_layer(app);
+  fl::tools::register_sweep(app);
+  fl::tools::register_quiver(app);
+  fl::tools::register_inspect(app);
+  fl::tools::register_regime(app);
   fl::tools::register_kpi_commands(app);
   fl::tools::register_heap_commands(app);
   try {

@@ -1,0 +1,164 @@
+// flowlayer CLI — what the analysis verbs (layer, sweep, quiver, inspect, regime) share: the
+// reader, setup and Algorithm 1 options and their translation into library options, the
+// per-frame loop over every input file with progress, and the CSV output (stdout, or FILE
+// written as FILE.partial and renamed on success). Options and formats: doc/analysis.md.
+#pragma once
+
+#include "analysis/io/error.hpp"
+#include "analysis/io/reader.hpp"
+#include "analysis/layer.hpp"
+#include "tools/cli_util.hpp"
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fl::tools {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// stdout (path empty or "-"), or FILE written as FILE.partial and renamed onto FILE only by
+/// commit(); a failed run removes the partial file and leaves FILE as it was.
+class Output {
+ public:
+  explicit Output(const std::string& path);
+  Output(const Output&) = delete;
+  Output& operator=(const Output&) = delete;
+  ~Output();
+  void write(const fmt::memory_buffer& buf);
+  /// Flush and move into place.
+  void commit();
+
+ private:
+  std::string path_;
+  std::string partial_;
+  std::FILE* file_ = nullptr;
+};
+
+// Formatting: numbers with 9 significant digits; an undefined value is an empty field.
+inline void put(fmt::memory_buffer& b, double v) { fmt::format_to(std::back_inserter(b), "{:.9g}", v); }
+inline void put(fmt::memory_buffer& b, const std::optional<double>& v) {
+  if (v) put(b, *v);
+}
+inline void sep(fmt::memory_buffer& b) { b.push_back(','); }
+
+/// CSV field: quoted when it holds a comma, a quote or a newline.
+std::string csv_field(std::string_view s);
+
+/// Comma-separated numbers (spaces around items allowed); fl::InputError naming the option.
+std::vector<double> parse_list(const std::string& text, const std::string& option);
+
+/// The options of layer, sweep, quiver and inspect.
+struct Common {
+  std::vector<std::string> files;
+  // reader
+  std::string format = "auto";
+  std::optional<double> density;
+  std::optional<double> dt;
+  std::optional<double> length_scale;
+  // setup overrides (else: the setup metadata in the file)
+  std::string setup;
+  std::optional<double> drum_radius;
+  std::string drum_center;
+  std::optional<double> ledge_x;
+  std::string ledge_axis;
+  std::optional<int> ledge_sign;
+  std::optional<double> gravity;
+  std::string plane = "auto";
+  // Algorithm 1
+  std::string intervals = "all";
+  std::string bins;
+  std::string bins_m;
+  std::string speed = "inplane";
+  std::string normalise = "3d";
+  std::optional<double> wall_fraction;
+  std::optional<double> qs_below;
+  std::optional<double> gas_above;
+  // output
+  std::string out;
+  bool reason = false;
+  bool quiet = false;
+};
+
+void add_reader_options(CLI::App* c, Common& o);  ///< --format, --density, --dt, --length-scale
+void add_setup_options(CLI::App* c, Common& o);   ///< --setup, --drum-*, --ledge-*, --gravity, --plane
+/// --intervals (when `with_intervals`), --bins/--bins-m, --speed, --normalise, --wall-fraction,
+/// the regime bounds.
+void add_layer_options(CLI::App* c, Common& o, bool with_intervals);
+
+/// Algorithm 1's options from the command line; fl::InputError naming the option.
+analysis::LayerOptions layer_options(const Common& o);
+/// The reader's options from the command line; fl::InputError naming the option.
+io::ReadOptions read_options(const Common& o);
+/// The command-line setup options applied over the setup stored with the frame.
+void apply_setup(const Common& o, analysis::SetupMeta& s, const std::string& file);
+
+/// Periodic progress lines on stderr (frames done / total) once the work takes a while.
+class FrameProgress {
+ public:
+  FrameProgress(std::string verb, long total, bool quiet);
+  void tick(long done);
+  void finish(long done);
+
+ private:
+  void print(long done) const;
+  std::string verb_;
+  long total_;
+  bool quiet_;
+  bool printed_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+/// Every input file opened first (so a missing or unreadable file fails before any work).
+struct Inputs {
+  std::vector<std::unique_ptr<io::FrameReader>> readers;
+  long total = 0;  ///< frames, or -1 when a reader cannot tell
+};
+Inputs open_inputs(const Common& o);
+
+/// Run `fn(frame, file)` on every frame of every file, with progress and setup overrides.
+template <class Fn>
+long for_each_frame(const Common& o, const char* verb, Fn&& fn) {
+  Inputs in = open_inputs(o);
+  FrameProgress progress(verb, in.total, o.quiet);
+  long done = 0;
+  analysis::Frame frame;
+  for (std::size_t k = 0; k < in.readers.size(); ++k) {
+    const std::string file = o.files[k];
+    long in_file = 0;
+    while (in.readers[k]->next(frame)) {
+      apply_setup(o, frame.setup, file);
+      fn(frame, file);
+      ++done;
+      ++in_file;
+      progress.tick(done);
+    }
+    if (in_file == 0) throw InputError(file, 0, "", "holds no frames");
+  }
+  progress.finish(done);
+  return done;
+}
+
+/// std::invalid_argument from the library (a setup the analysis cannot use) names the file.
+template <class Fn>
+void with_file_context(const std::string& file, Fn&& fn) {
+  try {
+    fn();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, 0, "setup", e.what());
+  }
+}
+
+/// The stderr line counting the rows whose regime is undefined, by reason (nothing when none).
+void report_undefined(const char* verb, const std::map<analysis::Undefined, long>& counts, long rows, bool have_reason);
+
+}  // namespace fl::tools
