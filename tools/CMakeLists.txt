@@ -16,6 +16,7 @@ add_executable(flowlayer
   cmd_inspect.cpp
   cmd_regime.cpp
   cmd_kpi.cpp
+  cmd_plot.cpp
   cmd_heap.cpp
   run_control.cpp
 )

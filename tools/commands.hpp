@@ -14,13 +14,14 @@ namespace fl::tools {
 void register_simulate(CLI::App& app);  // cmd_simulate.cpp
 // The analysis verbs, one file each (shared options: analysis_options.hpp); registered in this
 // order, the order of `flowlayer --help`.
-void register_layer(CLI::App& app);         // cmd_layer.cpp
-void register_sweep(CLI::App& app);         // cmd_sweep.cpp
-void register_quiver(CLI::App& app);        // cmd_quiver.cpp
-void register_inspect(CLI::App& app);       // cmd_inspect.cpp
-void register_regime(CLI::App& app);        // cmd_regime.cpp
-void register_kpi_commands(CLI::App& app);  // cmd_kpi.cpp: kpi, plot
-/// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after the two above.
+void register_layer(CLI::App& app);          // cmd_layer.cpp
+void register_sweep(CLI::App& app);          // cmd_sweep.cpp
+void register_quiver(CLI::App& app);         // cmd_quiver.cpp
+void register_inspect(CLI::App& app);        // cmd_inspect.cpp
+void register_regime(CLI::App& app);         // cmd_regime.cpp
+void register_kpi_commands(CLI::App& app);   // cmd_kpi.cpp: kpi drum
+void register_plot_commands(CLI::App& app);  // cmd_plot.cpp: plot layer|quiver|surface|heap
+/// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after simulate and kpi.
 void register_heap_commands(CLI::App& app);
 
 /// The parameters a run starts from: the protocol's setup (the built-in defaults for "paper",

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   fl::tools::register_inspect(app);
   fl::tools::register_regime(app);
   fl::tools::register_kpi_commands(app);
+  fl::tools::register_plot_commands(app);
   fl::tools::register_heap_commands(app);
   try {
     app.parse(argc, argv);
