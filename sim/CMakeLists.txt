@@ -38,10 +38,11 @@ add_library(flowlayer_campaign
   campaign/runner.cpp
   campaign/slurm.cpp
   campaign/report.cpp
+  campaign/calibrate.cpp
   setup_runs.cpp
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame nlohmann_json::nlohmann_json
+target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame flowlayer_calibration nlohmann_json::nlohmann_json
   PRIVATE flowlayer_kpi flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns"
   FLOWLAYER_VERSION="${PROJECT_VERSION}" FLOWLAYER_COMMIT="${FLOWLAYER_COMMIT}")

@@ -2,6 +2,7 @@
 // directory (doc/campaigns.md), executed by local workers or a Slurm job array, with one small
 // record per run and the tables made from them.
 #include "analysis/io/error.hpp"
+#include "sim/campaign/calibrate.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/exec.hpp"
 #include "sim/campaign/json_file.hpp"
@@ -27,6 +28,7 @@ namespace cp = sim::campaign;
 
 struct CampaignArgs {
   std::string file, dir, out, id;
+  std::vector<std::string> compare;
   int workers = 0;
   bool retry_failed = false, json = false;
   cp::SlurmOptions slurm;
@@ -110,6 +112,12 @@ int report(const CampaignArgs& a) {
   cp::write_text_atomic(fs::path(a.out) / "summary.csv", cp::summary_csv(records));
   fmt::print("flowlayer campaign report: {} records ({} runs without one) -> {}/runs.csv, {}/summary.csv\n",
              records.size(), missing, a.out, a.out);
+  if (a.compare.empty()) return 0;
+  const std::vector<fs::path> measured(a.compare.begin(), a.compare.end());
+  const cp::Calibration c = cp::calibrate(records, cp::targets_from(a.dir, records, measured));
+  cp::write_text_atomic(fs::path(a.out) / "calibration.md", cp::calibration_markdown(c));
+  cp::write_text_atomic(fs::path(a.out) / "calibration.json", cp::calibration_json(c));
+  fmt::print("{}", cp::calibration_markdown(c));
   return 0;
 }
 
@@ -160,6 +168,9 @@ void register_campaign_commands(CLI::App& app) {
            [&](CLI::App* v) {
              v->add_option("dir", a->dir, "Campaign directory")->required();
              v->add_option("--out", a->out, "Report directory")->required();
+             v->add_option("--compare", a->compare,
+                           "Measured data (datasets/measured/*.toml): each KPI's CI region over the two factors, "
+                           "their intersection and candidate sets (calibration.md, calibration.json)");
            });
 }
 

@@ -9,6 +9,7 @@ flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
     test_protocols.cpp
     test_driver.cpp
     test_campaign.cpp
+    test_calibrate.cpp
   LIBS flowlayer_sim flowlayer_campaign flowlayer_setup flowlayer_io flowlayer_dem
   NO_PRETTY_VALUES
 )
