@@ -15,6 +15,7 @@
 #include <chrono>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <type_traits>
 #include <variant>
 
@@ -75,7 +76,11 @@ std::map<std::string, double> run_kpis(const fs::path& run_file, const std::stri
     all = {{"saor", kpi::ledge_kpi(file, kpi::LedgeKpiOptions{}).saor_deg()}};
   } else {
     const kpi::InclineKpi k = kpi::incline_kpi(file, kpi::InclineKpiOptions{});
-    all = {{"psi1", k.psi1}, {"psi3", k.psi3}};
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    all = {{"psi1", k.psi1},
+           {"psi3", k.psi3},
+           {"psi2", k.discharge.psi2_deg.value_or(nan)},
+           {"psimax", k.discharge.psi_max_deg.value_or(nan)}};
   }
   std::map<std::string, double> out;
   for (const auto& n : names) out[n] = all.at(n);

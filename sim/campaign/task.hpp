@@ -21,7 +21,7 @@ struct Task {
   std::string setup_toml;                 ///< the resolved setup (kind, every parameter, the seed)
   std::map<std::string, double> factors;  ///< design factor -> value
   std::uint64_t seed = 1;
-  std::vector<std::string> kpis;   ///< drum: coi, daor; ledge: saor; incline: psi1, psi3
+  std::vector<std::string> kpis;   ///< drum: coi, daor; ledge: saor; incline: psi1, psi2, psi3, psimax
   double frame_interval = 0.05;    ///< [s]
   double skip = 0.25;              ///< [s] drum: frames from this long after the rotation starts
   double checkpoint_every = 0.25;  ///< [s] of simulated time
