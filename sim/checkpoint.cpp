@@ -51,7 +51,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   f.format = kFormat;
   f.version = 1;
   f.text["kind"] = c.kind;
-  f.text["setup_kind"] = c.setup_kind;
+  f.text["setup_kind"] = std::string(to_string(c.setup_kind));
   f.text["setup_toml"] = c.setup_toml;
   if (!c.run_id.empty()) f.text["run_id"] = c.run_id;
   f.f64["time"] = s.time;
@@ -119,7 +119,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   if (c.kind != "checkpoint" && c.kind != "bed") throw InputError(file, 0, "/kind", "is not checkpoint or bed", c.kind);
   if (!kind.empty() && c.kind != kind)
     throw InputError(file, 0, "/kind", "is a " + c.kind + " file, a " + kind + " file is needed here", c.kind);
-  c.setup_kind = f.get_text("setup_kind");
+  c.setup_kind = setup_kind_from_string(f.get_text("setup_kind"), file, 0, "/setup_kind");
   c.setup_toml = f.get_text("setup_toml");
   if (f.has("run_id")) c.run_id = f.get_text("run_id");
   dem::SystemState& s = c.system;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "dem/state.hpp"
+#include "sim/setup.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -16,9 +17,9 @@
 namespace fl::sim {
 
 struct Checkpoint {
-  std::string kind = "checkpoint";  ///< "checkpoint" (resume a run) or "bed" (start runs from it)
-  std::string setup_kind = "drum";  ///< the setup that wrote it
-  std::string setup_toml;           ///< the resolved setup (as in the run file)
+  std::string kind = "checkpoint";         ///< "checkpoint" (resume a run) or "bed" (start runs from it)
+  SetupKind setup_kind = SetupKind::Drum;  ///< the setup that wrote it
+  std::string setup_toml;                  ///< the resolved setup (as in the run file)
   /// Checkpoints: the identity of the run that wrote it, which its OUT.partial also carries
   /// (io::RunFileOptions::run_id); --resume refuses frames of another run. Empty for beds and
   /// for checkpoints of flowlayer versions before run identities.

@@ -258,7 +258,8 @@ const char* signal_name(int sig) {
 void restore_checkpoint(SetupRun& run, const Checkpoint& c, const fs::path& out) {
   const std::string file = checkpoint_path(out).string();
   if (c.setup_kind != run.kind())
-    throw InputError(file, 0, "/setup_kind", "is not a " + run.kind() + " checkpoint", c.setup_kind);
+    throw InputError(file, 0, "/setup_kind", "is not a " + std::string(to_string(run.kind())) + " checkpoint",
+                     std::string(to_string(c.setup_kind)));
   if (c.run_id.empty()) {
     throw InputError(file, 0, "/run_id",
                      "is missing: the checkpoint was written before runs carried an identity, so it cannot be matched "

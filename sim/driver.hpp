@@ -12,6 +12,7 @@
 #include "dem/factory.hpp"
 #include "dem/system.hpp"
 #include "sim/checkpoint.hpp"
+#include "sim/setup.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -35,8 +36,8 @@ class SetupRun {
   virtual dem::System& system() = 0;
   /// The particle factory (filling), or nullptr.
   virtual dem::Factory* factory() = 0;
-  /// "drum", "ledge" or "incline": the kind stored in checkpoints.
-  [[nodiscard]] virtual std::string kind() const = 0;
+  /// The kind stored in checkpoints.
+  [[nodiscard]] virtual SetupKind kind() const = 0;
   /// [s] the latest end of the run (its progress bar's total).
   [[nodiscard]] virtual double end_time() const = 0;
   /// Steps that may run in one advance before the setup must look at the run again (>= 1).

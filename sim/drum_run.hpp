@@ -13,7 +13,7 @@ class DrumRun final : public SetupRun {
 
   dem::System& system() override { return *sim_.system; }
   dem::Factory* factory() override { return sim_.factory.get(); }
-  [[nodiscard]] std::string kind() const override { return "drum"; }
+  [[nodiscard]] SetupKind kind() const override { return SetupKind::Drum; }
   [[nodiscard]] double end_time() const override { return sim_.params.end_time(); }
   [[nodiscard]] std::int64_t max_steps() const override;
   [[nodiscard]] bool finished() const override;

@@ -15,7 +15,7 @@ class InclineRun final : public SetupRun {
 
   dem::System& system() override { return *sim_.system; }
   dem::Factory* factory() override { return sim_.factory.get(); }
-  [[nodiscard]] std::string kind() const override { return "incline"; }
+  [[nodiscard]] SetupKind kind() const override { return SetupKind::Incline; }
   [[nodiscard]] double end_time() const override { return sim_.params.end_time(); }
   [[nodiscard]] std::int64_t max_steps() const override;
   [[nodiscard]] bool extra_frame_due() const override;

@@ -16,7 +16,7 @@ class LedgeRun final : public SetupRun {
 
   dem::System& system() override { return *sim_.system; }
   dem::Factory* factory() override { return sim_.factory.get(); }
-  [[nodiscard]] std::string kind() const override { return "ledge"; }
+  [[nodiscard]] SetupKind kind() const override { return SetupKind::Ledge; }
   [[nodiscard]] double end_time() const override { return sim_.params.max_time; }
   [[nodiscard]] std::int64_t max_steps() const override;
   void after_steps() override;

@@ -17,7 +17,9 @@ add_executable(flowlayer
   cmd_regime.cpp
   cmd_kpi.cpp
   cmd_plot.cpp
-  cmd_heap.cpp
+  cmd_ledge.cpp
+  cmd_incline.cpp
+  cmd_kpi_heap.cpp
   cmd_campaign.cpp
   run_control.cpp
 )

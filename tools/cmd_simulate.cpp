@@ -152,7 +152,8 @@ int run_drum(const SimulateOptions& options) {
     resume = sim::load_checkpoint(ckpt_file, "checkpoint");
   } else if (!o.bed.empty()) {
     bed = sim::load_checkpoint(o.bed, "bed");
-    if (bed->setup_kind != "drum") throw InputError(o.bed, 0, "/setup_kind", "is not a drum bed", bed->setup_kind);
+    if (bed->setup_kind != sim::SetupKind::Drum)
+      throw InputError(o.bed, 0, "/setup_kind", "is not a drum bed", std::string(to_string(bed->setup_kind)));
   }
   dem::DrumParams p = drum_params(o, resume, bed);
   p.threads = o.threads;

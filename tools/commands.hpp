@@ -21,8 +21,10 @@ void register_inspect(CLI::App& app);        // cmd_inspect.cpp
 void register_regime(CLI::App& app);         // cmd_regime.cpp
 void register_kpi_commands(CLI::App& app);   // cmd_kpi.cpp: kpi drum
 void register_plot_commands(CLI::App& app);  // cmd_plot.cpp: plot layer|quiver|surface|heap
-/// cmd_heap.cpp: `simulate ledge|incline` and `kpi ledge|incline`; call after simulate and kpi.
-void register_heap_commands(CLI::App& app);
+// Call after register_simulate and register_kpi_commands (they add to `simulate` and `kpi`):
+void register_simulate_ledge(CLI::App& app);     // cmd_ledge.cpp
+void register_simulate_incline(CLI::App& app);   // cmd_incline.cpp
+void register_kpi_heap(CLI::App& app);           // cmd_kpi_heap.cpp: kpi ledge, kpi incline
 void register_campaign_commands(CLI::App& app);  // cmd_campaign.cpp: campaign run|exec|status|slurm|report
 
 /// The parameters a run starts from: the protocol's setup (the built-in defaults for "paper",

@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
   fl::tools::register_regime(app);
   fl::tools::register_kpi_commands(app);
   fl::tools::register_plot_commands(app);
-  fl::tools::register_heap_commands(app);
+  fl::tools::register_simulate_ledge(app);
+  fl::tools::register_simulate_incline(app);
+  fl::tools::register_kpi_heap(app);
   fl::tools::register_campaign_commands(app);
   try {
     app.parse(argc, argv);

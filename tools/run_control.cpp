@@ -2,8 +2,11 @@
 
 #include "analysis/io/error.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <string_view>
 
 namespace fl::tools {
@@ -38,6 +41,50 @@ void reject_with_resume(const CLI::App& cmd) {
       throw InputError("", 0, name,
                        "cannot be combined with --resume: the run continues with the setup in its checkpoint");
   }
+}
+
+sim::DriverOptions driver_options(const std::string& out, const RunControl& c, double frame_interval,
+                                  double first_frame, const char* verb) {
+  if (!(frame_interval > 0.0))
+    throw InputError("command line", 0, "--frame-interval", "must be > 0 s", std::to_string(frame_interval));
+  c.check();
+  sim::DriverOptions d;
+  d.out = out;
+  d.frame_interval = frame_interval;
+  d.first_frame = first_frame;
+  d.checkpoint_every = c.checkpoint_every;
+  d.stop_at = c.stop_at;
+  d.overwrite = c.overwrite;
+  d.verb = verb;
+  return d;
+}
+
+int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<sim::Checkpoint>& resume,
+          const RunControl& c, sim::DriverResult& r) {
+  if (resume) {
+    sim::restore_checkpoint(run, *resume, d.out);
+    fmt::print("  resuming {} at t = {:.4g} s (step {}, {} frames kept)\n", sim::checkpoint_path(d.out).string(),
+               run.system().time(), run.system().step_count(), resume->frames_written);
+    std::fflush(stdout);
+    r = sim::run_resumed(run, *resume, d, c.checkpoint_given);
+  } else {
+    r = sim::run_fresh(run, d);
+  }
+  if (r.end == sim::DriverResult::End::Complete) return -1;
+  fmt::print(stderr,
+             "flowlayer simulate {}: {} at t = {:.4g} s; {} was not touched (frames so far in {}.partial); "
+             "checkpoint {}: continue with\n  flowlayer simulate {} --out {} --resume\n",
+             d.verb,
+             r.end == sim::DriverResult::End::Stopped ? std::string("stopped (--stop-at)")
+                                                      : std::string("interrupted by ") + sim::signal_name(r.signal),
+             run.system().time(), d.out.string(), d.out.string(), sim::checkpoint_path(d.out).string(), d.verb,
+             d.out.string());
+  return r.exit_code();
+}
+
+std::optional<sim::Checkpoint> load_resume(const std::string& out, const RunControl& c) {
+  if (!c.resume) return std::nullopt;
+  return sim::load_checkpoint(sim::checkpoint_path(out), "checkpoint");
 }
 
 }  // namespace fl::tools

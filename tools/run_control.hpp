@@ -1,6 +1,10 @@
 // flowlayer CLI — the options every `simulate` verb shares to control a run: checkpoints,
-// a deliberate stop, resuming and starting anew over an unfinished run (sim/driver.hpp).
+// a deliberate stop, resuming and starting anew over an unfinished run, and running a setup
+// through the one driver with them (sim/driver.hpp).
 #pragma once
+
+#include "sim/checkpoint.hpp"
+#include "sim/driver.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -19,6 +23,20 @@ struct RunControl {
   /// fl::InputError for an impossible --checkpoint-every or --stop-at.
   void check() const;
 };
+
+/// The driver's options of a run: its run file, frames every `frame_interval` from
+/// `first_frame` on, and this control's checkpoints, stop and overwrite. fl::InputError for an
+/// impossible frame interval, checkpoint interval or stop time.
+sim::DriverOptions driver_options(const std::string& out, const RunControl& c, double frame_interval,
+                                  double first_frame, const char* verb);
+
+/// The checkpoint --resume continues (OUT.ckpt), or nullopt for a new run.
+std::optional<sim::Checkpoint> load_resume(const std::string& out, const RunControl& c);
+
+/// Run (or resume) `run` through the driver; on a stop or a signal, print where the frames are
+/// and the resume command. Returns the exit status, or -1 for a complete run (its result in r).
+int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<sim::Checkpoint>& resume,
+          const RunControl& c, sim::DriverResult& r);
 
 /// --resume takes the whole setup from the checkpoint: any option of `cmd` other than --out,
 /// --threads, --checkpoint-every and --resume itself is an error naming it.

@@ -229,7 +229,7 @@ TEST_P(Driver, AStoppedAndResumedRunEqualsTheUninterruptedOne) {
     EXPECT_FALSE(fs::exists(dir_ / "b.h5"));
   }
   const fl::sim::Checkpoint ckpt = fl::sim::load_checkpoint(checkpoint_path(d.out), "checkpoint");
-  EXPECT_EQ(ckpt.setup_kind, c.name);
+  EXPECT_EQ(to_string(ckpt.setup_kind), c.name);
   EXPECT_GE(ckpt.system.time + ckpt.system.dt, c.stop_at);
   auto second = c.make();
   restore_checkpoint(*second, ckpt, d.out);
@@ -249,7 +249,7 @@ TEST(DriverCheckpoint, OfAnotherSetupOrWithoutARunIdentityIsRefused) {
   LedgeRun ledge(tiny_ledge());
   fl::sim::Checkpoint c;
   c.kind = "checkpoint";
-  c.setup_kind = "incline";
+  c.setup_kind = SetupKind::Incline;
   c.run_id = "abc";
   c.system = ledge.system().checkpoint();
   try {
@@ -259,7 +259,7 @@ TEST(DriverCheckpoint, OfAnotherSetupOrWithoutARunIdentityIsRefused) {
     EXPECT_EQ(e.field(), "/setup_kind");
     EXPECT_EQ(e.value(), "incline");
   }
-  c.setup_kind = "ledge";
+  c.setup_kind = SetupKind::Ledge;
   c.run_id.clear();
   try {
     restore_checkpoint(ledge, c, out);
