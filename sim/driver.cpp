@@ -49,6 +49,7 @@ class StopSignals {
 /// refused unless --overwrite, which deletes that checkpoint before the run writes anything (so a
 /// new run that dies before its own first checkpoint leaves no checkpoint pointing at its frames).
 void claim_out(const DriverOptions& o) {
+  if (fs::is_directory(o.out)) throw InputError(o.out.string(), 0, "--out", "is a directory, not a run file name");
   const fs::path ckpt = checkpoint_path(o.out);
   if (!fs::exists(ckpt)) return;
   if (!o.overwrite) {
@@ -190,6 +191,11 @@ class Loop {
       sys_.check_stable();
       writer_->append(snapshot(sys_, o_.meta));
     }
+    if (writer_->frames_written() == 0)  // the partial file is kept, nothing is renamed
+      throw InputError(o_.out.string(), 0, "--frames-from",
+                       fmt::format("no frame was written: the first frame (t = {:.4g} s) is after the run's end "
+                                   "(t = {:.4g} s)",
+                                   o_.first_frame, sys_.time()));
     sys_.check_stable();
     writer_->close();
     std::error_code ec;
@@ -236,7 +242,24 @@ double progress_value(const std::map<std::string, double>& values, const std::st
 
 fs::path checkpoint_path(const fs::path& out) { return fs::path(out.string() + ".ckpt"); }
 
+/// Options that would make a run useless, refused before it starts.
+void check_options(const SetupRun& run, const DriverOptions& o) {
+  if (!std::isfinite(o.first_frame) || o.first_frame < 0.0)
+    throw InputError("", 0, "--frames-from", "must be a time >= 0 s", fmt::format("{}", o.first_frame));
+  if (!(o.frame_interval > 0.0) || !std::isfinite(o.frame_interval))
+    throw InputError("", 0, "--frame-interval", "must be > 0 s", fmt::format("{}", o.frame_interval));
+  if (o.stop_at && !(std::isfinite(*o.stop_at) && *o.stop_at > 0.0))
+    throw InputError("", 0, "--stop-at", "must be a time > 0 s", fmt::format("{}", *o.stop_at));
+  if (!run.writes_closing_frame() && o.first_frame > run.end_time())
+    throw InputError(
+        "", 0, "--frames-from",
+        fmt::format("the first frame would be after the run's end (t = {:.4g} s): no frame would be written",
+                    run.end_time()),
+        fmt::format("{}", o.first_frame));
+}
+
 DriverResult run_fresh(SetupRun& run, const DriverOptions& options) {
+  check_options(run, options);
   Loop loop(run, options, new_run_id());
   loop.open_fresh();
   return loop.run(run.system().time());

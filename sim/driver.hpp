@@ -56,6 +56,8 @@ class SetupRun {
   [[nodiscard]] virtual bool finished() const = 0;
   /// At the end of a complete run, before the closing frame; true: write a closing frame.
   virtual bool finish() = 0;
+  /// finish() returns true: the run writes a closing frame whatever the frame schedule.
+  [[nodiscard]] virtual bool writes_closing_frame() const = 0;
   /// The setup's own progress (counters), stored in checkpoints and restored on resume.
   [[nodiscard]] virtual std::map<std::string, double> progress() const { return {}; }
   virtual void restore_progress(const std::map<std::string, double>& /*values*/, const std::string& /*file*/) {}
@@ -94,8 +96,10 @@ double progress_value(const std::map<std::string, double>& values, const std::st
 std::filesystem::path checkpoint_path(const std::filesystem::path& out);
 
 /// Run `run` from its current state (a fresh start, or a bed already restored into its system)
-/// to its end, a stop or a signal. Throws fl::InputError for a refused --out (another run's
-/// checkpoint there, without options.overwrite) before anything is written.
+/// to its end, a stop or a signal. Throws fl::InputError before anything is written for a
+/// refused --out (a directory, or another run's checkpoint there without options.overwrite) and
+/// for options that would write no frame (a first frame that is not finite or after the end);
+/// a complete run that wrote no frame is an error too (its partial file is kept).
 DriverResult run_fresh(SetupRun& run, const DriverOptions& options);
 
 /// Restore the checkpoint `ckpt` of the run file `out` into `run`: system, factory and the

@@ -18,6 +18,7 @@ class DrumRun final : public SetupRun {
   [[nodiscard]] std::int64_t max_steps() const override;
   [[nodiscard]] bool finished() const override;
   bool finish() override { return false; }
+  [[nodiscard]] bool writes_closing_frame() const override { return false; }
   [[nodiscard]] const dem::DrumParams& params() const { return sim_.params; }
 
  private:

@@ -23,6 +23,7 @@ class InclineRun final : public SetupRun {
   void after_frames() override;
   [[nodiscard]] bool finished() const override { return sim_.system->step_count() >= steps_total_; }
   bool finish() override { return true; }
+  [[nodiscard]] bool writes_closing_frame() const override { return true; }
   [[nodiscard]] std::map<std::string, double> progress() const override;
   void restore_progress(const std::map<std::string, double>& values, const std::string& file) override;
 

@@ -22,6 +22,7 @@ class LedgeRun final : public SetupRun {
   void after_steps() override;
   [[nodiscard]] bool finished() const override;
   bool finish() override;
+  [[nodiscard]] bool writes_closing_frame() const override { return true; }
   [[nodiscard]] std::map<std::string, double> progress() const override;
   void restore_progress(const std::map<std::string, double>& values, const std::string& file) override;
 

@@ -22,8 +22,8 @@ void DrumParams::validate() const {
   require(rotation_time >= 0.0, "rotation_time", rotation_time, "need >= 0 s");
   require(std::isfinite(rpm), "rpm", rpm, "need a finite speed");
   require(spin_up_time >= 0.0, "spin_up_time", spin_up_time, "need >= 0 s");
-  require(timestep_fraction > 0.0 && timestep_fraction <= 1.0, "timestep_fraction", timestep_fraction,
-          "need 0 < fraction <= 1 of the Rayleigh time");
+  require(timestep_fraction >= 0.01 && timestep_fraction <= 1.0, "timestep_fraction", timestep_fraction,
+          "need 0.01 <= fraction <= 1 of the Rayleigh time (below 1 % a run takes over 40 times the paper's steps)");
   require(skin_fraction > 0.0 && skin_fraction <= 2.0, "skin_fraction", skin_fraction,
           "need 0 < skin <= 2 smallest diameters");
   require(outer_skin_factor >= 1.0 && outer_skin_factor <= 10.0, "outer_skin_factor", outer_skin_factor,

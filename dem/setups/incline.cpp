@@ -54,8 +54,8 @@ void InclineParams::validate() const {
   require(positive(tilt_rate_deg), "tilt_rate_deg", tilt_rate_deg, "need > 0 deg/s");
   require(positive(tilt_angle_deg) && tilt_angle_deg < 80.0, "tilt_angle_deg", tilt_angle_deg, "need 0 < angle < 80");
   require(std::isfinite(after_tilt) && after_tilt >= 0.0, "after_tilt", after_tilt, "need >= 0 s");
-  require(timestep_fraction > 0.0 && timestep_fraction <= 1.0, "timestep_fraction", timestep_fraction,
-          "need 0 < fraction <= 1 of the Rayleigh time");
+  require(timestep_fraction >= 0.01 && timestep_fraction <= 1.0, "timestep_fraction", timestep_fraction,
+          "need 0.01 <= fraction <= 1 of the Rayleigh time (below 1 % a run takes over 40 times the paper's steps)");
   psd.validate();
   const double dmax = psd.max_diameter();
   if (periodic_width > 0.0)

@@ -31,8 +31,8 @@ void LedgeParams::validate() const {
   require(positive(hatch_travel), "hatch_travel", hatch_travel, "need > 0 m");
   require(positive(quiet_time), "quiet_time", quiet_time, "need > 0 s");
   require(positive(max_time) && max_time > hatch_time, "max_time", max_time, "need > hatch_time");
-  require(timestep_fraction > 0.0 && timestep_fraction <= 1.0, "timestep_fraction", timestep_fraction,
-          "need 0 < fraction <= 1 of the Rayleigh time");
+  require(timestep_fraction >= 0.01 && timestep_fraction <= 1.0, "timestep_fraction", timestep_fraction,
+          "need 0.01 <= fraction <= 1 of the Rayleigh time (below 1 % a run takes over 40 times the paper's steps)");
   psd.validate();
   require(width > 2.0 * psd.max_diameter(), "width", width,
           "the periodic width must exceed twice the largest diameter (minimum image)");

@@ -522,6 +522,28 @@ TEST_F(Cli, SigtermAndSighupWriteACheckpointAndTheResumedRunEqualsTheUninterrupt
   }
 }
 
+// Options that would make a run write nothing, or never end, are refused before any work, with
+// the option and the value named, and no file is written.
+TEST_F(Cli, OptionsThatWouldWriteNoFrameOrNeverEndAreRefusedBeforeTheRun) {
+  const fs::path out = dir_ / "none.h5";
+  fs::create_directories(dir_ / "adir");
+  const std::pair<std::string, std::string> cases[] = {{" --frames-from nan", "--frames-from"},
+                                                       {" --frames-from 100", "no frame would be written"},
+                                                       {" --skip-rotation 100", "no frame would be written"},
+                                                       {" --timestep-fraction 1e-300", "timestep_fraction"},
+                                                       {" --stop-at nan", "--stop-at"}};
+  for (const auto& [opt, says] : cases) {
+    const Result r = run(std::string(kTinyDrum) + opt + " --out '" + out.string() + "'");
+    EXPECT_EQ(r.rc, 2) << opt << ": " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << opt << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << opt;
+    EXPECT_FALSE(fs::exists(out.string() + ".partial")) << opt;
+  }
+  const Result r = run(std::string(kTinyDrum) + " --out '" + (dir_ / "adir").string() + "'");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, ASavedBedStartsRunsWithoutFillingAndBadStateFilesAreNamed) {
   const fs::path bed = dir_ / "bed.h5", one = dir_ / "one.h5", two = dir_ / "two.h5";
   Result r = run(std::string(kTinyBase) + " --rotate 0 --save-bed '" + bed.string() + "' --out '" +
