@@ -146,8 +146,7 @@ void register_simulate_incline(CLI::App& app) {
     c->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
     o->control.add_to(c);
     c->callback([o, c]() {
-      o->control.checkpoint_given = c->count("--checkpoint-every") > 0;
-      if (o->control.resume) reject_with_resume(*c);
+      o->control.after_parse(*c);
       const int rc = run_incline(*o);
       if (rc != 0) throw CLI::RuntimeError(rc);
     });

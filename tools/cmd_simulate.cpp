@@ -246,8 +246,7 @@ void register_simulate(CLI::App& app) {
                   "come from the bed)");
   cmd->callback([o, cmd]() {
     o->seed_given = cmd->count("--seed") > 0;
-    o->control.checkpoint_given = cmd->count("--checkpoint-every") > 0;
-    if (o->control.resume) reject_with_resume(*cmd);
+    o->control.after_parse(*cmd);
     const int rc = run_drum(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -24,6 +24,11 @@ void RunControl::add_to(CLI::App* cmd) {
                 "frames in OUT.partial); without it such a run is refused");
 }
 
+void RunControl::after_parse(const CLI::App& cmd) {
+  checkpoint_given = cmd.count("--checkpoint-every") > 0;
+  if (resume) reject_with_resume(cmd);
+}
+
 void RunControl::check() const {
   if (!(checkpoint_every >= 0.0))
     throw InputError("", 0, "--checkpoint-every", "must be >= 0 s (0 = only on interrupt)",

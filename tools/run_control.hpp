@@ -20,6 +20,9 @@ struct RunControl {
   bool checkpoint_given = false;  ///< --checkpoint-every was given (set by the verb's callback)
 
   void add_to(CLI::App* cmd);
+  /// In the verb's callback: notes whether --checkpoint-every was given and, with --resume,
+  /// refuses the options that would change the setup (reject_with_resume).
+  void after_parse(const CLI::App& cmd);
   /// fl::InputError for an impossible --checkpoint-every or --stop-at.
   void check() const;
 };
