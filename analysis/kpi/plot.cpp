@@ -48,6 +48,31 @@ std::string gp_string(const std::string& s) {
   return out + "'";
 }
 
+std::string script_head(ImageFormat format, int width, int height) {
+  const char* ext = format == ImageFormat::Svg ? "svg" : "png";
+  std::string s = "# Self-contained: the data are in the datablocks below. Edit freely and re-run with\n";
+  s += fmt::format("#   gnuplot THIS_FILE            (writes the {} named in 'outfile' below)\n",
+                   format == ImageFormat::Svg ? "SVG" : "PNG");
+  s += fmt::format("#   gnuplot -e \"outfile='x.{}'\" THIS_FILE\n", ext);
+  s += fmt::format("if (!exists(\"outfile\")) outfile = 'plot.{}'\n", ext);
+  if (format == ImageFormat::Svg) {
+    s += fmt::format("set terminal svg size {},{} dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
+                     height);
+  } else {
+    s += fmt::format(
+        "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {{\n"
+        "  set terminal pngcairo size {0},{1} enhanced font 'Sans,11'\n"
+        "}} else {{\n"
+        "  set terminal png size {0},{1}\n"
+        "}}\n",
+        width, height);
+  }
+  s += "set output outfile\n";
+  s += "set datafile missing 'NaN'\n";
+  s += "set grid\n";
+  return s;
+}
+
 namespace {
 
 constexpr const char* kPackage = "gnuplot-nox";
@@ -55,22 +80,8 @@ constexpr const char* kPackage = "gnuplot-nox";
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("NaN"); }
 
 std::string preamble(const std::string& verb, const fs::path& csv, const PlotOptions& o, const std::string& title) {
-  std::string s;
-  s += fmt::format("# flowlayer plot {}: generated from {}\n", verb, gp_string(csv.string()));
-  s += "# Self-contained: the data are in the datablocks below. Edit freely and re-run with\n";
-  s += "#   gnuplot THIS_FILE            (writes the PNG named in 'outfile' below)\n";
-  s += "#   gnuplot -e \"outfile='x.png'\" THIS_FILE\n";
-  s += "if (!exists(\"outfile\")) outfile = 'plot.png'\n";
-  s += fmt::format(
-      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {{\n"
-      "  set terminal pngcairo size {0},{1} enhanced font 'Sans,11'\n"
-      "}} else {{\n"
-      "  set terminal png size {0},{1}\n"
-      "}}\n",
-      o.width, o.height);
-  s += "set output outfile\n";
-  s += "set datafile missing 'NaN'\n";
-  s += "set grid\n";
+  std::string s = fmt::format("# flowlayer plot {}: generated from {}\n", verb, gp_string(csv.string()));
+  s += script_head(ImageFormat::Png, o.width, o.height);
   s += fmt::format("set title {} noenhanced\n", gp_string(o.title.empty() ? title : o.title));
   return s;
 }
@@ -109,10 +120,11 @@ std::string read_text(const fs::path& path) {
 struct WorkNames {
   std::string png, script, log;
 };
-WorkNames work_names() {
+WorkNames work_names(const fs::path& image) {
   static std::atomic<unsigned> counter{0};
   const std::string stem = fmt::format(".flowlayer-plot-{}-{}", static_cast<long>(::getpid()), counter.fetch_add(1));
-  return {stem + ".png.partial", stem + ".gp.partial", stem + ".log"};
+  const std::string ext = image.extension() == ".svg" ? ".svg" : ".png";
+  return {stem + ext + ".partial", stem + ".gp.partial", stem + ".log"};
 }
 
 /// Run gnuplot on `script` in directory `dir` with outfile = `png`; returns the wait status.
@@ -140,22 +152,23 @@ int run_gnuplot(const fs::path& gnuplot, const fs::path& dir, const WorkNames& n
   return status;
 }
 
-/// Write the script, run gnuplot on it and move PNG and PNG.gp into place only when it succeeds.
-PlotFiles render(const std::string& script, const fs::path& png) {
+}  // namespace
+
+PlotFiles render_script(const std::string& script, const fs::path& png) {
   const auto gp = find_gnuplot();
   if (!gp) {
     throw std::runtime_error(std::string("gnuplot was not found on PATH (or at $FLOWLAYER_GNUPLOT): install the Debian "
                                          "package '") +
                              kPackage + "' (sudo apt-get install " + kPackage + ")");
   }
-  if (png.empty()) throw InputError("", 0, "--out", "no output PNG given");
+  if (png.empty()) throw InputError("", 0, "--out", "no output image given");
   const fs::path dir = png.has_parent_path() ? png.parent_path() : fs::path(".");
   if (!fs::is_directory(dir)) {
     throw InputError(png.string(), 0, "--out", "the output directory does not exist", dir.string());
   }
-  if (fs::is_directory(png)) throw InputError(png.string(), 0, "--out", "is a directory, not a PNG file name");
+  if (fs::is_directory(png)) throw InputError(png.string(), 0, "--out", "is a directory, not an image file name");
   PlotFiles f{png, fs::path(png.string() + ".gp")};
-  const WorkNames n = work_names();
+  const WorkNames n = work_names(png);
   std::error_code ec;
   const auto cleanup = [&] {
     for (const auto* name : {&n.png, &n.script, &n.log}) fs::remove(dir / *name, ec);
@@ -182,6 +195,8 @@ PlotFiles render(const std::string& script, const fs::path& png) {
   fs::remove(dir / n.log, ec);
   return f;
 }
+
+namespace {
 
 bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
 
@@ -441,16 +456,16 @@ std::string heap_script(const fs::path& csv, const PlotOptions& o) {
 }
 
 PlotFiles plot_layer(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render(layer_script(csv, o), png);
+  return render_script(layer_script(csv, o), png);
 }
 PlotFiles plot_quiver(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render(quiver_script(csv, o), png);
+  return render_script(quiver_script(csv, o), png);
 }
 PlotFiles plot_surface(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render(surface_script(csv, o), png);
+  return render_script(surface_script(csv, o), png);
 }
 PlotFiles plot_heap(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render(heap_script(csv, o), png);
+  return render_script(heap_script(csv, o), png);
 }
 
 }  // namespace fl::kpi

@@ -32,9 +32,22 @@ struct PlotOptions {
 };
 
 struct PlotFiles {
-  std::filesystem::path png;
-  std::filesystem::path script;
+  std::filesystem::path png;     ///< the image (a PNG, or an SVG from render_script)
+  std::filesystem::path script;  ///< the image's path + ".gp"
 };
+
+enum class ImageFormat { Png, Svg };
+
+/// The head of a self-contained script: how to re-run it, `outfile` defaulting to plot.png or
+/// plot.svg, the terminal (pngcairo, else png; or svg) of the given size, `set output outfile`,
+/// NaN as missing data and the grid. The caller adds the title, the datablocks and the plots.
+std::string script_head(ImageFormat format, int width, int height);
+
+/// Write `script` (from script_head on) and run gnuplot on it in the image's directory, on names
+/// of flowlayer's own; the image and image.gp replace their old versions only when gnuplot
+/// succeeds. The image's extension (.png, .svg) must match the script's terminal. Throws as the
+/// plot_* functions do.
+PlotFiles render_script(const std::string& script, const std::filesystem::path& image);
 
 /// Each reads and checks the CSV (fl::InputError with file, line, column, value), writes the
 /// script and runs gnuplot. Throws std::runtime_error naming the Debian package when gnuplot is
