@@ -13,6 +13,7 @@ add_library(flowlayer_calibration
   surface.cpp
   region.cpp
   intersection.cpp
+  main_effects.cpp
 )
 target_include_directories(flowlayer_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 # region.hpp and intersection.hpp expose Boost.Geometry types, so its include travels with the target.
