@@ -11,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 #include <type_traits>
 #include <variant>
 
@@ -48,28 +49,57 @@ std::vector<double> levels(const std::vector<const Record*>& rs, const std::stri
 
 CaseRegion region_of(const Target& t, const std::vector<Record>& records, const std::string& xf,
                      const std::string& yf) {
-  CaseRegion out{t, 0, 0, {}, 0.0};
-  std::vector<const Record*> rs;
-  for (const auto& r : records)
-    if (r.case_name == t.case_name && r.status == "done" && r.kpis.count(t.kpi) && std::isfinite(r.kpis.at(t.kpi)))
-      rs.push_back(&r);
-  const auto xs = levels(rs, xf), ys = levels(rs, yf);
-  std::vector<cal::Sample> samples;
-  std::set<std::pair<double, double>> nodes;
-  for (const Record* r : rs) {
-    samples.push_back({r->factors.at(xf), r->factors.at(yf), r->kpis.at(t.kpi)});
-    nodes.insert({r->factors.at(xf), r->factors.at(yf)});
-  }
-  out.nodes = nodes.size();
-  out.nodes_expected = xs.size() * ys.size();
-  if (xs.size() < 2 || ys.size() < 2 || out.nodes < out.nodes_expected) return out;
-  const cal::GridSurface surface(xs, ys, samples);
-  out.region = cal::extract_region(surface, t.lo, t.hi);
+  const CaseSurface cs = case_surface(records, t.case_name, t.kpi, xf, yf);
+  CaseRegion out{t, cs.design.size(), cs.nodes_expected, {}, 0.0};
+  if (!cs.surface) return out;
+  out.region = cal::extract_region(*cs.surface, t.lo, t.hi);
   out.area = boost::geometry::area(out.region);
   return out;
 }
 
 }  // namespace
+
+std::pair<std::string, std::string> two_factors(const std::vector<Record>& records) {
+  std::set<std::string> factors;
+  for (const auto& r : records)
+    for (const auto& [f, v] : r.factors) factors.insert(f);
+  if (factors.size() != 2)
+    throw InputError("", 0, "factors",
+                     fmt::format("a calibration needs a design of two factors, the records have {}", factors.size()));
+  return {*factors.begin(), *factors.rbegin()};
+}
+
+CaseSurface case_surface(const std::vector<Record>& records, const std::string& case_name, const std::string& kpi,
+                         const std::string& xf, const std::string& yf) {
+  CaseSurface out{case_name, kpi, {}, 0, std::nullopt};
+  std::vector<const Record*> rs;
+  for (const auto& r : records)
+    if (r.case_name == case_name && r.status == "done" && r.kpis.count(kpi) && std::isfinite(r.kpis.at(kpi)) &&
+        r.factors.count(xf) && r.factors.count(yf))
+      rs.push_back(&r);
+  const auto xs = levels(rs, xf), ys = levels(rs, yf);
+  std::vector<cal::Sample> samples;
+  std::set<std::pair<double, double>> nodes;
+  for (const Record* r : rs) {
+    samples.push_back({r->factors.at(xf), r->factors.at(yf), r->kpis.at(kpi)});
+    nodes.insert({r->factors.at(xf), r->factors.at(yf)});
+  }
+  for (const auto& [x, y] : nodes) out.design.emplace_back(x, y);
+  out.nodes_expected = xs.size() * ys.size();
+  if (xs.size() >= 2 && ys.size() >= 2 && nodes.size() == out.nodes_expected) out.surface.emplace(xs, ys, samples);
+  return out;
+}
+
+std::vector<CaseSurface> case_surfaces(const std::vector<Record>& records) {
+  const auto [xf, yf] = two_factors(records);
+  std::map<std::string, std::set<std::string>> kpis;
+  for (const auto& r : records)
+    for (const auto& [k, v] : r.kpis) kpis[r.case_name].insert(k);
+  std::vector<CaseSurface> out;
+  for (const auto& [c, ks] : kpis)
+    for (const auto& k : ks) out.push_back(case_surface(records, c, k, xf, yf));
+  return out;
+}
 
 std::vector<Target> targets_from(const fs::path& dir, const std::vector<Record>& records,
                                  const std::vector<fs::path>& measured) {
@@ -96,15 +126,8 @@ std::vector<Target> targets_from(const fs::path& dir, const std::vector<Record>&
 }
 
 Calibration calibrate(const std::vector<Record>& records, const std::vector<Target>& targets) {
-  std::set<std::string> factors;
-  for (const auto& r : records)
-    for (const auto& [f, v] : r.factors) factors.insert(f);
-  if (factors.size() != 2)
-    throw InputError("", 0, "factors",
-                     fmt::format("a calibration needs a design of two factors, the records have {}", factors.size()));
   Calibration c;
-  c.x_factor = *factors.begin();
-  c.y_factor = *factors.rbegin();
+  std::tie(c.x_factor, c.y_factor) = two_factors(records);
   std::vector<cal::MultiPolygon> complete;
   for (const auto& t : targets) {
     c.regions.push_back(region_of(t, records, c.x_factor, c.y_factor));

@@ -8,7 +8,9 @@
 #include "sim/campaign/record.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fl::sim::campaign {
@@ -25,6 +27,22 @@ struct Target {
 /// names are matched as CoI, dAoR, sAoR, Psi1, Psi3. Entries without a CI are skipped.
 std::vector<Target> targets_from(const std::filesystem::path& dir, const std::vector<Record>& records,
                                  const std::vector<std::filesystem::path>& measured);
+
+/// The grid surface of one case's KPI over the design's two factors, from its done runs with the
+/// KPI defined (what the contour plots draw).
+struct CaseSurface {
+  std::string case_name, kpi;
+  std::vector<calibration::Point> design;           ///< the grid nodes with a done run (x: x factor)
+  std::size_t nodes_expected = 0;                   ///< x levels times y levels
+  std::optional<calibration::GridSurface> surface;  ///< when every node has a run (two levels or more each)
+};
+
+/// The two factors of the records, by name (x first); throws fl::InputError for another count.
+std::pair<std::string, std::string> two_factors(const std::vector<Record>& records);
+CaseSurface case_surface(const std::vector<Record>& records, const std::string& case_name, const std::string& kpi,
+                         const std::string& x_factor, const std::string& y_factor);
+/// Every case and KPI of the records, in case then KPI name order; throws as two_factors.
+std::vector<CaseSurface> case_surfaces(const std::vector<Record>& records);
 
 struct CaseRegion {
   Target target;
