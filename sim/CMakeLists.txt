@@ -27,7 +27,8 @@ target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlay
 
 # Campaigns: designs of experiments and campaign files (datasets/campaigns/*.toml) expanded into
 # runs with resolved setups; prepared runs (task + setup), their execution through the driver and
-# their records; the local runner.
+# their records; the local runner; the report (tables, Plackett–Burman main effects, calibration,
+# contour, intersection and Pareto plots through the gnuplot driver of flowlayer_kpi).
 add_library(flowlayer_campaign
   campaign/design.cpp
   campaign/campaign_file.cpp
@@ -39,6 +40,11 @@ add_library(flowlayer_campaign
   campaign/slurm.cpp
   campaign/report.cpp
   campaign/calibrate.cpp
+  campaign/screening.cpp
+  campaign/plot_files.cpp
+  campaign/calibration_plots.cpp
+  campaign/pareto_plot.cpp
+  campaign/report_files.cpp
   setup_runs.cpp
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,7 +6,7 @@
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/exec.hpp"
 #include "sim/campaign/json_file.hpp"
-#include "sim/campaign/report.hpp"
+#include "sim/campaign/report_files.hpp"
 #include "sim/campaign/runner.hpp"
 #include "sim/campaign/slurm.hpp"
 #include "tools/commands.hpp"
@@ -27,10 +27,10 @@ namespace fs = std::filesystem;
 namespace cp = sim::campaign;
 
 struct CampaignArgs {
-  std::string file, dir, out, id;
+  std::string file, dir, out, id, reference;
   std::vector<std::string> compare;
   int workers = 0;
-  bool retry_failed = false, json = false;
+  bool retry_failed = false, json = false, no_plots = false;
   cp::SlurmOptions slurm;
 };
 
@@ -105,19 +105,15 @@ int slurm(const CampaignArgs& a) {
 }
 
 int report(const CampaignArgs& a) {
-  std::size_t missing = 0;
-  const auto records = cp::load_records(a.dir, &missing);
-  fs::create_directories(a.out);
-  cp::write_text_atomic(fs::path(a.out) / "runs.csv", cp::runs_csv(records));
-  cp::write_text_atomic(fs::path(a.out) / "summary.csv", cp::summary_csv(records));
-  fmt::print("flowlayer campaign report: {} records ({} runs without one) -> {}/runs.csv, {}/summary.csv\n",
-             records.size(), missing, a.out, a.out);
-  if (a.compare.empty()) return 0;
-  const std::vector<fs::path> measured(a.compare.begin(), a.compare.end());
-  const cp::Calibration c = cp::calibrate(records, cp::targets_from(a.dir, records, measured));
-  cp::write_text_atomic(fs::path(a.out) / "calibration.md", cp::calibration_markdown(c));
-  cp::write_text_atomic(fs::path(a.out) / "calibration.json", cp::calibration_json(c));
-  fmt::print("{}", cp::calibration_markdown(c));
+  cp::ReportOptions o;
+  o.compare.assign(a.compare.begin(), a.compare.end());
+  if (!a.reference.empty()) o.reference = a.reference;
+  o.plots = !a.no_plots;
+  const cp::ReportResult r = cp::write_report(a.dir, a.out, o);
+  fmt::print("flowlayer campaign report: {} records ({} runs without one) -> {}\n", r.records, r.missing, a.out);
+  for (const auto& f : r.files) fmt::print("  {}\n", fs::relative(f, a.out).string());
+  if (!r.plots_note.empty()) fmt::print("{}\n", r.plots_note);
+  if (r.calibration) fmt::print("{}", cp::calibration_markdown(*r.calibration));
   return 0;
 }
 
@@ -164,13 +160,19 @@ void register_campaign_commands(CLI::App& app) {
              v->add_option("--partition", a->slurm.partition, "Slurm partition");
              v->add_option("--max-parallel", a->slurm.max_parallel, "Array tasks at once (0 = no limit)");
            });
-  add_verb(c, "report", "Tables of the records: REPORT_DIR/runs.csv and summary.csv (mean +- 95 % CI)", a, report,
-           [&](CLI::App* v) {
+  add_verb(c, "report",
+           "Tables, main effects and plots of the records: REPORT_DIR/runs.csv, summary.csv (mean +- 95 % CI), "
+           "report.md, plots/",
+           a, report, [&](CLI::App* v) {
              v->add_option("dir", a->dir, "Campaign directory")->required();
              v->add_option("--out", a->out, "Report directory")->required();
              v->add_option("--compare", a->compare,
                            "Measured data (datasets/measured/*.toml): each KPI's CI region over the two factors, "
                            "their intersection and candidate sets (calibration.md, calibration.json)");
+             v->add_option("--reference", a->reference,
+                           "A measured file whose [x, y] parameter sets are marked on the intersection plot "
+                           "(e.g. datasets/measured/reference_paper_simulations.toml)");
+             v->add_flag("--no-plots", a->no_plots, "Write no plots (otherwise PNG and SVG in REPORT_DIR/plots)");
            });
 }
 

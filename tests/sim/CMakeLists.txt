@@ -2,7 +2,8 @@
 # round-trips, every contact-law field, errors with file/line/key, the files that exist), the
 # protocols as setup files (each overlay equals the C++ protocol it replaced), and the one driver
 # for every setup (against the step-by-step loop; stopped and resumed against uninterrupted);
-# designs of experiments and campaign files (datasets/campaigns).
+# designs of experiments and campaign files (datasets/campaigns); the report of records: Plackett–Burman
+# main effects and the contour, intersection and Pareto plots (PNG, SVG).
 flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
   SOURCES
     test_setup_io.cpp
@@ -10,7 +11,8 @@ flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
     test_driver.cpp
     test_campaign.cpp
     test_calibrate.cpp
-  LIBS flowlayer_sim flowlayer_campaign flowlayer_setup flowlayer_io flowlayer_dem
+    test_report_plots.cpp
+  LIBS flowlayer_sim flowlayer_campaign flowlayer_kpi flowlayer_setup flowlayer_io flowlayer_dem
   NO_PRETTY_VALUES
 )
 target_compile_definitions(test_sim PRIVATE FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
