@@ -1,7 +1,10 @@
 // flowlayer campaign — a Slurm job array for a prepared campaign directory: one array task per
 // run, each `flowlayer campaign exec DIR ID` on one CPU (the id is line SLURM_ARRAY_TASK_ID of
-// DIR/ids.txt), SIGTERM two minutes before the time limit (the run writes a checkpoint) and
-// requeueing, so a task cut off by its limit continues from its checkpoint. The records are the
+// DIR/ids.txt). Slurm sends the batch shell USR1 two minutes before the time limit
+// (`--signal=B:USR1@120`): the shell passes the run SIGTERM, the run writes a checkpoint, and
+// the task requeues itself (`scontrol requeue`), continuing from the checkpoint. SIGTERM itself
+// (scancel, the limit reached) is passed on the same way and the task ends; submitting the same
+// script again continues every unfinished run and leaves the finished ones. The records are the
 // local runner's.
 #pragma once
 

@@ -136,7 +136,7 @@ TEST_F(Campaign, KilledRunnerResumesToTheKpisOfAnUninterruptedCampaignAndSlurmTa
             0);
   const std::string script = slurp(job);
   EXPECT_NE(script.find("#SBATCH --array=1-4\n"), std::string::npos) << script;
-  EXPECT_NE(script.find("#SBATCH --signal=B:TERM@120\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --signal=B:USR1@120\n"), std::string::npos) << script;
   for (int task = 1; task <= 4; ++task)
     ASSERT_EQ(sh("SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " bash '" + job.string() + "' >/dev/null 2>&1"), 0);
   EXPECT_EQ(runs_csv("c"), want);
