@@ -21,3 +21,10 @@ set_tests_properties(tools.main_job_smoke PROPERTIES TIMEOUT 300)
 add_test(NAME tools.drum_campaign_smoke
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drum_campaign_smoke.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.drum_campaign_smoke PROPERTIES TIMEOUT 300)
+
+# `campaign slurm` on a single-node Slurm of the test's own (munged, slurmctld, slurmd in a temporary
+# directory): sbatch, requeue before the time limit, resubmission after scancel. Skipped (exit 77)
+# where slurm-wlm or munge is not installed, or not as root.
+add_test(NAME tools.slurm_campaign
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.slurm_campaign PROPERTIES TIMEOUT 240 LABELS slurm SKIP_RETURN_CODE 77)
