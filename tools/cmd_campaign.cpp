@@ -98,6 +98,7 @@ int status(const CampaignArgs& a) {
 }
 
 int slurm(const CampaignArgs& a) {
+  cp::check_slurm_options(a.slurm);  // before DIR is prepared
   const std::size_t n = prepare(a);
   cp::write_text_atomic(a.out, cp::slurm_script(a.dir, n, fs::read_symlink("/proc/self/exe"), a.slurm));
   fmt::print("flowlayer campaign slurm: {} array tasks for {} in {} (submit: sbatch {})\n", n, a.dir, a.out, a.out);

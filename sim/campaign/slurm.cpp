@@ -1,6 +1,12 @@
 #include "sim/campaign/slurm.hpp"
 
+#include "analysis/io/error.hpp"
+
 #include <fmt/format.h>
+
+#include <array>
+#include <cstddef>
+#include <string>
 
 namespace fl::sim::campaign {
 
@@ -10,8 +16,53 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+long slurm_time_seconds(const std::string& limit) {
+  if (limit == "UNLIMITED" || limit == "INFINITE") return -1;
+  const auto bad = [&] {
+    return InputError("command line", 0, "--time", "is not a Slurm time (MM, MM:SS, HH:MM:SS, D-HH[:MM[:SS]])", limit);
+  };
+  std::string rest = limit;
+  long days = -1;
+  if (const auto dash = rest.find('-'); dash != std::string::npos) {
+    const std::string d = rest.substr(0, dash);
+    if (d.empty() || d.size() > 6 || d.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    days = std::stol(d);
+    rest = rest.substr(dash + 1);
+  }
+  std::array<long, 3> f{};
+  std::size_t n = 0;
+  for (std::size_t at = 0;;) {
+    const std::size_t colon = rest.find(':', at);
+    const std::string part = rest.substr(at, colon == std::string::npos ? std::string::npos : colon - at);
+    if (n == f.size() || part.empty() || part.size() > 6 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw bad();
+    f[n++] = std::stol(part);
+    if (colon == std::string::npos) break;
+    at = colon + 1;
+  }
+  if (days >= 0) {  // D-HH, D-HH:MM, D-HH:MM:SS
+    const long h = f[0], m = n > 1 ? f[1] : 0, sec = n > 2 ? f[2] : 0;
+    return ((days * 24 + h) * 60 + m) * 60 + sec;
+  }
+  if (n == 1) return f[0] * 60;           // MM
+  if (n == 2) return f[0] * 60 + f[1];    // MM:SS
+  return (f[0] * 60 + f[1]) * 60 + f[2];  // HH:MM:SS
+}
+
+void check_slurm_options(const SlurmOptions& o) {
+  if (o.max_parallel < 0)
+    throw InputError("command line", 0, "--max-parallel", "must be >= 0", std::to_string(o.max_parallel));
+  if (const long t = slurm_time_seconds(o.time_limit); t >= 0 && t < kMinSlurmTimeS)
+    throw InputError("command line", 0, "--time",
+                     fmt::format("must be at least {} s: Slurm warns 120 s before the limit and the task requeues "
+                                 "itself, so a shorter limit makes no progress",
+                                 kMinSlurmTimeS),
+                     o.time_limit);
+}
+
 std::string slurm_script(const std::filesystem::path& dir, std::size_t runs, const std::filesystem::path& exe,
                          const SlurmOptions& o) {
+  check_slurm_options(o);
   const std::string d = std::filesystem::absolute(dir).lexically_normal().string();
   std::string s = "#!/bin/bash\n";
   s += "# flowlayer campaign: one array task per run of the prepared campaign directory below; each\n";

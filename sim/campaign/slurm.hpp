@@ -20,7 +20,19 @@ struct SlurmOptions {
   int max_parallel = 0;                 ///< %N on the array (0: no limit)
 };
 
-/// The sbatch script for the `runs` runs of `dir`, run with `exe`.
+/// A Slurm time limit in seconds ("MM", "MM:SS", "HH:MM:SS", "D-HH", "D-HH:MM", "D-HH:MM:SS");
+/// -1 for "UNLIMITED" or "INFINITE". An `fl::InputError` (key `--time`) for anything else.
+long slurm_time_seconds(const std::string& limit);
+
+/// The shortest time limit the script accepts: USR1 comes 120 s before the limit, so a task
+/// needs more than that to make progress between requeues.
+inline constexpr long kMinSlurmTimeS = 300;
+
+/// An `fl::InputError` for a time limit under kMinSlurmTimeS or not a Slurm time, or a negative
+/// --max-parallel.
+void check_slurm_options(const SlurmOptions& o);
+
+/// The sbatch script for the `runs` runs of `dir`, run with `exe` (check_slurm_options first).
 std::string slurm_script(const std::filesystem::path& dir, std::size_t runs, const std::filesystem::path& exe,
                          const SlurmOptions& o);
 

@@ -2,10 +2,11 @@
 // Table B.2 and its orthogonality, Latin hypercube strata and determinism, errors) and campaign
 // files (every shipped file expands to the paper's run counts, factors reach the resolved
 // setup by their dotted paths, errors name the file, the factor and the value, run ids and
-// setup hashes are stable).
+// setup hashes are stable); the Slurm script's time limits.
 #include "analysis/io/error.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/design.hpp"
+#include "sim/campaign/slurm.hpp"
 #include "sim/setup_io.hpp"
 
 #include <gtest/gtest.h>
@@ -445,6 +446,36 @@ protocol = "reduced"
   EXPECT_EQ(b[0].setup.get<dem::LedgeParams>().particle_particle.mu_s, 0.643);
   EXPECT_EQ(b[1].setup.get<dem::LedgeParams>().particle_particle.mu_r, 0.1);
   EXPECT_THROW((void)read_campaign(with(expl, "[0.5, 0.1]]", "[0.5]]"), "ex.toml"), InputError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Slurm
+
+TEST(Slurm, TimeLimitsInEverySlurmFormatAndTooShortOnesRefused) {
+  using campaign::slurm_time_seconds;
+  EXPECT_EQ(slurm_time_seconds("30"), 1800);
+  EXPECT_EQ(slurm_time_seconds("30:15"), 1815);
+  EXPECT_EQ(slurm_time_seconds("24:00:00"), 86400);
+  EXPECT_EQ(slurm_time_seconds("2-12"), 216000);
+  EXPECT_EQ(slurm_time_seconds("1-00:05"), 86700);
+  EXPECT_EQ(slurm_time_seconds("1-00:00:07"), 86407);
+  EXPECT_EQ(slurm_time_seconds("UNLIMITED"), -1);
+  EXPECT_EQ(slurm_time_seconds("INFINITE"), -1);
+  for (const char* bad : {"", "1h", "1:2:3:4", "-5", "1-", "1-2:3:4:5", ":30", "30:", "1.5", " 30"})
+    EXPECT_THROW((void)slurm_time_seconds(bad), InputError) << bad;
+
+  campaign::SlurmOptions o;
+  EXPECT_NO_THROW(campaign::check_slurm_options(o));  // 24:00:00
+  o.time_limit = "5";
+  EXPECT_NO_THROW(campaign::check_slurm_options(o));
+  for (const char* too_short : {"4", "2:00", "00:04:59", "0-00:04"}) {
+    o.time_limit = too_short;
+    EXPECT_THROW(campaign::check_slurm_options(o), InputError) << too_short;
+    EXPECT_THROW((void)campaign::slurm_script("d", 1, "flowlayer", o), InputError) << too_short;
+  }
+  o.time_limit = "10";
+  o.max_parallel = -1;
+  EXPECT_THROW(campaign::check_slurm_options(o), InputError);
 }
 
 }  // namespace
