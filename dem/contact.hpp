@@ -8,7 +8,8 @@
 // Sign conventions: n is the unit normal pointing from j to i; delta > 0 is the overlap;
 // v_rel is the velocity of i relative to j at the contact point; the returned force acts on i
 // (j receives its negative). Evaluation order, written once in hertz_mindlin(): normal
-// (elastic + damping) -> tangential (spring + damping, Coulomb cap) -> rolling.
+// (elastic + damping) -> cohesion (SJKR, dem/cohesion.hpp, where the pair's cohesion energy
+// density k > 0) -> tangential (spring + damping, Coulomb cap) -> rolling.
 //
 // Choices the paper leaves open are explicit options of ContactLaw (defaults in brackets):
 //  * attractive_normal [true]: the damped normal force F_n = F_n^k + F_n^d (eq. 1) may turn
@@ -23,6 +24,9 @@
 //    on sliding the history is truncated to mu_s F_n / k_t (eq. 5). While sticking, if the
 //    spring plus damping force exceeds the cap, the applied force is scaled onto the cap
 //    (the history is kept): |F_t| <= mu_s F_n always holds.
+//  * Cohesion (F = k A, attractive, while delta > 0) is added to the applied normal force only:
+//    the Coulomb cap and the rolling limit use the repulsive F_n without it, as LIGGGHTS'
+//    cohesion sjkr with its default tangential_reduce = off.
 //  * rolling_stiffness [Paper]: k_r = lambda_r k_n mu_r^2 R_r^2 with the tangent stiffness
 //    k_n of eq. 8 (Paper); LIGGGHTS' epsd uses the secant 4/3 E* sqrt(R* delta) (Secant);
 //    LIGGGHTS' epsd2 uses k_r = k_t R_r^2 (Epsd2, no damping).
@@ -32,6 +36,7 @@
 //    f = 0). I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai 2011), R_r = R*.
 #pragma once
 
+#include "dem/cohesion.hpp"
 #include "dem/vec.hpp"
 
 #include <cmath>
@@ -90,17 +95,20 @@ struct PairConstants {
   double beta = 0.0;    ///< eq. 7 (or the chosen mapping)
   double mu_s = 0.0;
   double mu_r = 0.0;
+  double cohesion = 0.0;  ///< SJKR cohesion energy density k [J/m^3] (0 = none)
 };
 
 inline PairConstants make_pair_constants(double E_i, double nu_i, double E_j, double nu_j, double restitution,
                                          double mu_s, double mu_r,
-                                         RestitutionMapping mapping = RestitutionMapping::LogFormula) {
+                                         RestitutionMapping mapping = RestitutionMapping::LogFormula,
+                                         double cohesion = 0.0) {
   PairConstants c;
   c.E_star = 1.0 / ((1.0 - nu_i * nu_i) / E_i + (1.0 - nu_j * nu_j) / E_j);
   c.G_star = 1.0 / (2.0 * (2.0 - nu_i) * (1.0 + nu_i) / E_i + 2.0 * (2.0 - nu_j) * (1.0 + nu_j) / E_j);
   c.beta = beta_from_restitution(restitution, mapping);
   c.mu_s = mu_s;
   c.mu_r = mu_r;
+  c.cohesion = cohesion;
   return c;
 }
 
@@ -127,13 +135,14 @@ struct ContactForces {
   Vec3 force_i = Vec3::Zero();   ///< total force on i (j gets -force_i)
   Vec3 torque_i = Vec3::Zero();  ///< torque on i about its centre
   Vec3 torque_j = Vec3::Zero();  ///< torque on j about its centre (unused for walls)
-  double fn = 0.0;               ///< normal force magnitude applied (after clamping)
+  double fn = 0.0;               ///< normal force applied along n (after clamping, with cohesion)
   double k_n = 0.0;              ///< tangent normal stiffness of eq. 8 at this overlap [N/m]
   double ft = 0.0;               ///< tangential force magnitude applied
   bool sliding = false;
 };
 
-/// Hertz–Mindlin (no slip) with rolling resistance: eqs. 1–13. Pure function of its inputs
+/// Hertz–Mindlin (no slip) with rolling resistance: eqs. 1–13, and SJKR cohesion where
+/// pc.cohesion > 0. Pure function of its inputs
 /// except for `state`, the contact's own history, which it updates.
 /// v_rel: velocity of i relative to j at the contact point; omega_rel: omega_i - omega_j.
 inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& pc, const ContactGeometry& g,
@@ -149,9 +158,12 @@ inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& p
   const double v_n = v_rel.dot(n);
   double fn = fn_elastic - two_sqrt_5_6 * pc.beta * std::sqrt(k_n * g.m_star) * v_n;
   if (!law.attractive_normal && fn < 0.0) fn = 0.0;
-  out.fn = fn;
   out.k_n = k_n;
-  const double fn_pos = fn > 0.0 ? fn : 0.0;
+  const double fn_pos = fn > 0.0 ? fn : 0.0;  // the friction and rolling limits' normal force
+
+  // Cohesion (SJKR): attractive, on the normal force applied only.
+  if (pc.cohesion > 0.0) fn -= sjkr_force(pc.cohesion, g.delta, g.arm_i, g.arm_j);
+  out.fn = fn;
 
   // Tangential: eq. 9 (stiffness), eq. 5 (spring with Coulomb cap), eq. 6 (damping).
   const double k_t = 8.0 * pc.G_star * sqrt_Rd;

@@ -1,5 +1,6 @@
 #include "dem/material.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,11 +26,18 @@ void Interaction::validate(const std::string& pair_name) const {
     bad(what, "restitution", restitution, "need 0 < e <= 1");
   if (!(std::isfinite(mu_s) && mu_s >= 0.0)) bad(what, "mu_s", mu_s, "need mu_s >= 0");
   if (!(std::isfinite(mu_r) && mu_r >= 0.0)) bad(what, "mu_r", mu_r, "need mu_r >= 0");
+  if (!(std::isfinite(cohesion_energy_density) && cohesion_energy_density >= 0.0))
+    bad(what, "cohesion_energy_density", cohesion_energy_density, "need k >= 0 J/m^3");
 }
 
 void InteractionTable::resize(std::size_t n_materials) {
   n_ = n_materials;
   table_.assign(n_ * n_, Interaction{});
+}
+
+bool InteractionTable::any_cohesion() const {
+  return std::any_of(table_.begin(), table_.end(),
+                     [](const Interaction& i) { return i.cohesion_energy_density > 0.0; });
 }
 
 void InteractionTable::set(std::size_t a, std::size_t b, const Interaction& i) {

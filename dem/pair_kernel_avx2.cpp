@@ -261,8 +261,9 @@ template <bool kEpsd2>
     for (int l = 0; l < 4; ++l)
       ml[l] = static_cast<std::uint32_t>(a.mat[il[l]]) * static_cast<std::uint32_t>(a.nm) +
               static_cast<std::uint32_t>(a.mat[jl[l]]);
-    in.c = {gather1(a.pc, ml, 5, 0), gather1(a.pc, ml, 5, 1), gather1(a.pc, ml, 5, 2), gather1(a.pc, ml, 5, 3),
-            gather1(a.pc, ml, 5, 4)};
+    constexpr std::size_t s = kPairConstantsStride;
+    in.c = {gather1(a.pc, ml, s, 0), gather1(a.pc, ml, s, 1), gather1(a.pc, ml, s, 2), gather1(a.pc, ml, s, 3),
+            gather1(a.pc, ml, s, 4)};
   }
   double* st_at[4];
   six_at(a.state, kk, st_at);

@@ -4,6 +4,7 @@
 // same order, lane by lane: no FMA, no reciprocal approximations, both sides of each branch
 // computed and the taken one selected. The forces are added in the list's order, so a run
 // with it is bit-for-bit the run with the scalar kernel (tests/dem/test_simd_kernel.cpp).
+// It has no cohesion: System runs the scalar kernels when any pair has k > 0 (dem/cohesion.hpp).
 //
 // The interface is plain data (pointers to doubles), so the translation unit built with
 // -mavx2 shares no inline function with the rest of the library: a CPU without AVX2 never
@@ -14,6 +15,10 @@
 #include <cstdint>
 
 namespace fl::dem::simd {
+
+/// Doubles per PairConstants record (the kernels read its first five; cohesion, the sixth, is
+/// zero for every pair whenever System runs them).
+inline constexpr std::size_t kPairConstantsStride = 6;
 
 /// The rows of the half neighbour list, as flat arrays (non-periodic domains only).
 struct PairRowsFlat {
@@ -27,7 +32,7 @@ struct PairRowsFlat {
   const double* w = nullptr;  ///< 3 per particle
   const double* rad = nullptr;
   const std::int32_t* mat = nullptr;
-  const double* pc = nullptr;  ///< PairConstants (E*, G*, beta, mu_s, mu_r) [nm * nm]
+  const double* pc = nullptr;  ///< PairConstants (E*, G*, beta, mu_s, mu_r, cohesion) [nm * nm]
   std::size_t nm = 0;
   const double* geo = nullptr;    ///< PairGeometry (R*, m*, I_r, (r_i + r_j)^2) per listed pair
   double* state = nullptr;        ///< ContactState (shear xyz, roll xyz) per listed pair
@@ -69,7 +74,7 @@ struct WallBatch {
   alignas(32) double arm[kLanes];                         ///< lever arm r_i - delta/2
   alignas(32) double vx[kLanes], vy[kLanes], vz[kLanes];  ///< velocity of i relative to the wall at the contact
   alignas(32) double wx[kLanes], wy[kLanes], wz[kLanes];  ///< omega_i - Omega_wall
-  const double* pc[kLanes];                               ///< PairConstants (E*, G*, beta, mu_s, mu_r)
+  const double* pc[kLanes];                               ///< PairConstants (E*, G*, beta, mu_s, mu_r, ...)
   double* state[kLanes];                                  ///< ContactState (shear xyz, roll xyz), updated
   // out: force and torque on the particle, tangent normal stiffness k_n
   alignas(32) double fx[kLanes], fy[kLanes], fz[kLanes];

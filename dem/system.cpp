@@ -141,9 +141,9 @@ void System::prepare() {
     for (std::size_t b = 0; b < nm; ++b) {
       const Interaction& it = table_.get(a, b);
       it.validate("'" + materials_[a].name + "'-'" + materials_[b].name + "'");
-      pair_constants_[a * nm + b] =
-          make_pair_constants(materials_[a].youngs_modulus(), materials_[a].poisson, materials_[b].youngs_modulus(),
-                              materials_[b].poisson, it.restitution, it.mu_s, it.mu_r, cfg_.law.restitution_mapping);
+      pair_constants_[a * nm + b] = make_pair_constants(
+          materials_[a].youngs_modulus(), materials_[a].poisson, materials_[b].youngs_modulus(), materials_[b].poisson,
+          it.restitution, it.mu_s, it.mu_r, cfg_.law.restitution_mapping, it.cohesion_energy_density);
     }
   }
   const int threads = cfg_.threads > 0 ? cfg_.threads : omp_get_max_threads();
@@ -504,7 +504,8 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double) && alignof(Vec3) == alignof(dou
 static_assert(sizeof(ContactState) == 6 * sizeof(double) && std::is_standard_layout_v<ContactState>);
 static_assert(sizeof(detail::ForceTorque) == 6 * sizeof(double));
 static_assert(sizeof(detail::PairGeometry) == 4 * sizeof(double));
-static_assert(sizeof(PairConstants) == 5 * sizeof(double) && offsetof(PairConstants, mu_r) == 4 * sizeof(double));
+static_assert(sizeof(PairConstants) == simd::kPairConstantsStride * sizeof(double) &&
+              offsetof(PairConstants, mu_r) == 4 * sizeof(double));
 
 /// The AVX2 kernel for rows [r0, r1) (non-periodic domains; see pair_kernel_simd.hpp).
 template <simd::Law kLaw>
@@ -866,7 +867,8 @@ bool System::compute_forces(bool kick, bool drift) {
   PairRows rows{n,   nlist_.pair_i().data(), pj, off,  dom,   dt,   x, v, w, rad,
                 mat, pair_constants_.data(), nm, pgeo, state, touch};
   const bool periodic = dom.periodic[0] || dom.periodic[1] || dom.periodic[2];
-  const auto kernel = periodic ? select_pair_kernel<true>(law, cfg_.simd) : select_pair_kernel<false>(law, cfg_.simd);
+  const bool use_simd = simd_allowed();
+  const auto kernel = periodic ? select_pair_kernel<true>(law, use_simd) : select_pair_kernel<false>(law, use_simd);
 
   if (thread_stiff_.size() < 2 * static_cast<std::size_t>(nthreads))
     thread_stiff_.resize(2 * static_cast<std::size_t>(nthreads));
@@ -881,7 +883,7 @@ bool System::compute_forces(bool kick, bool drift) {
   int moved = 0;
   const Drift drift_one = make_drift(p_, cfg_, nlist_, dt_);
   const WallLaw wall_contact_law = select_wall_law(law);
-  const bool vector_walls = use_vector_wall_law(law, cfg_.simd);
+  const bool vector_walls = use_vector_wall_law(law, use_simd);
   const simd::Law wall_simd_law = parity_law(law) ? simd::Law::Epsd2 : simd::Law::Paper;
   const auto nwalls = static_cast<int>(walls_.size());
   WallSlot* slots = wall_slots_.data();
@@ -1180,7 +1182,8 @@ bool System::compute_forces(bool kick, bool drift) {
 
 const char* System::pair_kernel() const {
   const Domain& d = cfg_.domain;
-  return use_vector_kernel(cfg_.law, d.periodic[0] || d.periodic[1] || d.periodic[2], cfg_.simd) ? "avx2" : "scalar";
+  return use_vector_kernel(cfg_.law, d.periodic[0] || d.periodic[1] || d.periodic[2], simd_allowed()) ? "avx2"
+                                                                                                      : "scalar";
 }
 
 std::string System::describe_resolution() const {

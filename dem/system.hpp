@@ -137,7 +137,8 @@ class System {
   /// below about ..." for messages.
   [[nodiscard]] std::string describe_resolution() const;
   /// The pair kernel the force loop runs: "avx2" (four contacts per instruction) or "scalar";
-  /// both give the same bits (see SystemConfig::simd).
+  /// both give the same bits (see SystemConfig::simd). The AVX2 kernels have no cohesion: with
+  /// any interaction's cohesion_energy_density > 0 the scalar ones run.
   [[nodiscard]] const char* pair_kernel() const;
   /// Switch the AVX2 pair kernel on or off (SystemConfig::simd) between steps.
   void set_simd(bool on) { cfg_.simd = on; }
@@ -180,6 +181,8 @@ class System {
   void restore(const SystemState& s, bool use_forces);
 
  private:
+  /// SystemConfig::simd, unless some interaction has cohesion (the AVX2 kernels have none).
+  [[nodiscard]] bool simd_allowed() const { return cfg_.simd && !table_.any_cohesion(); }
   void prepare();
   [[nodiscard]] int active_threads() const;
   void rebuild_neighbours(bool force_sort = false);

@@ -97,6 +97,7 @@ struct Bindings {
     add(s, "restitution", i.restitution);
     add(s, "mu_s", i.mu_s);
     add(s, "mu_r", i.mu_r);
+    add(s, "cohesion_energy_density", i.cohesion_energy_density);
   }
   void psd(dem::Psd& p) { fields.push_back({"psd", "", Target{&p}}); }
   void law(dem::ContactLaw& l) {

@@ -9,7 +9,11 @@ flowlayer_add_gtest(NAME test_contact PREFIX "contact." NO_PRETTY_VALUES
     test_contact_oblique.cpp
     test_contact_properties.cpp
     test_contact_rolling.cpp
+    test_contact_cohesion.cpp
   LIBS flowlayer_dem)
+# Boost.Math's root finder and minimiser (header-only) solve the cohesive rest and pull-off
+# overlaps in test_contact_cohesion.cpp.
+target_include_directories(test_contact SYSTEM PRIVATE ${FLOWLAYER_BOOST_MATH_INCLUDE})
 
 # Engine tests: neighbour lists, walls, the system step, factory, state, resolution, SIMD kernel.
 # `ctest -j2` runs two tests at once on the 2-core machines; two 2-thread tests together with

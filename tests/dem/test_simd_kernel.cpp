@@ -3,7 +3,8 @@
 // drum (1 and 2 threads, across neighbour rebuilds), with the LIGGGHTS-parity law in a
 // two-material heap where one material pair has no rolling friction and fast impacts make
 // contacts slide, and in a monolayer squeezed between walls of two materials (full batches of
-// wall contacts). The reference is the scalar law, the one the contact-law tests check against
+// wall contacts); and with cohesion, which only the scalar kernels have, the scalar ones run.
+// The reference is the scalar law, the one the contact-law tests check against
 // analytical solutions.
 #include "dem/pair_kernel_simd.hpp"
 #include "dem/state.hpp"
@@ -186,6 +187,30 @@ TEST(SimdKernel, WallContactsInAVX2LanesAreBitIdenticalIncludingFullBatchesAndTw
     EXPECT_EQ(first_difference(flatten(*v), flatten(*s)), -1)
         << "the AVX2 wall law differs from the scalar one (periodic x, y: " << periodic << ")";
   }
+}
+
+TEST(SimdKernel, CohesionRunsTheScalarKernelsForPairsAndWalls) {
+  // The AVX2 kernels have no cohesion: with k > 0 on any pair the System runs the scalar pair
+  // kernel and wall law whatever its switch says, so the switch changes no bit of the run.
+  if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
+  DrumParams p = test::small_drum(1, 0.002, 0.12, 0.01, 9);
+  EXPECT_STREQ(build_drum(p).system->pair_kernel(), "avx2");
+  p.particle_particle.cohesion_energy_density = 2.0e4;
+  p.particle_drum.cohesion_energy_density = 1.0e4;
+  p.particle_plates.cohesion_energy_density = 5.0e3;
+  DrumSim v = build_drum(p);
+  DrumSim s = build_drum(p);
+  s.system->set_simd(false);
+  EXPECT_STREQ(v.system->pair_kernel(), "scalar");
+  test::advance_drum(v, p.end_time());
+  test::advance_drum(s, p.end_time());
+  ASSERT_GT(v.system->last_stats().pair_contacts, 500u);
+  ASSERT_GT(v.system->last_stats().wall_contacts, 50u);
+  EXPECT_EQ(first_difference(flatten(*v.system), flatten(*s.system)), -1);
+  // Only one wall pair with cohesion is enough.
+  p.particle_particle.cohesion_energy_density = 0.0;
+  p.particle_drum.cohesion_energy_density = 0.0;
+  EXPECT_STREQ(build_drum(p).system->pair_kernel(), "scalar");
 }
 
 TEST(SimdKernel, TheEnvironmentSwitchTakesZeroOrOneAndNamesABadValue) {

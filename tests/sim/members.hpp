@@ -29,7 +29,7 @@ namespace fl::sim::test {
 
 // clang-format off
 inline auto members(dem::Material& m) { auto& [a, b, c, d] = m; return std::tie(a, b, c, d); }
-inline auto members(dem::Interaction& i) { auto& [a, b, c] = i; return std::tie(a, b, c); }
+inline auto members(dem::Interaction& i) { auto& [a, b, c, d] = i; return std::tie(a, b, c, d); }
 inline auto members(dem::PsdClass& k) { auto& [a, b] = k; return std::tie(a, b); }
 inline auto members(dem::Psd& p) { auto& [a, b] = p; return std::tie(a, b); }
 inline auto members(dem::ContactLaw& l) {
