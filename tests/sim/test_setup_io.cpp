@@ -174,6 +174,24 @@ TEST(SetupNeighbours, TheDrumSkinIsSettableAndStored) {
   EXPECT_EQ(q.outer_skin_factor, 1.0);
 }
 
+TEST(SetupCohesion, EveryInteractionTableOfEverySetupHoldsTheKey) {
+  for (const SetupKind kind : {SetupKind::Drum, SetupKind::Ledge, SetupKind::Incline}) {
+    const std::string text = to_toml(sim::Setup::defaults(kind));
+    std::istringstream in(text);
+    std::string line;
+    int tables = 0, keys = 0;
+    while (std::getline(in, line)) {
+      if (line.rfind("[interactions.", 0) == 0) ++tables;
+      if (line == "cohesion_energy_density = 0.0") ++keys;
+    }
+    EXPECT_EQ(tables, kind == SetupKind::Drum ? 3 : 4) << to_string(kind);
+    EXPECT_EQ(keys, tables) << to_string(kind);
+  }
+  const auto p = drum_from_toml("[interactions.particle_plates]\ncohesion_energy_density = 2500.0\n", "k.toml");
+  EXPECT_EQ(p.particle_plates.cohesion_energy_density, 2500.0);
+  EXPECT_EQ(p.particle_particle.cohesion_energy_density, 0.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Errors: file, line and key
 
@@ -238,6 +256,31 @@ TEST(SetupErrors, ImpossibleValues) {
   expect_error("[protocol]\nhatch_speed = -1.0\n", 2, "protocol.hatch_speed", "hatch_speed", SetupKind::Ledge);
   expect_error("[geometry]\nbin_width = 0.07\n", 2, "geometry.bin_width", "segment1_width", SetupKind::Incline);
   expect_error("[psd]\nscale = [1.0, 2.0]\nmass_fraction = [1.0]\n", 1, "psd", "same length");
+}
+
+TEST(SetupErrors, NegativeCohesionNamesFileLineKeyAndValue) {
+  const struct {
+    SetupKind kind;
+    const char* table;
+  } cases[] = {{SetupKind::Drum, "particle_particle"},    {SetupKind::Drum, "particle_drum"},
+               {SetupKind::Drum, "particle_plates"},      {SetupKind::Ledge, "particle_particle"},
+               {SetupKind::Ledge, "particle_wood"},       {SetupKind::Ledge, "particle_perspex"},
+               {SetupKind::Ledge, "particle_steel"},      {SetupKind::Incline, "particle_particle"},
+               {SetupKind::Incline, "particle_steel"},    {SetupKind::Incline, "particle_perspex"},
+               {SetupKind::Incline, "particle_aluminium"}};
+  for (const auto& c : cases) {
+    const std::string key = std::string("interactions.") + c.table + ".cohesion_energy_density";
+    const std::string table = std::string("[interactions.") + c.table + "]\n";
+    expect_error(table + "mu_s = 0.3\ncohesion_energy_density = -1500.0\n", 3, key, "cohesion_energy_density", c.kind);
+    expect_error(table + "cohesion_energy_density = nan\n", 2, key, "finite", c.kind);
+    expect_error(table + "cohesion_energy_density = inf\n", 2, key, "finite", c.kind);
+    try {
+      (void)read_setup(table + "cohesion_energy_density = -1500.0\n", "bad.toml", sim::Setup::defaults(c.kind));
+      ADD_FAILURE() << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.value(), "-1500.0") << e.what();
+    }
+  }
 }
 
 TEST(SetupErrors, NotANumberAndInfinity) {
