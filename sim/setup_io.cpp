@@ -50,6 +50,12 @@ struct Names<dem::RestitutionMapping> {
       {{dem::RestitutionMapping::LogFormula, "log_formula"}, {dem::RestitutionMapping::Thornton2013, "thornton2013"}}};
 };
 
+template <>
+struct Names<dem::EndPlates> {
+  static constexpr std::array<std::pair<dem::EndPlates, std::string_view>, 2> list = {
+      {{dem::EndPlates::Turning, "turning"}, {dem::EndPlates::Static, "static"}}};
+};
+
 template <class E>
 std::string_view name_of(E e) {
   for (const auto& [v, n] : Names<E>::list)
@@ -68,7 +74,7 @@ std::string choices() {
 // The binding table: the single list of what a setup file holds
 
 using Target = std::variant<double*, bool*, std::uint64_t*, int*, std::string*, dem::RollingModel*,
-                            dem::RollingStiffness*, dem::RestitutionMapping*, dem::Psd*>;
+                            dem::RollingStiffness*, dem::RestitutionMapping*, dem::EndPlates*, dem::Psd*>;
 
 /// One setting: a section ("geometry", "materials.particle"), a key and where the value lives.
 /// A dem::Psd target owns its whole section (base_diameter, scale, mass_fraction).
@@ -118,6 +124,7 @@ Bindings bind(dem::DrumParams& p) {
   b.axes = "drum axis +y through the origin; gravity -z; omega > 0 about +y";
   b.add("geometry", "diameter", p.diameter);
   b.add("geometry", "width", p.width);
+  b.add("geometry", "end_plates", p.end_plates);
   b.psd(p.psd);
   b.material("particle", p.particle);
   b.material("drum_wall", p.drum_wall);

@@ -109,8 +109,9 @@ void check_options(const SimulateOptions& o) {
 void print_header(const SimulateOptions& o, const dem::DrumParams& p, const dem::System& sys,
                   const std::optional<sim::Checkpoint>& resume, const std::optional<sim::Checkpoint>& bed,
                   double first_frame) {
-  fmt::print("flowlayer simulate: rotating drum D = {:.1f} mm, W = {:.1f} mm, {:.4g} g of the Table 4 PSD, {} rpm\n",
-             p.diameter * 1e3, p.width * 1e3, p.fill_mass * 1e3, p.rpm);
+  fmt::print("flowlayer simulate: rotating drum D = {:.1f} mm, W = {:.1f} mm, {:.4g} g of the Table 4 PSD, {} rpm{}\n",
+             p.diameter * 1e3, p.width * 1e3, p.fill_mass * 1e3, p.rpm,
+             p.end_plates == dem::EndPlates::Static ? ", static end plates" : "");
   fmt::print(
       "  protocol '{}': fill {:.3g} s, settle {:.3g} s, rotate {:.3g} s; G = {:.3g} MPa; dt = {:.4g} s "
       "({:.0f} % of Rayleigh)\n",

@@ -67,9 +67,10 @@ DrumSim build_drum(const DrumParams& p) {
                              ? Schedule::ramp(p.rotation_start(), p.rotation_start() + p.spin_up_time, p.omega())
                              : Schedule::step(p.rotation_start(), p.omega());
   const Kinematics turn = Kinematics::rotation(Vec3::Zero(), Vec3::UnitY(), omega);
+  const Kinematics plates = p.end_plates == EndPlates::Turning ? turn : Kinematics::fixed();
   sim.drum_wall = s.add_wall(Wall::cylinder("drum", Vec3::Zero(), Vec3::UnitY(), R, hw, md).with_motion(turn));
-  sim.front_plate = s.add_wall(Wall::plane("front plate", Vec3(0.0, -hw, 0.0), Vec3::UnitY(), mg).with_motion(turn));
-  sim.back_plate = s.add_wall(Wall::plane("back plate", Vec3(0.0, hw, 0.0), -Vec3::UnitY(), mg).with_motion(turn));
+  sim.front_plate = s.add_wall(Wall::plane("front plate", Vec3(0.0, -hw, 0.0), Vec3::UnitY(), mg).with_motion(plates));
+  sim.back_plate = s.add_wall(Wall::plane("back plate", Vec3(0.0, hw, 0.0), -Vec3::UnitY(), mg).with_motion(plates));
   s.set_timestep_fraction(p.timestep_fraction, 0.5 * p.psd.min_diameter(), mp);
 
   FactoryConfig fc;

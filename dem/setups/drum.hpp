@@ -4,7 +4,7 @@
 // turns with omega > 0 about +y, so the wall at the bottom moves toward -x, the bed is lifted
 // on the -x side and the flowing layer runs toward +x and down (V_x >= 0, V_z <= 0 as
 // Algorithm 1's drum filter expects). The front and back plates turn with the drum (they are
-// part of the instrument).
+// part of the instrument) or, with EndPlates::Static, stay fixed while the shell turns.
 #pragma once
 
 #include "dem/factory.hpp"
@@ -15,10 +15,15 @@
 
 namespace fl::dem {
 
+/// The drum's front and back plates: turning with the shell (the paper's instrument) or fixed
+/// (instruments whose glass end plates do not rotate).
+enum class EndPlates { Turning, Static };
+
 struct DrumParams {
   // Geometry (Fig. 6).
   double diameter = 0.084;  ///< [m]
   double width = 0.020;     ///< [m] between the plates
+  EndPlates end_plates = EndPlates::Turning;
   // Particles (Tables 3, 4, 7).
   Psd psd = Psd::paper_nabh4();
   Material particle{"NaBH4", 1047.0, 33e6, 0.227};

@@ -15,7 +15,8 @@ flowlayer_add_gtest(NAME test_contact PREFIX "contact." NO_PRETTY_VALUES
 # overlaps in test_contact_cohesion.cpp.
 target_include_directories(test_contact SYSTEM PRIVATE ${FLOWLAYER_BOOST_MATH_INCLUDE})
 
-# Engine tests: neighbour lists, walls, the system step, factory, state, resolution, SIMD kernel.
+# Engine tests: neighbour lists, walls, the system step, factory, state, resolution, SIMD kernel,
+# the drum's end plates.
 # `ctest -j2` runs two tests at once on the 2-core machines; two 2-thread tests together with
 # libgomp's default (spinning) wait took 120 s each instead of 6 s (a spinning waiter holds the
 # core its partner needs). Waiting threads sleep in the tests (doc/performance.md).
@@ -28,4 +29,5 @@ flowlayer_add_gtest(NAME test_engine DISCOVERY_TIMEOUT 60 ENVIRONMENT "OMP_WAIT_
     test_state.cpp
     test_resolution.cpp
     test_simd_kernel.cpp
+    test_drum_plates.cpp
   LIBS flowlayer_dem)

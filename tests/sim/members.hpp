@@ -37,9 +37,10 @@ inline auto members(dem::ContactLaw& l) {
   return std::tie(a, b, c, d, e, f, g, h);
 }
 inline auto members(dem::DrumParams& p) {
-  auto& [a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22] = p;
+  auto& [a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22,
+         a23] = p;
   return std::tie(a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21,
-                  a22);
+                  a22, a23);
 }
 inline auto members(dem::LedgeParams& p) {
   auto& [a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23,
@@ -98,7 +99,7 @@ void perturb(T& x, int& k) {
     x = !x;
   } else if constexpr (std::is_enum_v<T>) {
     // Every enumeration here has 2 or 3 enumerators from 0.
-    const int n = std::is_same_v<T, dem::RestitutionMapping> ? 2 : 3;
+    const int n = std::is_same_v<T, dem::RestitutionMapping> || std::is_same_v<T, dem::EndPlates> ? 2 : 3;
     x = static_cast<T>((static_cast<int>(x) + 1) % n);
   } else if constexpr (std::is_same_v<T, std::string>) {
     x += " #" + std::to_string(k);

@@ -192,6 +192,15 @@ TEST(SetupCohesion, EveryInteractionTableOfEverySetupHoldsTheKey) {
   EXPECT_EQ(p.particle_particle.cohesion_energy_density, 0.0);
 }
 
+TEST(SetupDrumPlates, EndPlatesAreTurningByDefaultAndStaticOnRequest) {
+  EXPECT_EQ(dem::DrumParams{}.end_plates, dem::EndPlates::Turning);
+  EXPECT_NE(to_toml(dem::DrumParams{}).find("\n[geometry]\ndiameter = 0.084\nwidth = 0.02\nend_plates = \"turning\"\n"),
+            std::string::npos);
+  const auto p = drum_from_toml("[geometry]\nend_plates = \"static\"\n", "plates.toml");
+  EXPECT_EQ(p.end_plates, dem::EndPlates::Static);
+  EXPECT_EQ(drum_from_toml(to_toml(p), "plates-stored.toml").end_plates, dem::EndPlates::Static);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Errors: file, line and key
 
@@ -248,6 +257,8 @@ TEST(SetupErrors, ImpossibleValues) {
   expect_error("[contact]\nrolling_model = \"B\"\n", 2, "contact.rolling_model", "C, A, none");
   expect_error("[contact]\nrolling_stiffness = \"tangent\"\n", 2, "contact.rolling_stiffness", "paper, secant, epsd2");
   expect_error("[contact]\nrestitution_mapping = \"\"\n", 2, "contact.restitution_mapping", "log_formula");
+  expect_error("[geometry]\nend_plates = \"glass\"\n", 2, "geometry.end_plates", "turning, static");
+  expect_error("[geometry]\nend_plates = true\n", 2, "geometry.end_plates", "must be a string");
   expect_error("[neighbours]\nouter_skin_factor = 0.5\n", 2, "neighbours.outer_skin_factor", "outer_skin_factor");
   expect_error("[setup]\nkind = \"ledge\"\n", 2, "setup.kind", "must be \"drum\" here");
   expect_error("[setup]\nkind = \"silo\"\n", 2, "setup.kind", "drum, ledge or incline");
