@@ -3,6 +3,7 @@
 #include "analysis/io/error.hpp"
 #include "sim/campaign/json_file.hpp"
 #include "sim/campaign/record.hpp"
+#include "sim/setup_io.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -108,6 +109,17 @@ bool is_done(const fs::path& run_dir, bool retry_failed) {
   return r && (r->status == "done" || !retry_failed);
 }
 
+/// The same setup under this build's binding: both texts read back and written again, so a run
+/// prepared before a setup key existed (its text lacks the key: the default) is the same run.
+bool same_setup(const std::string& a, const std::string& b, const std::string& where) {
+  if (text_hash(a) == text_hash(b)) return true;
+  try {
+    return to_toml(read_setup(a, where)) == to_toml(read_setup(b, where));
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 int default_workers() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
@@ -122,7 +134,8 @@ void prepare(const fs::path& dir, const std::vector<Task>& tasks) {
     const fs::path rd = dir / "runs" / t.id;
     if (fs::exists(rd / "task.json")) {
       const Task old = read_task(rd);
-      if (text_hash(old.setup_toml) != text_hash(t.setup_toml) || old.factors != t.factors || old.seed != t.seed)
+      if (!same_setup(old.setup_toml, t.setup_toml, (rd / "setup.toml").string()) || old.factors != t.factors ||
+          old.seed != t.seed)
         throw InputError((rd / "task.json").string(), 0, "run_id",
                          "holds another campaign's run of this id (its setup or factors differ): use another --dir",
                          t.id);

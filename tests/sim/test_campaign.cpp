@@ -6,15 +6,21 @@
 #include "analysis/io/error.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/design.hpp"
+#include "sim/campaign/runner.hpp"
 #include "sim/campaign/slurm.hpp"
+#include "sim/campaign/task.hpp"
 #include "sim/setup_io.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -476,6 +482,38 @@ TEST(Slurm, TimeLimitsInEverySlurmFormatAndTooShortOnesRefused) {
   o.time_limit = "10";
   o.max_parallel = -1;
   EXPECT_THROW(campaign::check_slurm_options(o), InputError);
+}
+
+TEST(Campaign, APreparedRunWhoseSetupLacksANewerKeyIsTheSameRunAnotherSetupIsRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(testing::TempDir()) / "campaign-prepared-before";
+  fs::remove_all(dir);
+  campaign::Task t;
+  t.id = "drum-000-00000000";
+  t.case_name = "drum";
+  t.setup_toml = to_toml(Setup::defaults(SetupKind::Drum));
+  t.kpis = {"coi"};
+  campaign::prepare(dir, {t});
+  // The run as an older build prepared it: its setup text without the keys added since.
+  const fs::path setup = dir / "runs" / t.id / "setup.toml";
+  std::ifstream in(setup);
+  std::string line, older;
+  while (std::getline(in, line))
+    if (line.find("cohesion_energy_density") == std::string::npos && line.find("end_plates") == std::string::npos)
+      older += line + "\n";
+  in.close();
+  std::ofstream(setup, std::ios::trunc) << older;
+  const fs::path task = dir / "runs" / t.id / "task.json";
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(task));
+  j["setup_hash"] = campaign::text_hash(older);
+  std::ofstream(task, std::ios::trunc) << j.dump(2) << "\n";
+  campaign::Task renamed = t;
+  EXPECT_NO_THROW(campaign::prepare(dir, {renamed}));
+  campaign::Task other = t;
+  other.setup_toml =
+      to_toml(read_setup("interactions.particle_drum.mu_s = 0.25\n", "test", Setup::defaults(SetupKind::Drum)));
+  EXPECT_THROW(campaign::prepare(dir, {other}), InputError);
+  fs::remove_all(dir);
 }
 
 }  // namespace
