@@ -33,7 +33,7 @@ struct InclineOptions {
   double frame_interval = 0.1;
   std::optional<double> frames_from;
   int threads = 0;
-  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> seed;  ///< given: over the setup file's seed
   RunControl control;
 };
 
@@ -55,7 +55,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   if (o.tilt_angle) p.tilt_angle_deg = *o.tilt_angle;
   if (o.after_tilt) p.after_tilt = *o.after_tilt;
   p.threads = o.threads;
-  p.seed = o.seed;
+  if (o.seed) p.seed = *o.seed;
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
@@ -143,7 +143,7 @@ void register_simulate_incline(CLI::App& app) {
     c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
     c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
     c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
-    c->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
+    c->add_option("--seed", o->seed, "Seed of the particle factory (default: the setup file's, else 1)");
     o->control.add_to(c);
     c->callback([o, c]() {
       o->control.after_parse(*c);

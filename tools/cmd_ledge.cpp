@@ -33,7 +33,7 @@ struct LedgeOptions {
   double frame_interval = 0.1;
   std::optional<double> frames_from;
   int threads = 0;
-  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> seed;  ///< given: over the setup file's seed
   RunControl control;
 };
 
@@ -53,7 +53,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   o.contact.apply(p);
   if (o.max_time) p.max_time = *o.max_time;
   p.threads = o.threads;
-  p.seed = o.seed;
+  if (o.seed) p.seed = *o.seed;
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
@@ -126,7 +126,8 @@ void register_simulate_ledge(CLI::App& app) {
     c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
     c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
     c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
-    c->add_option("--seed", o->seed, "Seed of the particle factory (one per repetition)")->capture_default_str();
+    c->add_option("--seed", o->seed,
+                  "Seed of the particle factory (one per repetition) (default: the setup file's, else 1)");
     o->control.add_to(c);
     c->callback([o, c]() {
       o->control.after_parse(*c);

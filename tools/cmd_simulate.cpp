@@ -93,7 +93,7 @@ dem::DrumParams drum_params(SimulateOptions& o, const std::optional<sim::Checkpo
   if (o.settle) p.settle_time = *o.settle;
   if (o.rotate) p.rotation_time = *o.rotate;
   o.contact.apply(p);
-  p.seed = o.seed;
+  if (o.seed_given) p.seed = o.seed;  // else the setup file's (or the protocol's) seed
   if (bed) adopt_bed(p, o, drum_params_from_text(bed->setup_toml, o.bed + ":/setup_toml"), bed->system.time, o.bed);
   return p;
 }
@@ -237,7 +237,7 @@ void register_simulate(CLI::App& app) {
                   "Write frames from this long after the rotation starts [s] (ignored with --frames-from)")
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the particle factory")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the particle factory (default: the setup file's, else 1)");
   o->control.add_to(cmd);
   cmd->add_option("--save-bed", o->save_bed,
                   "Also save the settled bed at the rotation start to this file (reuse it with --bed; --rotate 0 "
