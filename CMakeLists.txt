@@ -12,6 +12,7 @@ endif()
 option(FLOWLAYER_WERROR "Treat warnings as errors" OFF)
 option(FLOWLAYER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLOWLAYER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FLOWLAYER_LONG_TESTS "Register the long tests (ctest label long): the full hidden-effect set of diagnose" OFF)
 option(FLOWLAYER_NATIVE "Compile for this machine's CPU (-march=native): ~11 % faster DEM, results not bit-identical to the portable build" OFF)
 
 # A missing dependency stops the configure step and names the Debian package to install.

@@ -17,3 +17,6 @@ add_subdirectory(kpi)
 
 # Calibration (response surfaces, CI regions, their intersection): analysis/calibration/.
 add_subdirectory(calibration)
+
+# Discrepancy analysis (observables, residuals, attribution): analysis/diagnose/.
+add_subdirectory(diagnose)

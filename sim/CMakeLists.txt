@@ -49,6 +49,19 @@ add_library(flowlayer_campaign
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame flowlayer_calibration nlohmann_json::nlohmann_json
-  PRIVATE flowlayer_kpi flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
+  PRIVATE flowlayer_kpi flowlayer_diagnose flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
 target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns"
   FLOWLAYER_VERSION="${PROJECT_VERSION}" FLOWLAYER_COMMIT="${FLOWLAYER_COMMIT}")
+
+# diagnose: the discrepancy loop (sim/diagnose/): the registry of candidate causes, the measured
+# side (KPIs with CIs, or frames), the base, sensitivity and extended-model runs as a campaign, the
+# ranking and the gain, and the report.
+add_library(flowlayer_diagnosis
+  diagnose/causes.cpp
+  diagnose/measured.cpp
+  diagnose/study.cpp
+  diagnose/report.cpp
+)
+target_include_directories(flowlayer_diagnosis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowlayer_diagnosis PUBLIC flowlayer_campaign flowlayer_diagnose flowlayer_setup nlohmann_json::nlohmann_json
+  PRIVATE flowlayer_kpi flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)

@@ -1,6 +1,7 @@
 #include "sim/campaign/campaign_file.hpp"
 
 #include "analysis/io/error.hpp"
+#include "sim/campaign/task.hpp"
 #include "sim/setup_io.hpp"
 
 #include <fmt/core.h>
@@ -81,20 +82,6 @@ bool is_bare_key(std::string_view s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
   });
-}
-
-const std::vector<std::string>& kpis_of(SetupKind kind) {
-  static const std::vector<std::string> drum = {"coi", "daor"}, ledge = {"saor"},
-                                        incline = {"psi1", "psi2", "psi3", "psimax"};
-  switch (kind) {
-    case SetupKind::Drum:
-      return drum;
-    case SetupKind::Ledge:
-      return ledge;
-    case SetupKind::Incline:
-      break;
-  }
-  return incline;
 }
 
 std::string joined(const std::vector<std::string>& v) {
@@ -390,7 +377,7 @@ class Reader {
     if (!setup) throw InputError(source_, c.line, "case.setup", "is missing (drum, ledge or incline)");
     c.kind = setup_kind_from_string(string(*setup, "case.setup"), source_, line_of(*setup), "case.setup");
     if (kpis) {
-      const std::vector<std::string>& known = kpis_of(c.kind);
+      const std::vector<std::string> known = campaign::kpi_names(c.kind);
       for (const toml::node& e : array(*kpis, "case.kpis")) {
         const std::string kpi = string(e, "case.kpis");
         if (std::find(known.begin(), known.end(), kpi) == known.end())

@@ -1,5 +1,6 @@
 #include "sim/campaign/exec.hpp"
 
+#include "analysis/diagnose/drum_observables.hpp"
 #include "analysis/io/reader.hpp"
 #include "analysis/kpi/drum.hpp"
 #include "analysis/kpi/heap.hpp"
@@ -12,6 +13,7 @@
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -65,7 +67,13 @@ std::map<std::string, double> run_kpis(const fs::path& run_file, const std::stri
                                        const std::vector<std::string>& names) {
   std::map<std::string, double> all;
   const std::string file = run_file.string();
-  if (kind == "drum") {
+  const bool fields =
+      std::any_of(names.begin(), names.end(), [](const std::string& n) { return n != "coi" && n != "daor"; });
+  if (kind == "drum" && fields) {
+    all = diagnose::drum_observables(file);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& n : names) all.try_emplace(n, nan);  // undefined in this run: null in the record
+  } else if (kind == "drum") {
     kpi::DrumKpiAnalysis a{kpi::DrumKpiOptions{}};
     auto reader = io::open_frames(run_file);
     analysis::Frame f;

@@ -1,5 +1,7 @@
 #include "sim/campaign/task.hpp"
 
+#include "analysis/diagnose/drum_observables.hpp"
+
 #include "analysis/io/error.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/json_file.hpp"
@@ -59,12 +61,15 @@ Task read_task(const fs::path& run_dir) {
 
 std::vector<std::string> kpi_names(SetupKind kind) {
   switch (kind) {
-    case SetupKind::Drum:
-      return {"coi", "daor"};
+    case SetupKind::Drum: {
+      std::vector<std::string> names;  // coi, daor, then the fields diagnose compares
+      for (const auto& o : diagnose::drum_observable_info()) names.push_back(o.name);
+      return names;
+    }
     case SetupKind::Ledge:
       return {"saor"};
     case SetupKind::Incline:
-      return {"psi1", "psi3"};
+      return {"psi1", "psi2", "psi3", "psimax"};
   }
   return {};
 }

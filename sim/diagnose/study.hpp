@@ -1,0 +1,99 @@
+// flowlayer diagnose — the discrepancy loop as a campaign: the base model at every measured
+// condition with repetitions, the sensitivity runs of each candidate cause, the ranking of the
+// causes against the measured residual pattern, the top cause's parameter fitted, the extended
+// model re-run with repetitions and the gain measured on the fit set and on held-out
+// observables. Every run is a campaign run in the work directory: interrupted, `diagnose` again
+// resumes where it stopped. Definitions: doc/diagnose.md.
+#pragma once
+
+#include "analysis/diagnose/attribution.hpp"
+#include "analysis/diagnose/residuals.hpp"
+#include "sim/campaign/runner.hpp"
+#include "sim/diagnose/causes.hpp"
+#include "sim/setup.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fl::sim::diagnose {
+
+using fl::diagnose::Attribution;
+using fl::diagnose::Estimates;
+using fl::diagnose::Residual;
+
+/// One measured condition: the drum at one speed, the incline at one tilting rate, the ledge.
+struct Condition {
+  std::string name;     ///< "rpm60", "tilt1.9", "ledge": the suffix of its observables' names
+  std::string overlay;  ///< the setup keys it sets ("protocol.rpm = 60\n")
+};
+
+/// What was measured: per condition, estimates of observables named "NAME@CONDITION".
+struct MeasuredSet {
+  std::vector<Condition> conditions;
+  Estimates estimates;
+  std::vector<std::string> sources;  ///< the files it came from
+};
+
+/// Measured KPIs from a datasets/measured TOML: the entries of the base model's setup kind with a
+/// CI (CoI -> coi, dAoR -> daor, sAoR -> saor, Psi1 -> psi1, ...), one condition per drum speed
+/// or tilting rate. fl::InputError when the file has no such entry.
+[[nodiscard]] MeasuredSet measured_from_toml(const std::filesystem::path& file, SetupKind kind);
+
+/// Measured drum frames (our run files or other codes' snapshots, analysis/io): the observables
+/// of each file (diagnose/drum_observables.hpp), one condition per drum speed (from the file's
+/// setup, else `rpm`); the CI over the files of a condition, or over `windows` consecutive
+/// windows of its frames when it has one file.
+[[nodiscard]] MeasuredSet measured_from_frames(const std::vector<std::filesystem::path>& files,
+                                               std::optional<double> rpm = std::nullopt, std::size_t windows = 4);
+
+struct StudyOptions {
+  std::filesystem::path dir;        ///< the work directory (a campaign directory)
+  std::string causes;               ///< comma list (empty: every cause of the kind)
+  std::vector<std::string> fit;     ///< observable names (without @condition) the fit uses; empty: the KPIs
+  std::size_t repetitions = 3;      ///< of the base model and of each sensitivity value
+  std::size_t fit_repetitions = 3;  ///< of the extended model
+  std::size_t levels = 2;           ///< sampled values per cause besides the base value
+  std::size_t fit_iterations = 3;   ///< extended models run at most (the secondary calibration)
+  double frame_interval = 0.05;     ///< [s]
+  double skip = 0.25;               ///< [s] drum: frames from this long after the rotation starts
+  campaign::RunnerOptions runner;   ///< workers, executable
+};
+
+struct Gain {
+  std::size_t n = 0;  ///< observables in the set
+  double chi2_before = 0.0, chi2_after = 0.0;
+  /// 1 − chi2_after / chi2_before (0 when chi2_before is 0).
+  [[nodiscard]] double gain() const { return chi2_before > 0.0 ? 1.0 - chi2_after / chi2_before : 0.0; }
+  /// The reduction exceeds twice the standard deviation of chi² over n observables that agree
+  /// (2 sqrt(2 n)): below that the gain is within the noise.
+  [[nodiscard]] bool beyond_noise() const;
+};
+
+struct Diagnosis {
+  std::string base_file;
+  SetupKind kind = SetupKind::Drum;
+  MeasuredSet measured;
+  std::vector<Cause> causes;
+  Estimates base;                                      ///< the base model's estimates
+  std::vector<Residual> before;                        ///< measured against the base model
+  std::vector<std::string> unscaled;                   ///< observables without any CI: not compared
+  std::vector<Attribution> ranking;                    ///< best first
+  std::vector<std::string> fit_names, held_out_names;  ///< full observable names
+  std::optional<double> extended_value;                ///< the top cause's fitted value (the last model run)
+  std::vector<std::pair<double, double>> fit_path;     ///< each extended model run: value, chi² of the fit set
+  Estimates extended;                                  ///< the extended model's estimates
+  std::vector<Residual> after;                         ///< measured against the extended model
+  Gain fit_gain, held_out_gain;
+  std::size_t runs = 0;
+};
+
+/// The whole loop: base and sensitivity runs, residuals, ranking, then (when the top cause
+/// removes any part of chi²) the secondary calibration of its parameter on the fit set. Runs what is missing in the
+/// work directory; throws fl::InputError for bad input and std::runtime_error naming the run when a run failed or the
+/// runner was stopped.
+[[nodiscard]] Diagnosis diagnose(const Setup& base, const std::string& base_file, const MeasuredSet& measured,
+                                 const StudyOptions& o);
+
+}  // namespace fl::sim::diagnose

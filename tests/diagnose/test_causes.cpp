@@ -1,0 +1,69 @@
+// The registry of candidate causes: names, parameters, ranges and the values sampled around a
+// base model.
+#include "sim/diagnose/causes.hpp"
+
+#include "analysis/io/error.hpp"
+#include "sim/setup_io.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fl::sim::diagnose {
+namespace {
+
+Setup drum_with(const std::string& overlay) {
+  return read_setup(overlay, "test overlay", Setup::defaults(SetupKind::Drum));
+}
+
+const Cause& named(const std::string& name) {
+  for (const Cause& c : causes_of(SetupKind::Drum))
+    if (c.name == name) return c;
+  throw std::logic_error("no cause " + name);
+}
+
+TEST(Causes, TheDrumHasTheIssuesNamesEachOnASetupKeyOfItsOwn) {
+  for (const char* n : {"particle-friction", "particle-rolling", "wall-friction", "wall-rolling", "end-plate-friction",
+                        "restitution", "stiffness", "time-step"})
+    EXPECT_NO_THROW((void)named(n)) << n;
+  const sim::Setup base = sim::Setup::defaults(SetupKind::Drum);
+  for (const SetupKind kind : {SetupKind::Drum, SetupKind::Ledge, SetupKind::Incline}) {
+    const sim::Setup s = sim::Setup::defaults(kind);
+    for (const Cause& c : causes_of(kind)) EXPECT_NO_THROW((void)setup_value(s, c.parameter)) << c.parameter;
+  }
+  EXPECT_DOUBLE_EQ(setup_value(base, "interactions.particle_drum.mu_s"), 0.5);  // datasets/setups/drum.toml
+}
+
+TEST(Causes, SampledValuesSpanTheRangeOnBothSidesOfTheBaseValue) {
+  const Cause& wall = named("wall-friction");  // [0, 1]
+  EXPECT_EQ(sample_values(wall, drum_with("interactions.particle_drum.mu_s = 0.5\n")), (std::vector<double>{0.0, 1.0}));
+  EXPECT_EQ(sample_values(wall, drum_with("interactions.particle_drum.mu_s = 0.0\n")), (std::vector<double>{0.5, 1.0}));
+  EXPECT_EQ(sample_values(wall, drum_with("interactions.particle_drum.mu_s = 1.0\n")), (std::vector<double>{0.0, 0.5}));
+  const auto four = sample_values(wall, drum_with("interactions.particle_drum.mu_s = 0.2\n"), 4);
+  const std::vector<double> expected = {0.0, 0.1, 0.6, 1.0};
+  ASSERT_EQ(four.size(), expected.size());
+  for (std::size_t k = 0; k < four.size(); ++k) EXPECT_NEAR(four[k], expected[k], 1e-15) << k;
+}
+
+TEST(Causes, TheStiffnessRangeIsRelativeToTheBaseModel) {
+  const Cause& g = named("stiffness");
+  const auto [lo, hi] = cause_range(g, drum_with("materials.particle.shear_modulus = 3.3e6\n"));
+  EXPECT_DOUBLE_EQ(lo, 3.3e5);
+  EXPECT_DOUBLE_EQ(hi, 3.3e7);
+}
+
+TEST(Causes, AnUnknownCauseIsAnErrorListingTheKnownOnes) {
+  try {
+    (void)select_causes(SetupKind::Drum, "wall-friction,humidity");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--causes");
+    EXPECT_EQ(e.value(), "humidity");
+    EXPECT_NE(std::string(e.what()).find("end-plate-friction"), std::string::npos);
+  }
+  const auto two = select_causes(SetupKind::Drum, "wall-friction,particle-rolling,wall-friction");
+  ASSERT_EQ(two.size(), 2U);
+  EXPECT_EQ(two[0].name, "wall-friction");
+  EXPECT_EQ(two[1].name, "particle-rolling");
+}
+
+}  // namespace
+}  // namespace fl::sim::diagnose

@@ -1,0 +1,98 @@
+// Tests that hide an effect in DEM data: "measured" frames are made with our own DEM from the
+// base model with one cause changed — the cause and its magnitude drawn from a seeded generator
+// whose draw the assertions never see — and `flowlayer diagnose` must name that cause as the top
+// one and its extended model must remove most of the fit set's chi². The fast case runs in ctest;
+// the full set (every cause type, several seeds) is DISABLED_ here and runs with
+// -DFLOWLAYER_LONG_TESTS=ON under the ctest label `long` (its results: doc/diagnose.md).
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A cause the test can hide, with the range its magnitude is drawn from: far enough from the
+/// base model (tests/diagnose/data/tiny_drum.toml) to stand out of the run-to-run noise.
+struct Hidden {
+  const char* cause;
+  const char* key;
+  double lo, hi;
+};
+const std::vector<Hidden> kHidden = {
+    {"wall-friction", "interactions.particle_drum.mu_s", 0.05, 0.15},        // base 0.5: the bed slips
+    {"end-plate-friction", "interactions.particle_plates.mu_s", 0.7, 1.0},   // base 0.1
+    {"particle-rolling", "interactions.particle_particle.mu_r", 0.6, 0.95},  // base 0.1
+};
+constexpr const char* kCandidates = "wall-friction,end-plate-friction,particle-rolling";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int sh(const std::string& cmd) { return std::system(cmd.c_str()); }  // NOLINT(cert-env33-c)
+
+struct Outcome {
+  std::string hidden, named;
+  double fit_gain = 0.0;
+};
+
+/// Draw a cause and a magnitude from `seed`, make three measured runs with it, diagnose them.
+Outcome hide_and_find(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Hidden& h = kHidden[std::uniform_int_distribution<std::size_t>(0, kHidden.size() - 1)(rng)];
+  const double value = std::uniform_real_distribution<double>(h.lo, h.hi)(rng);
+  const fs::path dir = fs::path(testing::TempDir()) / ("hidden-" + std::to_string(seed));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string base = FLOWLAYER_TEST_DATA "/tiny_drum.toml";
+  // The truth: the base model with the hidden key changed.
+  toml::table truth = toml::parse_file(base);
+  const std::string key = h.key;
+  const std::size_t dot = key.rfind('.');
+  truth.at_path(key.substr(0, dot)).as_table()->insert_or_assign(key.substr(dot + 1), value);
+  std::ofstream(dir / "truth.toml") << truth << "\n";
+  std::string frames;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path out = dir / ("measured" + std::to_string(k) + ".h5");
+    const std::string cmd = std::string(FLOWLAYER_EXE) + " simulate drum --setup-file " +
+                            (dir / "truth.toml").string() + " --seed " + std::to_string(101 + k) + " --out " +
+                            out.string() + " > " + (dir / "sim.log").string() + " 2>&1";
+    EXPECT_EQ(sh(cmd), 0) << slurp(dir / "sim.log");
+    frames += " " + out.string();
+  }
+  const fs::path report = dir / "report";
+  const std::string cmd = std::string(FLOWLAYER_EXE) + " diagnose --setup-file " + base + " --frames" + frames +
+                          " --causes " + kCandidates + " --workers 2 --out " + report.string() + " > " +
+                          (dir / "diagnose.log").string() + " 2>&1";
+  EXPECT_EQ(sh(cmd), 0) << slurp(dir / "diagnose.log");
+  const auto j = nlohmann::json::parse(slurp(report / "report.json"));
+  Outcome o{h.cause, j.at("causes").at(0).at("name").get<std::string>()};
+  o.fit_gain = j.at("gain").at("fit").at("gain").get<double>();
+  return o;
+}
+
+void expect_found(std::uint64_t seed) {
+  const Outcome o = hide_and_find(seed);
+  EXPECT_EQ(o.named, o.hidden) << "seed " << seed;
+  EXPECT_GT(o.fit_gain, 0.5) << "seed " << seed << ": the extended model removes less than half the fit set's chi2";
+}
+
+TEST(HiddenEffect, OneDrawIsNamedAndTheExtensionGains) { expect_found(1); }
+
+TEST(HiddenEffect, DISABLED_EveryCauseOverSeveralSeeds) {
+  for (std::uint64_t seed = 2; seed <= 10; ++seed) expect_found(seed);
+}
+
+}  // namespace
