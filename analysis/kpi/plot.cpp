@@ -455,8 +455,6 @@ std::string heap_script(const fs::path& csv, const PlotOptions& o) {
   return s;
 }
 
-PlotFiles plot_script(const std::string& script, const fs::path& png) { return render(script, png); }
-
 PlotFiles plot_layer(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
   return render_script(layer_script(csv, o), png);
 }

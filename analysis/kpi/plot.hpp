@@ -57,11 +57,6 @@ PlotFiles plot_quiver(const std::filesystem::path& csv, const std::filesystem::p
 PlotFiles plot_surface(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 PlotFiles plot_heap(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});
 
-/// Run a complete script (its terminal set by the caller's preamble, `set output outfile`) the
-/// way every plot above runs: in the output's directory on temporary names, PNG and PNG.gp moved
-/// into place only when gnuplot succeeds. For plots made by other libraries (diagnose).
-PlotFiles plot_script(const std::string& script, const std::filesystem::path& png);
-
 /// Every user string that reaches a script (titles, labels, column names, paths) goes through
 /// this: a gnuplot single-quoted literal (no backquote or macro expansion inside), ' doubled,
 /// a line break shown as \n, other control characters as '?'. Titles and labels built from it are

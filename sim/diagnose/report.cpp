@@ -159,8 +159,8 @@ std::string report_markdown(const Diagnosis& d) {
   return s;
 }
 
-std::string residual_plot_script(const Diagnosis& d) {
-  std::string s = "set terminal pngcairo size 1200,700 font 'Sans,10'\nset output outfile\n";
+std::string residual_plot_script(const Diagnosis& d, kpi::ImageFormat format) {
+  std::string s = kpi::script_head(format, 1200, 700);
   s += "set title 'flowlayer diagnose: residuals in units of the combined 95 % CI' noenhanced\n";
   s += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.7 border -1\n";
   s += "set ylabel 'z = (measured - simulated) / combined CI' noenhanced\nset xtics rotate by -45 noenhanced\n";
@@ -173,7 +173,7 @@ std::string residual_plot_script(const Diagnosis& d) {
     s += fmt::format("{} {:.6g} {}\n", plot_label(r.name), r.z,
                      std::isfinite(after) ? fmt::format("{:.6g}", after) : "NaN");
   }
-  s += "EOD\nset datafile missing 'NaN'\n";
+  s += "EOD\n";
   s += "plot $z using 2:xtic(1) title 'base model', '' using 3 title 'extended model', 1 with lines dt 2 lc 'black' "
        "title '|z| = 1', -1 with lines dt 2 lc 'black' notitle\n";
   return s;
@@ -185,8 +185,10 @@ std::vector<fs::path> write_report(const Diagnosis& d, const fs::path& out) {
   std::string md = report_markdown(d);
   std::vector<fs::path> plots;
   if (kpi::find_gnuplot()) {
-    const kpi::PlotFiles p = kpi::plot_script(residual_plot_script(d), out / "residuals.png");
-    plots = {p.png, p.script};
+    for (const auto& [format, name] : {std::pair{kpi::ImageFormat::Png, "residuals.png"}, {kpi::ImageFormat::Svg, "residuals.svg"}}) {
+      const kpi::PlotFiles p = kpi::render_script(residual_plot_script(d, format), out / name);
+      plots.insert(plots.end(), {p.png, p.script});
+    }
     md += "\n![residuals before and after](residuals.png)\n";
   } else {
     md += "\n(gnuplot not installed: no residual plot; Debian package gnuplot-nox.)\n";

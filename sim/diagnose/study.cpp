@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace fl::sim::diagnose {
@@ -174,26 +175,32 @@ void split_fit(Diagnosis& d, const StudyOptions& o) {
 
 /// The secondary calibration of the top cause: run the extended model at the fitted value, add
 /// those runs to the cause's response, fit again on the fit set, until the value moves less than
-/// 1 % of the sampled range or after `fit_iterations` models. The last model run is the extended
-/// model.
-void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse response, double value, const StudyOptions& o,
-            std::vector<campaign::Task>& all) {
+/// 1 % of the sampled range or after `fit_iterations` models. The extended model is the one of
+/// those runs with the smallest chi² on the fit set.
+void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse response, double value,
+            const StudyOptions& o, std::vector<campaign::Task>& all) {
   const Cause& cause =
       *std::find_if(d.causes.begin(), d.causes.end(), [&](const Cause& c) { return c.name == response.cause; });
   const auto [lo, hi] = std::minmax_element(response.values.begin(), response.values.end());
   const double tolerance = 0.01 * (*hi - *lo);
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t it = 0; it < std::max<std::size_t>(o.fit_iterations, 1); ++it) {
     const std::string name = fmt::format("fit-{}-{:08x}", cause.name, sim::fnv1a64(toml_number(value)) >> 32);
     const auto tasks = tasks_for(base, d.measured, cause_variant(name, cause, value), o.fit_repetitions, o);
     all.insert(all.end(), tasks.begin(), tasks.end());
     run_all(o, all);
-    d.extended_value = value;
-    d.extended = collect(o, tasks);
-    const auto after = fl::diagnose::residuals(d.measured.estimates, d.extended, report_order(d.measured, d.kind));
-    d.fit_path.emplace_back(value, fl::diagnose::chi2(after, d.fit_names));
+    const Estimates model = collect(o, tasks);
+    const auto after = fl::diagnose::residuals(d.measured.estimates, model, report_order(d.measured, d.kind));
+    const double chi2_fit = fl::diagnose::chi2(after, d.fit_names);
+    d.fit_path.emplace_back(value, chi2_fit);
+    if (chi2_fit < best) {
+      best = chi2_fit;
+      d.extended_value = value;
+      d.extended = model;
+    }
     if (std::find(response.values.begin(), response.values.end(), value) == response.values.end()) {
       response.values.push_back(value);
-      response.at.push_back(d.extended);
+      response.at.push_back(model);
     }
     const double next = fl::diagnose::attribute(d.before, {response}, d.fit_names).front().fit_estimate;
     if (std::abs(next - value) <= tolerance) break;

@@ -81,7 +81,7 @@ struct Diagnosis {
   std::vector<std::string> unscaled;                   ///< observables without any CI: not compared
   std::vector<Attribution> ranking;                    ///< best first
   std::vector<std::string> fit_names, held_out_names;  ///< full observable names
-  std::optional<double> extended_value;                ///< the top cause's fitted value (the last model run)
+  std::optional<double> extended_value;                ///< the top cause's fitted value (the best model run)
   std::vector<std::pair<double, double>> fit_path;     ///< each extended model run: value, chi² of the fit set
   Estimates extended;                                  ///< the extended model's estimates
   std::vector<Residual> after;                         ///< measured against the extended model

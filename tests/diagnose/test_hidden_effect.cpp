@@ -74,7 +74,7 @@ Outcome hide_and_find(std::uint64_t seed) {
   }
   const fs::path report = dir / "report";
   const std::string cmd = std::string(FLOWLAYER_EXE) + " diagnose --setup-file " + base + " --frames" + frames +
-                          " --causes " + kCandidates + " --workers 2 --out " + report.string() + " > " +
+                          " --causes " + kCandidates + " --fit-iterations 2 --workers 2 --out " + report.string() + " > " +
                           (dir / "diagnose.log").string() + " 2>&1";
   EXPECT_EQ(sh(cmd), 0) << slurp(dir / "diagnose.log");
   const auto j = nlohmann::json::parse(slurp(report / "report.json"));

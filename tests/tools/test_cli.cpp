@@ -586,3 +586,22 @@ TEST_F(Cli, ASavedBedStartsRunsWithoutFillingAndBadStateFilesAreNamed) {
   EXPECT_NE(r.err.find("ckpt_as_bed.h5"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "y.h5"));
 }
+
+TEST_F(Cli, TheSetupFilesSeedHoldsUnlessSeedIsGiven) {
+  // A run is a function of its setup: the setup file's seed, not the option's default, makes it.
+  const fs::path setup = dir_ / "seed7.toml";
+  std::ofstream(setup) << "[setup]\nkind = \"drum\"\n[protocol]\nseed = 7\n";
+  const std::string base =
+      "simulate drum --protocol quick --fill-mass 0.002 --fill-rate 0.1 --settle 0.02 --rotate 0.04 "
+      "--frame-interval 0.01 --threads 1 --setup-file '" +
+      setup.string() + "' ";
+  for (const auto& [extra, seed] : {std::pair{std::string(), 7}, {std::string("--seed 3 "), 3}}) {
+    const fs::path out = dir_ / ("s" + std::to_string(seed) + ".h5");
+    const Result r = run(base + extra + "--out '" + out.string() + "'");
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto frames = read_all(out);
+    ASSERT_FALSE(frames.empty());
+    EXPECT_NE(frames.front().setup.setup_text.find("seed = " + std::to_string(seed) + "\n"), std::string::npos)
+        << extra;
+  }
+}
