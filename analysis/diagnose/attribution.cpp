@@ -37,9 +37,11 @@ double chi2_at(const std::vector<Residual>& base, const CauseResponse& r, double
 double best_value(const std::vector<Residual>& base, const CauseResponse& r, const std::vector<std::string>& use) {
   const auto [lo, hi] = std::minmax_element(r.values.begin(), r.values.end());
   constexpr int kSteps = 400;
+  std::vector<double> candidates = r.values;
+  if (!r.discrete)
+    for (int k = 0; k <= kSteps; ++k) candidates.push_back(*lo + (*hi - *lo) * k / kSteps);
   double best = r.base_value, best_chi2 = chi2_at(base, r, r.base_value, use);
-  for (int k = 0; k <= kSteps; ++k) {
-    const double p = *lo + (*hi - *lo) * k / kSteps;
+  for (const double p : candidates) {
     const double c = chi2_at(base, r, p, use);
     if (c < best_chi2) {
       best_chi2 = c;

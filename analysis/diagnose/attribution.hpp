@@ -21,6 +21,7 @@ struct CauseResponse {
   std::string cause;      ///< registry name, e.g. "wall-friction"
   std::string parameter;  ///< the setup key it changes
   double base_value = 0.0;
+  bool discrete = false;       ///< only the sampled values are candidates (no value between them)
   std::vector<double> values;  ///< sampled values, base_value included
   std::vector<Estimates> at;   ///< estimates at each value (same order)
 };
@@ -45,8 +46,8 @@ struct Attribution {
 
 /// Every cause's attribution, best score first (ties: registry order). `fit` names the
 /// observables the fit estimate uses (empty: all). The parameter is searched on 401 equally
-/// spaced values over the sampled range. Throws std::invalid_argument for a response whose
-/// values and estimates differ in count or that lacks its base value.
+/// spaced values over the sampled range (a discrete cause: on its sampled values). Throws std::invalid_argument for a
+/// response whose values and estimates differ in count or that lacks its base value.
 [[nodiscard]] std::vector<Attribution> attribute(const std::vector<Residual>& base,
                                                  const std::vector<CauseResponse>& responses,
                                                  const std::vector<std::string>& fit = {});

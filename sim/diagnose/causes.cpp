@@ -15,15 +15,34 @@ namespace fl::sim::diagnose {
 
 namespace {
 
+Cause numeric(std::string name, std::string key, double lo, double hi, std::string what, bool relative = false) {
+  Cause c;
+  c.name = std::move(name);
+  c.parameter = std::move(key);
+  c.lo = lo;
+  c.hi = hi;
+  c.relative = relative;
+  c.what = std::move(what);
+  return c;
+}
+
+Cause discrete(std::string name, std::string key, std::vector<std::string> choices, std::string what) {
+  Cause c = numeric(std::move(name), std::move(key), 0.0, static_cast<double>(choices.size() - 1), std::move(what));
+  c.choices = std::move(choices);
+  return c;
+}
+
 std::vector<Cause> common(const std::string& pp) {
   return {
-      {"particle-friction", pp + ".mu_s", 0.05, 1.0, false, "particle-particle sliding friction"},
-      {"particle-rolling", pp + ".mu_r", 0.0, 0.95, false,
-       "particle-particle rolling resistance (particle shape through rolling model C)"},
-      {"restitution", pp + ".restitution", 0.1, 0.9, false, "particle-particle coefficient of restitution"},
-      {"stiffness", "materials.particle.shear_modulus", 0.1, 10.0, true,
-       "particle shear modulus (the stiffness reduction), factors of the base value"},
-      {"time-step", "protocol.timestep_fraction", 0.1, 0.6, false, "time step as a fraction of the Rayleigh time"},
+      numeric("particle-friction", pp + ".mu_s", 0.05, 1.0, "particle-particle sliding friction"),
+      numeric("particle-rolling", pp + ".mu_r", 0.0, 0.95,
+              "particle-particle rolling resistance (particle shape through rolling model C)"),
+      numeric("cohesion", pp + ".cohesion_energy_density", 0.0, 1e5,
+              "particle-particle SJKR cohesion energy density k [J/m3] (F = k A)"),
+      numeric("restitution", pp + ".restitution", 0.1, 0.9, "particle-particle coefficient of restitution"),
+      numeric("stiffness", "materials.particle.shear_modulus", 0.1, 10.0,
+              "particle shear modulus (the stiffness reduction), factors of the base value", true),
+      numeric("time-step", "protocol.timestep_fraction", 0.1, 0.6, "time step as a fraction of the Rayleigh time"),
   };
 }
 
@@ -37,22 +56,24 @@ std::vector<Cause> with(std::vector<Cause> a, const std::vector<Cause>& b) {
 const std::vector<Cause>& causes_of(SetupKind kind) {
   static const std::vector<Cause> drum =
       with(common("interactions.particle_particle"),
-           {{"wall-friction", "interactions.particle_drum.mu_s", 0.0, 1.0, false, "particle-shell sliding friction"},
-            {"wall-rolling", "interactions.particle_drum.mu_r", 0.0, 0.5, false, "particle-shell rolling resistance"},
-            {"end-plate-friction", "interactions.particle_plates.mu_s", 0.0, 1.0, false,
-             "particle-end plate sliding friction"},
-            {"end-plate-rolling", "interactions.particle_plates.mu_r", 0.0, 0.5, false,
-             "particle-end plate rolling resistance"}});
+           {numeric("wall-friction", "interactions.particle_drum.mu_s", 0.0, 1.0, "particle-shell sliding friction"),
+            numeric("wall-rolling", "interactions.particle_drum.mu_r", 0.0, 0.5, "particle-shell rolling resistance"),
+            numeric("end-plate-friction", "interactions.particle_plates.mu_s", 0.0, 1.0,
+                    "particle-end plate sliding friction"),
+            numeric("end-plate-rolling", "interactions.particle_plates.mu_r", 0.0, 0.5,
+                    "particle-end plate rolling resistance"),
+            discrete("end-plate-motion", "geometry.end_plates", {"turning", "static"},
+                     "end plates turning with the shell or static")});
   static const std::vector<Cause> ledge = with(
       common("interactions.particle_particle"),
-      {{"wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0, false, "particle-bottom plate friction"},
-       {"back-plate-friction", "interactions.particle_wood.mu_s", 0.0, 1.0, false, "particle-back plate friction"}});
+      {numeric("wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0, "particle-bottom plate friction"),
+       numeric("back-plate-friction", "interactions.particle_wood.mu_s", 0.0, 1.0, "particle-back plate friction")});
   static const std::vector<Cause> incline =
       with(common("interactions.particle_particle"),
-           {{"wall-friction", "interactions.particle_steel.mu_s", 0.0, 1.0, false, "particle-steel plate friction"},
-            {"wall-rolling", "interactions.particle_steel.mu_r", 0.0, 0.5, false, "particle-steel plate rolling"},
-            {"side-wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0, false,
-             "particle-side wall (perspex) friction"}});
+           {numeric("wall-friction", "interactions.particle_steel.mu_s", 0.0, 1.0, "particle-steel plate friction"),
+            numeric("wall-rolling", "interactions.particle_steel.mu_r", 0.0, 0.5, "particle-steel plate rolling"),
+            numeric("side-wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0,
+                    "particle-side wall (perspex) friction")});
   switch (kind) {
     case SetupKind::Drum:
       return drum;
@@ -92,6 +113,23 @@ double setup_value(const Setup& setup, const std::string& key) {
   throw InputError("", 0, key, fmt::format("is not a number of the {} setup", to_string(setup.kind())));
 }
 
+double cause_value(const Cause& c, const Setup& setup) {
+  if (!c.discrete()) return setup_value(setup, c.parameter);
+  const toml::table t = toml::parse(to_toml(setup));
+  const std::string v = t.at_path(c.parameter).value_or(std::string());
+  const auto it = std::find(c.choices.begin(), c.choices.end(), v);
+  if (it == c.choices.end())
+    throw InputError("", 0, c.parameter, fmt::format("is none of {}", fmt::join(c.choices, ", ")), v);
+  return static_cast<double>(it - c.choices.begin());
+}
+
+std::string cause_overlay(const Cause& c, double value) {
+  if (c.discrete()) return fmt::format("{} = \"{}\"\n", c.parameter, c.choices.at(static_cast<std::size_t>(value)));
+  std::string number = fmt::format("{}", value);
+  if (number.find_first_of(".eEn") == std::string::npos) number += ".0";
+  return c.parameter + " = " + number + "\n";
+}
+
 std::pair<double, double> cause_range(const Cause& c, const Setup& base) {
   if (!c.relative) return {c.lo, c.hi};
   const double v = setup_value(base, c.parameter);
@@ -99,7 +137,13 @@ std::pair<double, double> cause_range(const Cause& c, const Setup& base) {
 }
 
 std::vector<double> sample_values(const Cause& c, const Setup& base, std::size_t count) {
-  const double b = setup_value(base, c.parameter);
+  const double b = cause_value(c, base);
+  if (c.discrete()) {
+    std::vector<double> out;
+    for (std::size_t k = 0; k < c.choices.size(); ++k)
+      if (static_cast<double>(k) != b) out.push_back(static_cast<double>(k));
+    return out;
+  }
   const auto [lo, hi] = cause_range(c, base);
   const double from = std::clamp(b, lo, hi);
   std::vector<double> out;

@@ -61,15 +61,23 @@ std::string list_or_none(const std::vector<std::string>& v) {
   return v.empty() ? "none" : fmt::format("{}", fmt::join(v, ", "));
 }
 
+/// A parameter value as the report shows it: a number, or a discrete cause's choice.
+std::string value_text(const Diagnosis& d, const std::string& cause, double v) {
+  for (const Cause& c : d.causes)
+    if (c.name == cause && c.discrete()) return c.choices.at(static_cast<std::size_t>(v));
+  return fmt::format("{:.4g}", v);
+}
+
 std::string ranking_table(const Diagnosis& d) {
   std::string s =
       "| rank | cause | parameter | base | estimate | fit estimate | score | explains | leaves | breaks |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   int rank = 1;
   for (const Attribution& a : d.ranking)
-    s += fmt::format("| {} | `{}` | {} | {:.4g} | {:.4g} | {:.4g} | {:.3f} | {} | {} | {} |\n", rank++, a.cause,
-                     a.parameter, a.base_value, a.estimate, a.fit_estimate, a.score, list_or_none(a.explains),
-                     list_or_none(a.leaves), list_or_none(a.breaks));
+    s += fmt::format("| {} | `{}` | {} | {} | {} | {} | {:.3f} | {} | {} | {} |\n", rank++, a.cause, a.parameter,
+                     value_text(d, a.cause, a.base_value), value_text(d, a.cause, a.estimate),
+                     value_text(d, a.cause, a.fit_estimate), a.score, list_or_none(a.explains), list_or_none(a.leaves),
+                     list_or_none(a.breaks));
   return s;
 }
 
@@ -149,11 +157,11 @@ std::string report_markdown(const Diagnosis& d) {
   s += ranking_table(d);
   if (!d.extended_value) return s + "\nNo cause explains any part of the residuals: no extension was run.\n";
   const Attribution& top = d.ranking.front();
-  s += fmt::format("\n## Extended model\n\n`{}`: {} = {:.4g} (base {:.4g}), fitted on {}; held out: {}.\n\n", top.cause,
-                   top.parameter, *d.extended_value, top.base_value, list_or_none(d.fit_names),
-                   list_or_none(d.held_out_names));
+  s += fmt::format("\n## Extended model\n\n`{}`: {} = {} (base {}), fitted on {}; held out: {}.\n\n", top.cause,
+                   top.parameter, value_text(d, top.cause, *d.extended_value), value_text(d, top.cause, top.base_value),
+                   list_or_none(d.fit_names), list_or_none(d.held_out_names));
   s += "Secondary calibration, each extended model run (value → chi² of the fit set):";
-  for (const auto& [value, chi2] : d.fit_path) s += fmt::format(" {:.4g} → {:.3g};", value, chi2);
+  for (const auto& [value, chi2] : d.fit_path) s += fmt::format(" {} → {:.3g};", value_text(d, top.cause, value), chi2);
   s += "\n\n" + residual_table(d.after);
   s += "\n## Gain\n\n" + gain_line("fit set", d.fit_gain) + gain_line("held out", d.held_out_gain);
   return s;
@@ -185,7 +193,8 @@ std::vector<fs::path> write_report(const Diagnosis& d, const fs::path& out) {
   std::string md = report_markdown(d);
   std::vector<fs::path> plots;
   if (kpi::find_gnuplot()) {
-    for (const auto& [format, name] : {std::pair{kpi::ImageFormat::Png, "residuals.png"}, {kpi::ImageFormat::Svg, "residuals.svg"}}) {
+    for (const auto& [format, name] :
+         {std::pair{kpi::ImageFormat::Png, "residuals.png"}, {kpi::ImageFormat::Svg, "residuals.svg"}}) {
       const kpi::PlotFiles p = kpi::render_script(residual_plot_script(d, format), out / name);
       plots.insert(plots.end(), {p.png, p.script});
     }

@@ -34,7 +34,7 @@ std::string toml_number(double x) {
 }
 
 Variant cause_variant(const std::string& name, const Cause& c, double value) {
-  return {name, c.parameter + " = " + toml_number(value) + "\n", {{c.parameter, value}}};
+  return {name, cause_overlay(c, value), {{c.parameter, value}}};
 }
 
 std::string short_name(const std::string& full) { return full.substr(0, full.find('@')); }
@@ -152,7 +152,8 @@ std::vector<fl::diagnose::CauseResponse> responses_of(const Stage1& s1, const Es
     fl::diagnose::CauseResponse r;
     r.cause = c.name;
     r.parameter = c.parameter;
-    r.base_value = setup_value(base, c.parameter);
+    r.base_value = cause_value(c, base);
+    r.discrete = c.discrete();
     r.values.push_back(r.base_value);
     r.at.push_back(at_base);
     for (const auto& [v, ts] : values) {
@@ -177,8 +178,8 @@ void split_fit(Diagnosis& d, const StudyOptions& o) {
 /// those runs to the cause's response, fit again on the fit set, until the value moves less than
 /// 1 % of the sampled range or after `fit_iterations` models. The extended model is the one of
 /// those runs with the smallest chi² on the fit set.
-void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse response, double value,
-            const StudyOptions& o, std::vector<campaign::Task>& all) {
+void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse response, double value, const StudyOptions& o,
+            std::vector<campaign::Task>& all) {
   const Cause& cause =
       *std::find_if(d.causes.begin(), d.causes.end(), [&](const Cause& c) { return c.name == response.cause; });
   const auto [lo, hi] = std::minmax_element(response.values.begin(), response.values.end());

@@ -46,7 +46,7 @@ TEST(Residuals, EstimatesOverRepetitionsLeaveOutObservablesDefinedOnce) {
 /// A cause whose observables change linearly with its parameter: delta_k = slope_k (p - base).
 CauseResponse linear(const std::string& name, double base, const std::vector<double>& values,
                      const std::map<std::string, double>& slope) {
-  CauseResponse r{name, name + ".p", base, values, {}};
+  CauseResponse r{name, name + ".p", base, false, values, {}};
   for (double v : values) {
     Estimates e;
     for (const auto& [k, s] : slope) e[k] = ci(100.0 + s * (v - base), 0.1);
@@ -101,7 +101,7 @@ TEST(Attribution, TheFitEstimateUsesOnlyTheFitSet) {
 
 TEST(Attribution, ChangesAreInterpolatedBetweenSampledValuesAndNotBeyondThem) {
   CauseResponse r{
-      "A", "p", 0.0, {0.0, 1.0, 2.0}, {{{"a", ci(5.0, 1.0)}}, {{"a", ci(7.0, 1.0)}}, {{"a", ci(6.0, 1.0)}}}};
+      "A", "p", 0.0, false, {0.0, 1.0, 2.0}, {{{"a", ci(5.0, 1.0)}}, {{"a", ci(7.0, 1.0)}}, {{"a", ci(6.0, 1.0)}}}};
   EXPECT_DOUBLE_EQ(*predicted_change(r, "a", 0.5), 1.0);
   EXPECT_DOUBLE_EQ(*predicted_change(r, "a", 1.5), 1.5);
   EXPECT_FALSE(predicted_change(r, "a", 2.5).has_value());
@@ -109,6 +109,17 @@ TEST(Attribution, ChangesAreInterpolatedBetweenSampledValuesAndNotBeyondThem) {
   CauseResponse bad = r;
   bad.base_value = 0.3;
   EXPECT_THROW((void)attribute(observed({{"a", 1.0}}), {bad}), std::invalid_argument);
+}
+
+TEST(Attribution, ADiscreteCauseTakesOnlyItsSampledValues) {
+  // Halfway between the two choices would explain everything; a discrete cause cannot go there.
+  CauseResponse r{
+      "M", "geometry.end_plates", 0.0, true, {0.0, 1.0}, {{{"a", ci(100.0, 0.1)}}, {{"a", ci(104.0, 0.1)}}}};
+  const auto ranked = attribute(observed({{"a", 2.0}}), {r});
+  EXPECT_TRUE(ranked[0].estimate == 0.0 || ranked[0].estimate == 1.0);
+  EXPECT_DOUBLE_EQ(ranked[0].score, 0.0);  // 1: (2 - 4)^2 = 4, no better than 0: 2^2 = 4
+  r.discrete = false;
+  EXPECT_NEAR(attribute(observed({{"a", 2.0}}), {r})[0].estimate, 0.5, 1e-12);
 }
 
 }  // namespace

@@ -21,13 +21,13 @@ const Cause& named(const std::string& name) {
 }
 
 TEST(Causes, TheDrumHasTheIssuesNamesEachOnASetupKeyOfItsOwn) {
-  for (const char* n : {"particle-friction", "particle-rolling", "wall-friction", "wall-rolling", "end-plate-friction",
-                        "restitution", "stiffness", "time-step"})
+  for (const char* n : {"particle-friction", "particle-rolling", "cohesion", "wall-friction", "wall-rolling",
+                        "end-plate-friction", "end-plate-motion", "restitution", "stiffness", "time-step"})
     EXPECT_NO_THROW((void)named(n)) << n;
   const sim::Setup base = sim::Setup::defaults(SetupKind::Drum);
   for (const SetupKind kind : {SetupKind::Drum, SetupKind::Ledge, SetupKind::Incline}) {
     const sim::Setup s = sim::Setup::defaults(kind);
-    for (const Cause& c : causes_of(kind)) EXPECT_NO_THROW((void)setup_value(s, c.parameter)) << c.parameter;
+    for (const Cause& c : causes_of(kind)) EXPECT_NO_THROW((void)cause_value(c, s)) << c.parameter;
   }
   EXPECT_DOUBLE_EQ(setup_value(base, "interactions.particle_drum.mu_s"), 0.5);  // datasets/setups/drum.toml
 }
@@ -41,6 +41,18 @@ TEST(Causes, SampledValuesSpanTheRangeOnBothSidesOfTheBaseValue) {
   const std::vector<double> expected = {0.0, 0.1, 0.6, 1.0};
   ASSERT_EQ(four.size(), expected.size());
   for (std::size_t k = 0; k < four.size(); ++k) EXPECT_NEAR(four[k], expected[k], 1e-15) << k;
+}
+
+TEST(Causes, TheEndPlatesMotionIsADiscreteCause) {
+  const Cause& m = named("end-plate-motion");
+  ASSERT_TRUE(m.discrete());
+  const sim::Setup turning = sim::Setup::defaults(SetupKind::Drum);
+  EXPECT_DOUBLE_EQ(cause_value(m, turning), 0.0);
+  EXPECT_EQ(sample_values(m, turning), std::vector<double>{1.0});
+  EXPECT_EQ(cause_overlay(m, 1.0), "geometry.end_plates = \"static\"\n");
+  EXPECT_DOUBLE_EQ(cause_value(m, drum_with(cause_overlay(m, 1.0))), 1.0);
+  EXPECT_EQ(cause_overlay(named("cohesion"), 20000.0),
+            "interactions.particle_particle.cohesion_energy_density = 20000.0\n");
 }
 
 TEST(Causes, TheStiffnessRangeIsRelativeToTheBaseModel) {

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -45,7 +46,7 @@ int sh(const std::string& cmd) { return std::system(cmd.c_str()); }  // NOLINT(c
 
 struct Outcome {
   std::string hidden, named;
-  double fit_gain = 0.0;
+  double fit_gain = 0.0, held_out_gain = 0.0, score = 0.0;
 };
 
 /// Draw a cause and a magnitude from `seed`, make three measured runs with it, diagnose them.
@@ -74,12 +75,17 @@ Outcome hide_and_find(std::uint64_t seed) {
   }
   const fs::path report = dir / "report";
   const std::string cmd = std::string(FLOWLAYER_EXE) + " diagnose --setup-file " + base + " --frames" + frames +
-                          " --causes " + kCandidates + " --fit-iterations 2 --workers 2 --out " + report.string() + " > " +
-                          (dir / "diagnose.log").string() + " 2>&1";
+                          " --causes " + kCandidates + " --fit-iterations 2 --workers 2 --out " + report.string() +
+                          " > " + (dir / "diagnose.log").string() + " 2>&1";
   EXPECT_EQ(sh(cmd), 0) << slurp(dir / "diagnose.log");
   const auto j = nlohmann::json::parse(slurp(report / "report.json"));
   Outcome o{h.cause, j.at("causes").at(0).at("name").get<std::string>()};
   o.fit_gain = j.at("gain").at("fit").at("gain").get<double>();
+  o.held_out_gain = j.at("gain").at("held_out").at("gain").get<double>();
+  o.score = j.at("causes").at(0).at("score").get<double>();
+  // The record of the draw, printed once the diagnosis is made (doc/diagnose.md quotes these).
+  std::cout << "hidden-effect seed " << seed << ": hidden " << h.cause << ", named " << o.named << " (score "
+            << o.score << "), gain fit " << o.fit_gain << ", held out " << o.held_out_gain << "\n";
   return o;
 }
 
