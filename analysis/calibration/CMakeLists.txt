@@ -1,7 +1,8 @@
 # Calibration library: response surfaces of a KPI over a 2-D parameter plane (grid with bilinear
 # interpolation, least-squares quadratic), the region where a surface lies inside an interval as
 # Boost.Geometry polygons (marching squares), and the intersection of such regions with its
-# candidate parameter sets (doc/calibration.md).
+# candidate parameter sets, their overlap (IoU), and the adaptive design: a Gaussian process per
+# KPI and the next runs where the intersection's boundary is least certain (doc/calibration.md).
 # Boost.Geometry (header-only, Debian libboost-dev) gives the polygons and their operations.
 find_path(FLOWLAYER_BOOST_GEOMETRY_INCLUDE boost/geometry.hpp)
 if(FLOWLAYER_BOOST_GEOMETRY_INCLUDE)
@@ -14,6 +15,9 @@ add_library(flowlayer_calibration
   region.cpp
   intersection.cpp
   main_effects.cpp
+  overlap.cpp
+  gaussian_process.cpp
+  adaptive.cpp
 )
 target_include_directories(flowlayer_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 # region.hpp and intersection.hpp expose Boost.Geometry types, so its include travels with the target.
