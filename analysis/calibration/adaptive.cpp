@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -14,13 +15,12 @@ namespace {
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
-/// Farther than half a grid step from every point, in box units along either axis.
-bool is_free(const Point& c, std::span<const Point> taken, const Bounds& box, std::size_t candidates) {
-  const double half = 0.5 / static_cast<double>(candidates - 1);
+/// The smallest distance, in box units along the larger axis difference, to a taken point.
+double clearance(const Point& c, std::span<const Point> taken, const Bounds& box) {
   const double sx = box.x_max - box.x_min, sy = box.y_max - box.y_min;
-  return std::none_of(taken.begin(), taken.end(), [&](const Point& t) {
-    return std::abs(t.x() - c.x()) / sx < half && std::abs(t.y() - c.y()) / sy < half;
-  });
+  double d = std::numeric_limits<double>::infinity();
+  for (const Point& t : taken) d = std::min(d, std::max(std::abs(t.x() - c.x()) / sx, std::abs(t.y() - c.y()) / sy));
+  return d;
 }
 
 /// Every KPI's samples with (p, its posterior mean) added, same hyperparameters.
@@ -35,16 +35,21 @@ std::vector<KpiModel> believe(const std::vector<KpiModel>& models, const Point& 
   return out;
 }
 
-/// The free candidate of largest acquisition; none when every candidate is taken.
+/// The free candidate (clearance above half a grid step) of largest acquisition; of those within
+/// kTie of it, the one farthest from the taken points; none when every candidate is taken.
 std::optional<Point> best_candidate(std::span<const KpiModel> models, std::span<const Point> grid,
                                     std::span<const Point> taken, const Bounds& box, std::size_t candidates) {
+  constexpr double kTie = 1e-9;
+  const double half = 0.5 / static_cast<double>(candidates - 1);
   std::optional<Point> best;
-  double best_a = -1.0;
+  double best_a = -1.0, best_d = 0.0;
   for (const Point& c : grid) {
-    if (!is_free(c, taken, box, candidates)) continue;
+    const double d = clearance(c, taken, box);
+    if (!(d > half)) continue;
     const double a = acquisition(models, c.x(), c.y());
-    if (a > best_a) {
-      best_a = a;
+    if (a > best_a + kTie || (a > best_a - kTie && d > best_d)) {
+      best_a = std::max(a, best_a);
+      best_d = d;
       best = c;
     }
   }

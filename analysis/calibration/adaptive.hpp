@@ -50,12 +50,13 @@ struct AdaptiveOptions {
 /// The candidates x candidates nodes of a uniform grid over the box, x slowest.
 [[nodiscard]] std::vector<Point> candidate_grid(const Bounds& box, std::size_t candidates);
 
-/// The next `batch` points: each the candidate of largest acquisition (ties: the first in grid
-/// order) among those farther than half a grid step (in box units, either axis) from every sample
-/// and every point chosen before; after each choice the point joins every KPI's samples with the
-/// posterior mean as its value and the same hyperparameters (kriging believer), so the next choice
-/// sees its uncertainty removed. Fewer points when candidates run out. The hyperparameters are
-/// fitted once, on the samples given. Deterministic: a function of the samples, box and options.
+/// The next `batch` points: each the candidate of largest acquisition among those farther than
+/// half a grid step (in box units, along either axis) from every sample and every point chosen
+/// before (acquisitions within 1e-9 of the largest: the candidate farthest from those points, then
+/// the first in grid order, so a flat acquisition gives a space-filling choice); after each choice the point joins
+/// every KPI's samples with the posterior mean as its value and the same hyperparameters (kriging believer), so the
+/// next choice sees its uncertainty removed. Fewer points when candidates run out. The hyperparameters are fitted once,
+/// on the samples given. Deterministic: a function of the samples, box and options.
 [[nodiscard]] std::vector<Point> propose(std::span<const KpiObservations> kpis, const Bounds& box,
                                          const AdaptiveOptions& options = {});
 
