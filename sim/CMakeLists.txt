@@ -45,6 +45,8 @@ add_library(flowlayer_campaign
   campaign/calibration_plots.cpp
   campaign/pareto_plot.cpp
   campaign/report_files.cpp
+  campaign/adaptive_step.cpp
+  campaign/adaptive_campaign.cpp
   setup_runs.cpp
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})

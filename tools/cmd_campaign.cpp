@@ -1,7 +1,9 @@
-// flowlayer campaign — run | exec | status | slurm | report: a campaign file's runs in a
+// flowlayer campaign — run | propose | exec | status | slurm | report: a campaign file's runs in a
 // directory (doc/campaigns.md), executed by local workers or a Slurm job array, with one small
 // record per run and the tables made from them.
 #include "analysis/io/error.hpp"
+#include "sim/campaign/adaptive_campaign.hpp"
+#include "sim/campaign/adaptive_step.hpp"
 #include "sim/campaign/calibrate.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/exec.hpp"
@@ -47,9 +49,14 @@ cp::Task task_of(const sim::RunSpec& r) {
   return t;
 }
 
-/// Expand FILE and prepare DIR (tasks, ids.txt, the campaign file's copy); returns the run count.
-std::size_t prepare(const CampaignArgs& a) {
+/// FILE; an adaptive design with the points DIR holds so far.
+sim::Campaign campaign_of(const CampaignArgs& a) {
   const sim::Campaign c = sim::read_campaign_file(a.file);
+  return c.design.kind == sim::DesignKind::Adaptive ? cp::with_prepared_points(c, a.dir) : c;
+}
+
+/// Expand the campaign and prepare DIR (tasks, ids.txt, FILE's copy); returns the run count.
+std::size_t prepare(const CampaignArgs& a, const sim::Campaign& c) {
   std::vector<cp::Task> tasks;
   for (const auto& r : sim::expand(c)) tasks.push_back(task_of(r));
   if (tasks.empty()) throw InputError(a.file, 0, "", "the campaign has no runs");
@@ -58,9 +65,11 @@ std::size_t prepare(const CampaignArgs& a) {
   return tasks.size();
 }
 
-int run(const CampaignArgs& a) {
-  if (a.workers < 0) throw InputError("command line", 0, "--workers", "must be >= 0", std::to_string(a.workers));
-  const std::size_t n = prepare(a);
+std::size_t prepare(const CampaignArgs& a) { return prepare(a, campaign_of(a)); }
+
+/// Prepare and run the campaign's runs; 0 when every run is done.
+int run_prepared(const CampaignArgs& a, const sim::Campaign& c) {
+  const std::size_t n = prepare(a, c);
   cp::RunnerOptions o;
   o.workers = a.workers;
   o.retry_failed = a.retry_failed;
@@ -71,6 +80,58 @@ int run(const CampaignArgs& a) {
              r.interrupted ? " (stopped: continue with the same command)" : "");
   if (r.interrupted) return 143;
   return r.failed > 0 || r.pending > 0 ? 1 : 0;
+}
+
+/// One adaptive step from DIR's records: what the estimate is and what comes next.
+cp::AdaptiveStep step_of(const CampaignArgs& a, const sim::Campaign& c) {
+  const std::vector<cp::Record> records = cp::directory_records(a.dir);
+  const cp::AdaptiveStep s = cp::adaptive_step(c, c.points, records, cp::adaptive_targets(c, a.dir, records));
+  fmt::print("adaptive: {} points, intersection area {:.4g}", c.points.size(), s.intersection.area);
+  if (const auto m = s.intersection.midpoint())
+    fmt::print(", midpoint [{}, {}] = [{:.3f}, {:.3f}]", c.design.factors[0].name, c.design.factors[1].name, m->x(),
+               m->y());
+  for (const double v : s.iou) fmt::print(", IoU {:.3f}", v);
+  fmt::print("\n");
+  for (const auto& p : s.next)
+    fmt::print("adaptive: next {} = {:.6g}, {} = {:.6g}\n", c.design.factors[0].name, p.at(c.design.factors[0].name),
+               c.design.factors[1].name, p.at(c.design.factors[1].name));
+  if (!s.stop.empty()) fmt::print("adaptive: stop ({})\n", s.stop);
+  return s;
+}
+
+/// Run the points so far, propose the next from the records, repeat until a stop.
+int run_adaptive(const CampaignArgs& a, sim::Campaign c) {
+  while (true) {
+    if (const int rc = run_prepared(a, c); rc != 0) return rc;
+    const cp::AdaptiveStep s = step_of(a, c);
+    if (s.next.empty()) return 0;
+    c.points.insert(c.points.end(), s.next.begin(), s.next.end());
+  }
+}
+
+int run(const CampaignArgs& a) {
+  if (a.workers < 0) throw InputError("command line", 0, "--workers", "must be >= 0", std::to_string(a.workers));
+  const sim::Campaign c = campaign_of(a);
+  if (c.design.kind == sim::DesignKind::Adaptive) return run_adaptive(a, c);
+  return run_prepared(a, c);
+}
+
+/// An adaptive campaign's next points from DIR's records, prepared in DIR (not run).
+int propose(const CampaignArgs& a) {
+  sim::Campaign c = campaign_of(a);
+  if (c.design.kind != sim::DesignKind::Adaptive)
+    throw InputError(a.file, c.design.line, "design.kind", "campaign propose needs an adaptive design",
+                     std::string(sim::to_string(c.design.kind)));
+  (void)prepare(a, c);
+  const cp::Status st = cp::campaign_status(a.dir);
+  if (st.done < st.total) {
+    fmt::print("adaptive: {} of {} runs done: run them first (campaign run)\n", st.done, st.total);
+    return 1;
+  }
+  const cp::AdaptiveStep s = step_of(a, c);
+  c.points.insert(c.points.end(), s.next.begin(), s.next.end());
+  if (!s.next.empty()) fmt::print("adaptive: {} runs prepared in {}\n", prepare(a, c), a.dir);
+  return 0;
 }
 
 int exec(const CampaignArgs& a) {
@@ -144,6 +205,10 @@ void register_campaign_commands(CLI::App& app) {
              v->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")->capture_default_str();
              v->add_flag("--retry-failed", a->retry_failed, "Run the failed runs again");
            });
+  add_verb(c, "propose",
+           "Adaptive design: the next points from DIR's records, prepared in DIR (run them with campaign run, "
+           "campaign slurm or campaign exec)",
+           a, propose, [&](CLI::App* v) { file_dir(v); });
   add_verb(c, "exec", "Execute (or resume) one prepared run and write its record (what workers and Slurm run)", a, exec,
            [&](CLI::App* v) {
              v->add_option("dir", a->dir, "Campaign directory")->required();

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -22,12 +23,21 @@ namespace fl::sim {
 
 namespace {
 
-constexpr std::array<std::pair<DesignKind, std::string_view>, 4> kDesignNames = {{
+namespace fs = std::filesystem;
+
+constexpr std::array<std::pair<DesignKind, std::string_view>, 5> kDesignNames = {{
     {DesignKind::FullFactorial, "full_factorial"},
     {DesignKind::PlackettBurman, "plackett_burman"},
     {DesignKind::LatinHypercube, "latin_hypercube"},
     {DesignKind::Explicit, "explicit"},
+    {DesignKind::Adaptive, "adaptive"},
 }};
+
+/// The [design] keys of an adaptive design alone.
+constexpr std::array<std::string_view, 8> kAdaptiveKeys = {"initial",  "budget", "batch",      "candidates",
+                                                           "measured", "kpis",   "stable_iou", "stable_steps"};
+/// The KPIs with measured CIs (sim/campaign/calibrate.cpp's names).
+constexpr std::array<std::string_view, 5> kMeasuredKpis = {"coi", "daor", "saor", "psi1", "psi3"};
 
 long line_of(const toml::node& n) { return static_cast<long>(n.source().begin.line); }
 
@@ -131,6 +141,7 @@ class Reader {
     for (const CampaignCase& cs : c.cases)
       if (!names.insert(cs.name).second) throw InputError(source_, cs.line, "case.name", "is used twice", cs.name);
     check_paths(c);
+    if (c.design.kind == DesignKind::Adaptive) check_adaptive_kpis(c);
     try {
       c.points = design_points(c.design);
     } catch (const InputError& e) {
@@ -222,9 +233,12 @@ class Reader {
     const toml::node* seed = nullptr;
     const toml::node* columns = nullptr;
     const toml::node* points = nullptr;
+    std::map<std::string, const toml::node*> adaptive;
     for (const auto& [k, node] : t) {
       const std::string key = "design." + std::string(k.str());
-      if (k.str() == "kind") {
+      if (std::find(kAdaptiveKeys.begin(), kAdaptiveKeys.end(), k.str()) != kAdaptiveKeys.end()) {
+        adaptive[std::string(k.str())] = &node;
+      } else if (k.str() == "kind") {
         kind = &node;
       } else if (k.str() == "factor") {
         const toml::array* a = node.as_array();
@@ -249,13 +263,16 @@ class Reader {
     const auto it =
         std::find_if(kDesignNames.begin(), kDesignNames.end(), [&](const auto& p) { return p.second == name; });
     if (it == kDesignNames.end())
-      fail(*kind, "design.kind", "must be one of full_factorial, plackett_burman, latin_hypercube, explicit");
+      fail(*kind, "design.kind", "must be one of full_factorial, plackett_burman, latin_hypercube, explicit, adaptive");
     d.kind = it->first;
     const auto only = [&](const toml::node* n, const char* key, DesignKind k) {
       if (n && d.kind != k) fail(*n, key, "belongs to a " + std::string(to_string(k)) + " design");
     };
-    only(samples, "design.samples", DesignKind::LatinHypercube);
-    only(seed, "design.seed", DesignKind::LatinHypercube);
+    for (const auto& [key, node] : adaptive) only(node, ("design." + key).c_str(), DesignKind::Adaptive);
+    if (d.kind != DesignKind::Adaptive) {
+      only(samples, "design.samples", DesignKind::LatinHypercube);
+      only(seed, "design.seed", DesignKind::LatinHypercube);
+    }
     only(columns, "design.columns", DesignKind::PlackettBurman);
     only(points, "design.points", DesignKind::Explicit);
     if (d.kind == DesignKind::LatinHypercube) {
@@ -264,6 +281,7 @@ class Reader {
       d.samples = count(*samples, "design.samples");
       d.seed = count(*seed, "design.seed");
     }
+    if (d.kind == DesignKind::Adaptive) read_adaptive(d, adaptive, samples, seed);
     if (columns)
       for (const toml::node& e : array(*columns, "design.columns")) d.columns.push_back(count(e, "design.columns"));
     if (d.kind == DesignKind::Explicit) {
@@ -272,7 +290,82 @@ class Reader {
     }
     if (d.factors.empty()) throw InputError(source_, d.line, "design.factor", "is missing: a design needs factors");
     for (const CampaignFactor& f : d.factors) check_factor(d.kind, f);
+    if (d.kind == DesignKind::Adaptive && d.factors.size() != 2)
+      throw InputError(source_, d.line, "design.factor", "an adaptive design has exactly two factors (the plane)",
+                       std::to_string(d.factors.size()) + " factors");
     return d;
+  }
+
+  /// The adaptive design's keys; the budget must hold the initial design.
+  void read_adaptive(CampaignDesign& d, const std::map<std::string, const toml::node*>& n, const toml::node* samples,
+                     const toml::node* seed) {
+    AdaptiveSettings& a = d.adaptive;
+    const auto get = [&](const char* key) -> const toml::node* {
+      const auto it = n.find(key);
+      return it == n.end() ? nullptr : it->second;
+    };
+    if (const toml::node* v = get("initial")) a.initial = string(*v, "design.initial");
+    if (a.initial != "corners_centre" && a.initial != "latin_hypercube")
+      fail(*get("initial"), "design.initial", "must be corners_centre or latin_hypercube");
+    std::size_t initial = 5;
+    if (a.initial == "latin_hypercube") {
+      if (!samples || !seed)
+        throw InputError(source_, d.line, "design.samples", "a Latin hypercube initial design needs samples and seed");
+      d.samples = count(*samples, "design.samples");
+      d.seed = count(*seed, "design.seed");
+      initial = d.samples;
+    } else if (samples || seed) {
+      fail(samples ? *samples : *seed, samples ? "design.samples" : "design.seed",
+           "belongs to a latin_hypercube initial design");
+    }
+    const toml::node* budget = get("budget");
+    if (!budget) throw InputError(source_, d.line, "design.budget", "is missing: an adaptive design's point count");
+    a.budget = count(*budget, "design.budget");
+    if (a.budget < initial || a.budget == 0)
+      fail(*budget, "design.budget", fmt::format("must be at least the initial design's {} points", initial));
+    read_adaptive_steps(a, get("batch"), get("candidates"), get("stable_iou"), get("stable_steps"));
+    const toml::node* measured = get("measured");
+    if (!measured) throw InputError(source_, d.line, "design.measured", "is missing: the measured file of the CIs");
+    a.measured = string(*measured, "design.measured");
+    a.measured_path = fs::path(a.measured).is_absolute() ? fs::path(a.measured) : datasets_directory() / a.measured;
+    if (!fs::exists(a.measured_path))
+      throw InputError(source_, line_of(*measured), "design.measured", "no such file (relative paths: to datasets/)",
+                       a.measured);
+    const toml::node* kpis = get("kpis");
+    if (!kpis) throw InputError(source_, d.line, "design.kpis", "is missing: the KPIs whose CIs are the target");
+    for (const toml::node& e : array(*kpis, "design.kpis")) {
+      a.kpis.push_back(string(e, "design.kpis"));
+      kpi_lines_.push_back(line_of(e));
+    }
+    if (a.kpis.empty()) fail(*kpis, "design.kpis", "needs at least one KPI");
+  }
+
+  void read_adaptive_steps(AdaptiveSettings& a, const toml::node* batch, const toml::node* candidates,
+                           const toml::node* iou, const toml::node* steps) const {
+    if (batch) a.batch = count(*batch, "design.batch");
+    if (batch && a.batch == 0) fail(*batch, "design.batch", "must be at least 1");
+    if (candidates) a.candidates = count(*candidates, "design.candidates");
+    if (candidates && a.candidates < 2) fail(*candidates, "design.candidates", "must be at least 2");
+    if (iou) a.stable_iou = number(*iou, "design.stable_iou");
+    if (iou && !(a.stable_iou > 0.0 && a.stable_iou <= 1.0)) fail(*iou, "design.stable_iou", "must be in (0, 1]");
+    if (steps) a.stable_steps = count(*steps, "design.stable_steps");
+    if (steps && a.stable_steps == 0) fail(*steps, "design.stable_steps", "must be at least 1");
+  }
+
+  /// Every KPI of an adaptive design has a measured CI and is a KPI of some case.
+  void check_adaptive_kpis(const Campaign& c) const {
+    const AdaptiveSettings& a = c.design.adaptive;
+    for (std::size_t k = 0; k < a.kpis.size(); ++k) {
+      const std::string& kpi = a.kpis[k];
+      if (std::find(kMeasuredKpis.begin(), kMeasuredKpis.end(), kpi) == kMeasuredKpis.end())
+        throw InputError(source_, kpi_lines_[k], "design.kpis",
+                         "has no measured CI: one of coi, daor, saor, psi1, psi3", kpi);
+      const bool in_a_case = std::any_of(c.cases.begin(), c.cases.end(), [&](const CampaignCase& cs) {
+        const std::vector<std::string> ks = cs.kpis.empty() ? campaign::kpi_names(cs.kind) : cs.kpis;
+        return std::find(ks.begin(), ks.end(), kpi) != ks.end();
+      });
+      if (!in_a_case) throw InputError(source_, kpi_lines_[k], "design.kpis", "is not a KPI of any case", kpi);
+    }
   }
 
   CampaignFactor read_factor(const toml::table& t) {
@@ -340,6 +433,13 @@ class Reader {
       case DesignKind::LatinHypercube:
         if (!f.levels.empty() || !f.ranged)
           throw InputError(source_, f.line, f.name, "a Latin hypercube factor takes lo and hi (no levels, no count)");
+        break;
+      case DesignKind::Adaptive:
+        if (!f.levels.empty() || !f.ranged)
+          throw InputError(source_, f.line, f.name,
+                           "an adaptive design's factor takes lo and hi (no levels, no count)");
+        if (!(f.lo < f.hi))
+          throw InputError(source_, f.line, f.name, "lo must be below hi", fmt::format("lo = {}, hi = {}", f.lo, f.hi));
         break;
       case DesignKind::Explicit:
         if (!f.levels.empty() || f.ranged)
@@ -446,6 +546,7 @@ class Reader {
   }
 
   std::string source_;
+  std::vector<long> kpi_lines_;  ///< the line of each of design.kpis
 };
 
 }  // namespace
@@ -461,6 +562,18 @@ std::string setup_path(std::string_view path) {
   if (path == "tilt_rate") return "protocol.tilt_rate_deg";
   if (path == "seed") return "protocol.seed";
   return std::string(path);
+}
+
+std::vector<DesignPoint> adaptive_initial_points(const CampaignDesign& d) {
+  std::vector<RangeFactor> fs;
+  for (const CampaignFactor& f : d.factors) fs.push_back({f.name, f.lo, f.hi});
+  if (d.adaptive.initial == "latin_hypercube") return latin_hypercube(fs, d.samples, d.seed);
+  if (fs.size() != 2) throw InputError("", 0, "design.factor", "an adaptive design has exactly two factors");
+  std::vector<DesignPoint> out;
+  for (const auto& [u, v] : {std::pair{0, 0}, {0, 1}, {1, 0}, {1, 1}})
+    out.push_back({{fs[0].name, u ? fs[0].hi : fs[0].lo}, {fs[1].name, v ? fs[1].hi : fs[1].lo}});
+  out.push_back({{fs[0].name, 0.5 * (fs[0].lo + fs[0].hi)}, {fs[1].name, 0.5 * (fs[1].lo + fs[1].hi)}});
+  return out;
 }
 
 std::vector<DesignPoint> design_points(const CampaignDesign& d) {
@@ -485,6 +598,8 @@ std::vector<DesignPoint> design_points(const CampaignDesign& d) {
       for (const CampaignFactor& f : d.factors) fs.push_back({f.name, f.lo, f.hi});
       return latin_hypercube(fs, d.samples, d.seed);
     }
+    case DesignKind::Adaptive:
+      return adaptive_initial_points(d);
     case DesignKind::Explicit:
       break;
   }
@@ -498,6 +613,8 @@ Campaign read_campaign_file(const std::filesystem::path& file) {
 }
 
 std::filesystem::path campaigns_directory() { return FLOWLAYER_CAMPAIGNS_DIR; }
+
+std::filesystem::path datasets_directory() { return campaigns_directory().parent_path(); }
 
 std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;

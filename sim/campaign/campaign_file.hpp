@@ -20,9 +20,9 @@
 
 namespace fl::sim {
 
-enum class DesignKind { FullFactorial, PlackettBurman, LatinHypercube, Explicit };
+enum class DesignKind { FullFactorial, PlackettBurman, LatinHypercube, Explicit, Adaptive };
 
-/// "full_factorial", "plackett_burman", "latin_hypercube", "explicit".
+/// "full_factorial", "plackett_burman", "latin_hypercube", "explicit", "adaptive".
 [[nodiscard]] std::string_view to_string(DesignKind kind);
 
 /// One factor of a campaign's design ([[design.factor]]).
@@ -35,6 +35,21 @@ struct CampaignFactor {
   long line = 0;
 };
 
+/// An adaptive design's settings (doc/campaigns.md, "Adaptive designs"): two ranged factors, an
+/// initial design, then batches proposed from the records where the CI-region intersection's
+/// boundary is least certain (analysis/calibration/adaptive.hpp).
+struct AdaptiveSettings {
+  std::string initial = "corners_centre";  ///< or "latin_hypercube" (design.samples, design.seed)
+  std::size_t budget = 0;                  ///< design points at most, the initial ones included
+  std::size_t batch = 1;                   ///< points proposed per step
+  std::size_t candidates = 21;             ///< candidate grid nodes per axis
+  std::string measured;                    ///< the measured file as given (relative: to datasets/)
+  std::filesystem::path measured_path;     ///< resolved
+  std::vector<std::string> kpis;           ///< record KPI names whose measured CIs are the target
+  double stable_iou = 0.95;                ///< stop when consecutive intersections agree this well ...
+  std::size_t stable_steps = 2;            ///< ... over this many steps in a row
+};
+
 struct CampaignDesign {
   DesignKind kind = DesignKind::FullFactorial;
   std::vector<CampaignFactor> factors;
@@ -42,6 +57,7 @@ struct CampaignDesign {
   std::size_t samples = 0;                  ///< Latin hypercube: the number of points
   std::uint64_t seed = 0;                   ///< Latin hypercube: the generator's seed
   std::vector<std::vector<double>> points;  ///< explicit: one row per point, in factor order
+  AdaptiveSettings adaptive;                ///< adaptive
   long line = 0;
 };
 
@@ -75,8 +91,13 @@ struct Campaign {
 /// "protocol.tilt_rate_deg", "seed" -> "protocol.seed", anything else itself.
 [[nodiscard]] std::string setup_path(std::string_view path);
 
-/// The points of a design (design.hpp), in its order.
+/// The points of a design (design.hpp), in its order; an adaptive design's initial points (the
+/// corners of [lo, hi] x [lo, hi] and the centre, or its Latin hypercube).
 [[nodiscard]] std::vector<DesignPoint> design_points(const CampaignDesign& design);
+
+/// The corners of [lo, hi] x [lo, hi] of the two factors (first factor slowest) and the centre,
+/// or the Latin hypercube of design.samples and design.seed when initial = "latin_hypercube".
+[[nodiscard]] std::vector<DesignPoint> adaptive_initial_points(const CampaignDesign& design);
 
 /// A campaign from TOML text; `source` names it in errors.
 [[nodiscard]] Campaign read_campaign(const std::string& text, const std::string& source);
@@ -84,6 +105,9 @@ struct Campaign {
 
 /// The repository's datasets/campaigns (compiled in).
 [[nodiscard]] std::filesystem::path campaigns_directory();
+/// The repository's datasets (campaigns_directory()'s parent): an adaptive design's measured file
+/// is relative to it.
+[[nodiscard]] std::filesystem::path datasets_directory();
 
 /// One run of a campaign.
 struct RunSpec {

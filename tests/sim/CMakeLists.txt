@@ -3,7 +3,8 @@
 # protocols as setup files (each overlay equals the C++ protocol it replaced), and the one driver
 # for every setup (against the step-by-step loop; stopped and resumed against uninterrupted);
 # designs of experiments and campaign files (datasets/campaigns); the report of records: Plackett–Burman
-# main effects and the contour, intersection and Pareto plots (PNG, SVG).
+# main effects and the contour, intersection and Pareto plots (PNG, SVG); adaptive designs (schema,
+# errors, one step on hand-built records).
 flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
   SOURCES
     test_setup_io.cpp
@@ -11,6 +12,7 @@ flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
     test_driver.cpp
     test_campaign.cpp
     test_calibrate.cpp
+    test_campaign_adaptive.cpp
     test_report_plots.cpp
   LIBS flowlayer_sim flowlayer_campaign flowlayer_kpi flowlayer_setup flowlayer_io flowlayer_dem
   NO_PRETTY_VALUES
