@@ -77,7 +77,7 @@ AdaptiveStep adaptive_step(const Campaign& c, const std::vector<DesignPoint>& po
   const AdaptiveSettings& a = d.adaptive;
   AdaptiveStep s;
   s.intersection = estimate(d, records, targets);
-  std::vector<std::size_t> sizes = step_sizes(a, c.points.size());
+  std::vector<std::size_t> sizes = step_sizes(a, adaptive_initial_points(d).size());
   sizes.erase(std::remove_if(sizes.begin(), sizes.end(), [&](std::size_t n) { return n > points.size(); }),
               sizes.end());
   if (sizes.size() > a.stable_steps) {
@@ -91,7 +91,8 @@ AdaptiveStep adaptive_step(const Campaign& c, const std::vector<DesignPoint>& po
   }
   if (points.size() >= a.budget) {
     s.stop = "budget";
-  } else if (!s.iou.empty() && std::all_of(s.iou.begin(), s.iou.end(), [&](double v) { return v >= a.stable_iou; })) {
+  } else if (!s.intersection.empty && !s.iou.empty() &&
+             std::all_of(s.iou.begin(), s.iou.end(), [&](double v) { return v >= a.stable_iou; })) {
     s.stop = "stable";
   } else {
     const auto obs = adaptive_observations(d, records, targets);

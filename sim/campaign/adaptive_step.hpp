@@ -35,11 +35,12 @@ struct AdaptiveStep {
   calibration::Intersection intersection;  ///< the estimate from every point so far
 };
 
-/// The step after `points` (the design's points so far, in order, every run done): stop when the
-/// budget is spent or when the estimated intersections of the last stable_steps + 1 step sizes
-/// agree pairwise in a row to IoU >= stable_iou (each from the records of that step's first
-/// points); else the proposals, at most the budget left. Throws fl::InputError when no target
-/// has a sample.
+/// The step after `points` (the design's points so far, in order, beginning with the initial
+/// design; every run done): stop when the budget is spent, or when the estimate is not empty and
+/// the estimated intersections of the last stable_steps + 1 step sizes (step_sizes from the
+/// initial design's count) agree pairwise in a row to IoU >= stable_iou (each from the records
+/// of that step's first points); else the proposals, at most the budget left. Throws
+/// fl::InputError when a target has no sample.
 AdaptiveStep adaptive_step(const Campaign& c, const std::vector<DesignPoint>& points,
                            const std::vector<Record>& records, const std::vector<Target>& targets);
 

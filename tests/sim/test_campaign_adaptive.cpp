@@ -80,6 +80,10 @@ TEST(AdaptiveCampaign, ReadsTheSettingsAndStartsAtTheCornersAndTheCentre) {
                                              {{"mu_s", 0.5}, {"mu_r", 0.275}}};
   EXPECT_EQ(c.points, expected);
   EXPECT_EQ(expand(c).size(), 5u);
+  // The shipped adaptive campaign: its initial design on its one case.
+  const Campaign shipped = read_campaign_file(campaigns_directory() / "adaptive_smoke.toml");
+  EXPECT_EQ(shipped.design.adaptive.budget, 8u);
+  EXPECT_EQ(expand(shipped).size(), 5u);
 }
 
 TEST(AdaptiveCampaign, ErrorsNameTheFileLineFieldAndValue) {
@@ -152,6 +156,7 @@ TEST(AdaptiveCampaign, StopsAtTheBudgetAndWhenTheEstimateHasSettled) {
   std::vector<DesignPoint> points = c.points;
   // Steps of 5, 7, 9 points: the strip's estimate from noise-free linear data does not move.
   for (const double mu_s : {0.34, 0.42, 0.36, 0.40}) points.push_back({{"mu_s", mu_s}, {"mu_r", 0.2 + mu_s / 4}});
+  c.points = points;  // as campaign run holds them: every point so far
   const AdaptiveStep s = adaptive_step(c, points, linear_records(points), kTargets);
   ASSERT_EQ(s.iou.size(), 2u);
   EXPECT_GT(s.iou[0], 0.95);
@@ -159,6 +164,18 @@ TEST(AdaptiveCampaign, StopsAtTheBudgetAndWhenTheEstimateHasSettled) {
   EXPECT_TRUE(s.next.empty());
   c = read_campaign(with(adaptive_text(), "budget = 9", "budget = 5"), "adapt.toml");
   EXPECT_EQ(adaptive_step(c, c.points, linear_records(c.points), kTargets).stop, "budget");
+}
+
+// A band no record comes near: the estimate is empty on every step, which is not a settled
+// calibration: the design goes on proposing.
+TEST(AdaptiveCampaign, AnEmptyEstimateIsNotStable) {
+  Campaign c = read_campaign(with(adaptive_text(), "budget = 9", "budget = 13"), "adapt.toml");
+  for (const double mu_s : {0.3, 0.7, 0.2, 0.8}) c.points.push_back({{"mu_s", mu_s}, {"mu_r", 0.3}});
+  const std::vector<Target> far = {{"drum60", "coi", 100.0, 101.0, "test"}};
+  const AdaptiveStep s = adaptive_step(c, c.points, linear_records(c.points), far);
+  EXPECT_TRUE(s.intersection.empty);
+  EXPECT_TRUE(s.stop.empty()) << s.stop;
+  EXPECT_EQ(s.next.size(), 2u);
 }
 
 }  // namespace
