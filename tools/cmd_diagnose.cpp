@@ -5,6 +5,8 @@
 #include "sim/diagnose/report.hpp"
 #include "sim/diagnose/study.hpp"
 #include "sim/setup_io.hpp"
+#include "sim/setup_runs.hpp"
+#include "tools/analysis_options.hpp"
 #include "tools/commands.hpp"
 
 #include <fmt/format.h>
@@ -25,6 +27,7 @@ namespace fs = std::filesystem;
 namespace dg = sim::diagnose;
 
 struct DiagnoseArgs {
+  Common read;  ///< --format, --density, --dt, --length-scale for other codes' snapshots
   std::string setup_file, measured, causes, fit, dir, out;
   std::vector<std::string> frames;
   std::optional<double> rpm;
@@ -42,7 +45,8 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-dg::MeasuredSet measured_of(const DiagnoseArgs& a, sim::SetupKind kind) {
+dg::MeasuredSet measured_of(const DiagnoseArgs& a, const sim::Setup& base) {
+  const sim::SetupKind kind = base.kind();
   if (a.measured.empty() == a.frames.empty())
     throw InputError("command line", 0, "--measured/--frames", "give exactly one of --measured and --frames");
   if (!a.measured.empty()) return dg::measured_from_toml(a.measured, kind);
@@ -50,7 +54,12 @@ dg::MeasuredSet measured_of(const DiagnoseArgs& a, sim::SetupKind kind) {
     throw InputError("command line", 0, "--frames",
                      "frames are diagnosed for the drum; give the ledge's or the "
                      "incline's KPIs with --measured");
-  return dg::measured_from_frames(std::vector<fs::path>(a.frames.begin(), a.frames.end()), a.rpm, a.windows);
+  // Other codes' snapshots are read with the base model's drum (geometry, speed) and density.
+  io::ReadOptions read = read_options(a.read);
+  const std::string toml = sim::to_toml(base);
+  read.setup = sim::setup_meta(base, toml);
+  if (!read.density) read.density = base.get<dem::DrumParams>().particle.density;
+  return dg::measured_from_frames(std::vector<fs::path>(a.frames.begin(), a.frames.end()), a.rpm, a.windows, read);
 }
 
 void print_summary(const dg::Diagnosis& d, const std::string& out) {
@@ -71,7 +80,7 @@ void print_summary(const dg::Diagnosis& d, const std::string& out) {
 int diagnose(const DiagnoseArgs& a) {
   const fs::path file = a.setup_file;
   const sim::Setup base = sim::read_setup(sim::read_text_file(file), file.string());
-  const dg::MeasuredSet measured = measured_of(a, base.kind());
+  const dg::MeasuredSet measured = measured_of(a, base);
   dg::StudyOptions o;
   o.dir = a.dir.empty() ? fs::path(a.out) / "runs" : fs::path(a.dir);
   o.causes = a.causes;
@@ -101,7 +110,8 @@ void register_diagnose(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--measured", a->measured, "Measured KPIs with CIs (datasets/measured/*.toml)");
   c->add_option("--frames", a->frames, "Measured frames: run files or other codes' snapshots (drum)");
-  c->add_option("--rpm", a->rpm, "Drum speed of frames whose setup does not give one");
+  c->add_option("--rpm", a->rpm, "Drum speed of other codes' snapshots (default: the base model's)");
+  add_reader_options(c, a->read);
   c->add_option("--windows", a->windows, "CI of a condition with one frames file: over this many time windows")
       ->capture_default_str();
   c->add_option("--causes", a->causes, "Candidate causes, comma-separated (default: every cause of the setup)");

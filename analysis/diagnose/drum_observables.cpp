@@ -195,9 +195,9 @@ Observables DrumObservables::finish(const std::string& where) const {
   return out;
 }
 
-Observables drum_observables(const std::string& file, const DrumObservableOptions& o) {
+Observables drum_observables(const std::string& file, const DrumObservableOptions& o, const io::ReadOptions& read) {
   DrumObservables a(o);
-  auto reader = io::open_frames(file);
+  auto reader = io::open_frames(file, read);
   analysis::Frame f;
   while (reader->next(f)) a.add(f, file);
   return a.finish(file);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "analysis/io/reader.hpp"
 #include "analysis/kpi/drum.hpp"
 #include "analysis/layer.hpp"
 
@@ -64,7 +65,8 @@ class DrumObservables {
   std::vector<double> vsurf_plates_, vsurf_middle_, shell_ratio_, layer_h_, layer_i_;
 };
 
-/// The observables of a drum run file (or any snapshot file open_frames reads).
-[[nodiscard]] Observables drum_observables(const std::string& file, const DrumObservableOptions& o = {});
+/// The observables of a drum run file (or any snapshot file open_frames reads, with `read`).
+[[nodiscard]] Observables drum_observables(const std::string& file, const DrumObservableOptions& o = {},
+                                           const io::ReadOptions& read = {});
 
 }  // namespace fl::diagnose

@@ -41,11 +41,19 @@ void add_condition(MeasuredSet& m, const Condition& c) {
     m.conditions.push_back(c);
 }
 
+/// `read` for one file: a run file keeps its own setup.
+io::ReadOptions options_for(const fs::path& file, const io::ReadOptions& read) {
+  io::ReadOptions r = read;
+  if (io::detect_format(file) == io::Format::RunFile) r.setup.reset();
+  return r;
+}
+
 /// The observables of each of `k` consecutive windows of a file's frames.
-std::vector<fl::diagnose::Observables> windowed(const fs::path& file, std::size_t k, std::optional<double> rpm) {
+std::vector<fl::diagnose::Observables> windowed(const fs::path& file, std::size_t k, std::optional<double> rpm,
+                                                const io::ReadOptions& read) {
   std::size_t total = 0;
   {
-    auto reader = io::open_frames(file);
+    auto reader = io::open_frames(file, read);
     analysis::Frame f;
     while (reader->next(f)) ++total;
   }
@@ -54,7 +62,7 @@ std::vector<fl::diagnose::Observables> windowed(const fs::path& file, std::size_
   fl::diagnose::DrumObservableOptions o;
   o.rpm = rpm;
   std::vector<fl::diagnose::DrumObservables> parts(k, fl::diagnose::DrumObservables(o));
-  auto reader = io::open_frames(file);
+  auto reader = io::open_frames(file, read);
   analysis::Frame f;
   for (std::size_t i = 0; reader->next(f); ++i) parts[i * k / total].add(f, file.string());
   std::vector<fl::diagnose::Observables> out;
@@ -63,8 +71,9 @@ std::vector<fl::diagnose::Observables> windowed(const fs::path& file, std::size_
   return out;
 }
 
-std::optional<double> rpm_of(const fs::path& file, std::optional<double> rpm) {
-  auto reader = io::open_frames(file);
+std::optional<double> rpm_of(const fs::path& file, std::optional<double> rpm, const io::ReadOptions& read) {
+  if (rpm && read.setup) return rpm;  // another code's snapshot: the speed given
+  auto reader = io::open_frames(file, read);
   analysis::Frame f;
   if (!reader->next(f)) throw InputError(file.string(), 0, "frames", "holds no frame");
   if (const auto r = kpi::rpm_from_setup(f.setup.setup_text, file.string())) return r;
@@ -91,12 +100,13 @@ MeasuredSet measured_from_toml(const fs::path& file, SetupKind kind) {
   return m;
 }
 
-MeasuredSet measured_from_frames(const std::vector<fs::path>& files, std::optional<double> rpm, std::size_t windows) {
+MeasuredSet measured_from_frames(const std::vector<fs::path>& files, std::optional<double> rpm, std::size_t windows,
+                                 const io::ReadOptions& read) {
   if (files.empty()) throw InputError("", 0, "--frames", "names no file");
   std::map<std::string, std::vector<fs::path>> by_condition;
   MeasuredSet m;
   for (const fs::path& file : files) {
-    const auto r = rpm_of(file, rpm);
+    const auto r = rpm_of(file, rpm, options_for(file, read));
     if (!r) throw InputError(file.string(), 0, "rpm", "the frames' setup gives no drum speed: give --rpm");
     const Condition c = drum_condition(*r);
     add_condition(m, c);
@@ -106,11 +116,12 @@ MeasuredSet measured_from_frames(const std::vector<fs::path>& files, std::option
   for (const auto& [name, group] : by_condition) {
     std::vector<fl::diagnose::Observables> reps;
     if (group.size() == 1) {
-      reps = windowed(group.front(), windows, rpm);
+      reps = windowed(group.front(), windows, rpm, options_for(group.front(), read));
     } else {
       fl::diagnose::DrumObservableOptions o;
       o.rpm = rpm;
-      for (const fs::path& f : group) reps.push_back(fl::diagnose::drum_observables(f.string(), o));
+      for (const fs::path& f : group)
+        reps.push_back(fl::diagnose::drum_observables(f.string(), o, options_for(f, read)));
     }
     for (const auto& [obs, e] : fl::diagnose::estimates(reps)) m.estimates[obs + "@" + name] = e;
   }

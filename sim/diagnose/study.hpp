@@ -8,6 +8,7 @@
 
 #include "analysis/diagnose/attribution.hpp"
 #include "analysis/diagnose/residuals.hpp"
+#include "analysis/io/reader.hpp"
 #include "sim/campaign/runner.hpp"
 #include "sim/diagnose/causes.hpp"
 #include "sim/setup.hpp"
@@ -42,11 +43,14 @@ struct MeasuredSet {
 [[nodiscard]] MeasuredSet measured_from_toml(const std::filesystem::path& file, SetupKind kind);
 
 /// Measured drum frames (our run files or other codes' snapshots, analysis/io): the observables
-/// of each file (diagnose/drum_observables.hpp), one condition per drum speed (from the file's
-/// setup, else `rpm`); the CI over the files of a condition, or over `windows` consecutive
-/// windows of its frames when it has one file.
+/// of each file (diagnose/drum_observables.hpp), one condition per drum speed (a run file's from
+/// its setup, else `rpm`; another code's snapshots `rpm`, else the speed in `read`'s setup); the
+/// CI over the files of a condition, or over `windows` consecutive windows of its frames when it
+/// has one file. `read` (format, density, time step, length scale, the drum's geometry) applies
+/// to other codes' snapshots; run files carry their own setup.
 [[nodiscard]] MeasuredSet measured_from_frames(const std::vector<std::filesystem::path>& files,
-                                               std::optional<double> rpm = std::nullopt, std::size_t windows = 4);
+                                               std::optional<double> rpm = std::nullopt, std::size_t windows = 4,
+                                               const io::ReadOptions& read = {});
 
 struct StudyOptions {
   std::filesystem::path dir;        ///< the work directory (a campaign directory)

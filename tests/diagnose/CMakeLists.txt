@@ -5,7 +5,9 @@ flowlayer_add_gtest(NAME test_diagnose PREFIX "diagnose." DISCOVERY_TIMEOUT 30
     test_attribution.cpp
     test_drum_observables.cpp
     test_causes.cpp
+    test_measured_frames.cpp
   LIBS flowlayer_diagnose flowlayer_diagnosis flowlayer_setup flowlayer_io)
+target_compile_definitions(test_diagnose PRIVATE FLOWLAYER_MEASURED="${PROJECT_SOURCE_DIR}/datasets/measured")
 
 flowlayer_add_gtest(NAME test_hidden_effect PREFIX "diagnose." DISCOVERY_TIMEOUT 30
   ENVIRONMENT "OMP_WAIT_POLICY=passive"

@@ -84,8 +84,8 @@ Outcome hide_and_find(std::uint64_t seed) {
   o.held_out_gain = j.at("gain").at("held_out").at("gain").get<double>();
   o.score = j.at("causes").at(0).at("score").get<double>();
   // The record of the draw, printed once the diagnosis is made (doc/diagnose.md quotes these).
-  std::cout << "hidden-effect seed " << seed << ": hidden " << h.cause << ", named " << o.named << " (score "
-            << o.score << "), gain fit " << o.fit_gain << ", held out " << o.held_out_gain << "\n";
+  std::cout << "hidden-effect seed " << seed << ": hidden " << h.cause << ", named " << o.named << " (score " << o.score
+            << "), gain fit " << o.fit_gain << ", held out " << o.held_out_gain << "\n";
   return o;
 }
 
