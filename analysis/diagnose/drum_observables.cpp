@@ -101,6 +101,8 @@ const std::vector<ObservableInfo>& drum_observable_info() {
       {"daor_middle", "deg", false, true, "dynamic angle of the particles in the middle of the width"},
       {"vsurf_plates", "m/s", false, true, "free-surface speed next to the end plates"},
       {"vsurf_middle", "m/s", false, true, "free-surface speed in the middle of the width"},
+      {"daor_plate_excess", "deg", false, true, "dynamic angle next to the end plates minus that in the middle"},
+      {"vsurf_plate_ratio", "-", false, true, "free-surface speed next to the end plates over that in the middle"},
       {"shell_ratio", "-", false, true, "bed speed at the shell over the shell's speed (1: no slip)"},
       {"surface_rise", "mm", false, false, "free surface at x = -R/2 above the drum axis (upstream)"},
       {"surface_mid", "mm", false, false, "free surface at the drum axis above the axis"},
@@ -181,10 +183,14 @@ Observables DrumObservables::finish(const std::string& where) const {
   Observables out;
   put_if_finite(out, "coi", w.coi);
   put_if_finite(out, "daor", w.daor_deg);
-  if (const auto p = try_finish(plates_, where)) put_if_finite(out, "daor_plates", p->daor_deg);
-  if (const auto m = try_finish(middle_, where)) put_if_finite(out, "daor_middle", m->daor_deg);
+  const auto p = try_finish(plates_, where), m = try_finish(middle_, where);
+  if (p) put_if_finite(out, "daor_plates", p->daor_deg);
+  if (m) put_if_finite(out, "daor_middle", m->daor_deg);
   put_mean(out, "vsurf_plates", vsurf_plates_);
   put_mean(out, "vsurf_middle", vsurf_middle_);
+  if (p && m) put_if_finite(out, "daor_plate_excess", p->daor_deg - m->daor_deg);
+  if (!vsurf_plates_.empty() && !vsurf_middle_.empty() && mean_of(vsurf_middle_) > 0.0)
+    put_if_finite(out, "vsurf_plate_ratio", mean_of(vsurf_plates_) / mean_of(vsurf_middle_));
   put_mean(out, "shell_ratio", shell_ratio_);
   const double cx = w.geometry.center_x, cz = w.geometry.center_z, half = 0.5 * w.geometry.radius;
   put_if_finite(out, "surface_rise", 1e3 * (interpolate_at(w.x, w.z, cx - half) - cz));

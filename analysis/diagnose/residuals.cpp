@@ -50,4 +50,28 @@ Estimates estimates(const std::vector<std::map<std::string, double>>& repetition
   return out;
 }
 
+PooledSd pooled_sd(const std::vector<const Estimates*>& models) {
+  std::map<std::string, std::pair<double, double>> sums;  // Σ (n - 1) s², Σ (n - 1)
+  for (const Estimates* m : models)
+    for (const auto& [name, e] : *m) {
+      if (e.n < 2) continue;
+      const double dof = static_cast<double>(e.n - 1);
+      sums[name].first += dof * e.sd * e.sd;
+      sums[name].second += dof;
+    }
+  PooledSd out;
+  for (const auto& [name, s] : sums) out[name] = {std::sqrt(s.first / s.second), s.second};
+  return out;
+}
+
+Estimates with_pooled_ci(const Estimates& e, const PooledSd& pooled) {
+  Estimates out = e;
+  for (auto& [name, x] : out) {
+    const auto p = pooled.find(name);
+    if (p == pooled.end() || x.n == 0) continue;
+    x.half_width = kpi::student_t_quantile(0.975, p->second.dof) * p->second.sd / std::sqrt(static_cast<double>(x.n));
+  }
+  return out;
+}
+
 }  // namespace fl::diagnose

@@ -41,4 +41,19 @@ struct Residual {
 /// observable defined in fewer than `min_n` repetitions is left out.
 [[nodiscard]] Estimates estimates(const std::vector<std::map<std::string, double>>& repetitions, std::size_t min_n = 2);
 
+/// The pooled run-to-run standard deviation of each observable over several models whose runs
+/// scatter alike (the base model and its variants): s_p² = Σ (n_i − 1) s_i² / Σ (n_i − 1), with
+/// Σ (n_i − 1) degrees of freedom.
+struct Pooled {
+  double sd = 0.0;
+  double dof = 0.0;
+};
+using PooledSd = std::map<std::string, Pooled>;
+[[nodiscard]] PooledSd pooled_sd(const std::vector<const Estimates*>& models);
+
+/// `e` with each CI half-width from the pooled sd: t(0.975, dof_p) s_p / sqrt(n). A CI from a
+/// few runs of one model is itself uncertain (three runs: t = 4.30, and s scatters widely); the
+/// pooled one is steadier. Observables without a pooled sd keep their own CI.
+[[nodiscard]] Estimates with_pooled_ci(const Estimates& e, const PooledSd& pooled);
+
 }  // namespace fl::diagnose

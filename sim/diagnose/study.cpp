@@ -165,6 +165,18 @@ std::vector<fl::diagnose::CauseResponse> responses_of(const Stage1& s1, const Es
   return out;
 }
 
+/// The simulated CIs from the run-to-run scatter pooled over the base model and every sampled
+/// value of every cause (their runs scatter alike): steadier than each model's own few runs.
+void pool(Diagnosis& d, std::vector<fl::diagnose::CauseResponse>& responses) {
+  std::vector<const Estimates*> models;
+  for (const auto& r : responses)
+    for (const Estimates& e : r.at) models.push_back(&e);
+  d.pooled = fl::diagnose::pooled_sd(models);
+  for (auto& r : responses)
+    for (Estimates& e : r.at) e = fl::diagnose::with_pooled_ci(e, d.pooled);
+  d.base = responses.front().at.front();
+}
+
 void split_fit(Diagnosis& d, const StudyOptions& o) {
   for (const Residual& r : d.before) {
     const std::string n = short_name(r.name);
@@ -190,7 +202,7 @@ void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse respons
     const auto tasks = tasks_for(base, d.measured, cause_variant(name, cause, value), o.fit_repetitions, o);
     all.insert(all.end(), tasks.begin(), tasks.end());
     run_all(o, all);
-    const Estimates model = collect(o, tasks);
+    const Estimates model = fl::diagnose::with_pooled_ci(collect(o, tasks), d.pooled);
     const auto after = fl::diagnose::residuals(d.measured.estimates, model, report_order(d.measured, d.kind));
     const double chi2_fit = fl::diagnose::chi2(after, d.fit_names);
     d.fit_path.emplace_back(value, chi2_fit);
@@ -225,12 +237,12 @@ Diagnosis diagnose(const Setup& base, const std::string& base_file, const Measur
   const Stage1 s1 = sensitivity_tasks(base, measured, d.causes, o);
   std::vector<campaign::Task> all = s1.all();
   run_all(o, all);
-  d.base = collect(o, s1.base);
+  std::vector<fl::diagnose::CauseResponse> responses = responses_of(s1, collect(o, s1.base), base, o);
+  pool(d, responses);
   const std::vector<std::string> order = report_order(measured, d.kind);
   d.before = fl::diagnose::residuals(measured.estimates, d.base, order, &d.unscaled);
   if (d.before.empty()) throw InputError(base_file, 0, "measured", "no measured observable is also simulated");
   split_fit(d, o);
-  const std::vector<fl::diagnose::CauseResponse> responses = responses_of(s1, d.base, base, o);
   d.ranking = fl::diagnose::attribute(d.before, responses, d.fit_names);
   d.runs = all.size();
   if (d.ranking.front().score <= 0.0) return d;

@@ -80,7 +80,8 @@ struct Diagnosis {
   SetupKind kind = SetupKind::Drum;
   MeasuredSet measured;
   std::vector<Cause> causes;
-  Estimates base;                                      ///< the base model's estimates
+  fl::diagnose::PooledSd pooled;                       ///< run-to-run sd pooled over the base and sensitivity models
+  Estimates base;                                      ///< the base model's estimates (CIs from the pooled sd)
   std::vector<Residual> before;                        ///< measured against the base model
   std::vector<std::string> unscaled;                   ///< observables without any CI: not compared
   std::vector<Attribution> ranking;                    ///< best first

@@ -43,6 +43,21 @@ TEST(Residuals, EstimatesOverRepetitionsLeaveOutObservablesDefinedOnce) {
   EXPECT_NEAR(*e.at("x").half_width, 4.302653 * 2.0 / std::sqrt(3.0), 1e-5);
 }
 
+TEST(Residuals, PooledSdWeighsEachModelsRunsByTheirDegreesOfFreedom) {
+  // Model A: 3 runs of sd 2 (dof 2); model B: 5 runs of sd 1 (dof 4): s_p^2 = (2*4 + 4*1) / 6 = 2.
+  kpi::MeanCI a, b;
+  a.n = 3;
+  a.sd = 2.0;
+  b.n = 5;
+  b.sd = 1.0;
+  const Estimates ea = {{"x", a}}, eb = {{"x", b}};
+  const PooledSd p = pooled_sd({&ea, &eb});
+  EXPECT_DOUBLE_EQ(p.at("x").sd, std::sqrt(2.0));
+  EXPECT_DOUBLE_EQ(p.at("x").dof, 6.0);
+  // t(0.975, 6) = 2.446912 (tables)
+  EXPECT_NEAR(*with_pooled_ci(ea, p).at("x").half_width, 2.446912 * std::sqrt(2.0) / std::sqrt(3.0), 1e-5);
+}
+
 /// A cause whose observables change linearly with its parameter: delta_k = slope_k (p - base).
 CauseResponse linear(const std::string& name, double base, const std::vector<double>& values,
                      const std::map<std::string, double>& slope) {

@@ -53,6 +53,7 @@ TEST(DrumObservables, TheAngleNextToThePlatesAndInTheMiddleAreMeasuredApart) {
   // slope error (0.105 mm over 16.8 mm: 0.4 deg).
   EXPECT_NEAR(r.at("daor_plates"), 40.0, 0.4);
   EXPECT_NEAR(r.at("daor_middle"), 30.0, 0.4);
+  EXPECT_NEAR(r.at("daor_plate_excess"), 10.0, 0.8);
   EXPECT_EQ(r.count("shell_ratio"), 0U);  // no drum speed in the frames' setup
 }
 
@@ -102,6 +103,7 @@ TEST(DrumObservables, TheSurfaceSpeedIsThatOfTheSurfaceParticles) {
   const Observables r = o.finish("synthetic");
   EXPECT_NEAR(r.at("vsurf_middle"), 0.05, 1e-12);  // mean of 0 and 0.1 over the two frames
   EXPECT_NEAR(r.at("vsurf_plates"), 0.0, 1e-12);
+  EXPECT_NEAR(r.at("vsurf_plate_ratio"), 0.0, 1e-12);  // the run's means: 0 over 0.05
 }
 
 TEST(DrumObservables, ObservableNamesAreStableAndTheKpisComeFirst) {

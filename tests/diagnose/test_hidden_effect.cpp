@@ -42,6 +42,12 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+/// The flowlayer executable: $FLOWLAYER_EXE (a copy, for a long set run beside rebuilds), else the build's.
+std::string exe() {
+  const char* e = std::getenv("FLOWLAYER_EXE");  // NOLINT(concurrency-mt-unsafe)
+  return e != nullptr ? e : FLOWLAYER_EXE;
+}
+
 int sh(const std::string& cmd) { return std::system(cmd.c_str()); }  // NOLINT(cert-env33-c)
 
 struct Outcome {
@@ -67,16 +73,16 @@ Outcome hide_and_find(std::uint64_t seed) {
   std::string frames;
   for (int k = 0; k < 3; ++k) {
     const fs::path out = dir / ("measured" + std::to_string(k) + ".h5");
-    const std::string cmd = std::string(FLOWLAYER_EXE) + " simulate drum --setup-file " +
-                            (dir / "truth.toml").string() + " --seed " + std::to_string(101 + k) + " --out " +
-                            out.string() + " > " + (dir / "sim.log").string() + " 2>&1";
+    const std::string cmd = exe() + " simulate drum --setup-file " + (dir / "truth.toml").string() + " --seed " +
+                            std::to_string(101 + k) + " --out " + out.string() + " > " + (dir / "sim.log").string() +
+                            " 2>&1";
     EXPECT_EQ(sh(cmd), 0) << slurp(dir / "sim.log");
     frames += " " + out.string();
   }
   const fs::path report = dir / "report";
-  const std::string cmd = std::string(FLOWLAYER_EXE) + " diagnose --setup-file " + base + " --frames" + frames +
-                          " --causes " + kCandidates + " --fit-iterations 2 --workers 2 --out " + report.string() +
-                          " > " + (dir / "diagnose.log").string() + " 2>&1";
+  const std::string cmd = exe() + " diagnose --setup-file " + base + " --frames" + frames + " --causes " + kCandidates +
+                          " --fit-iterations 2 --workers 2 --out " + report.string() + " > " +
+                          (dir / "diagnose.log").string() + " 2>&1";
   EXPECT_EQ(sh(cmd), 0) << slurp(dir / "diagnose.log");
   const auto j = nlohmann::json::parse(slurp(report / "report.json"));
   Outcome o{h.cause, j.at("causes").at(0).at("name").get<std::string>()};
