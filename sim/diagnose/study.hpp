@@ -8,6 +8,7 @@
 
 #include "analysis/diagnose/attribution.hpp"
 #include "analysis/diagnose/residuals.hpp"
+#include "analysis/io/reader.hpp"
 #include "sim/campaign/runner.hpp"
 #include "sim/diagnose/causes.hpp"
 #include "sim/setup.hpp"
@@ -42,11 +43,14 @@ struct MeasuredSet {
 [[nodiscard]] MeasuredSet measured_from_toml(const std::filesystem::path& file, SetupKind kind);
 
 /// Measured drum frames (our run files or other codes' snapshots, analysis/io): the observables
-/// of each file (diagnose/drum_observables.hpp), one condition per drum speed (from the file's
-/// setup, else `rpm`); the CI over the files of a condition, or over `windows` consecutive
-/// windows of its frames when it has one file.
+/// of each file (diagnose/drum_observables.hpp), one condition per drum speed (a run file's from
+/// its setup, else `rpm`; another code's snapshots `rpm`, else the speed in `read`'s setup); the
+/// CI over the files of a condition, or over `windows` consecutive windows of its frames when it
+/// has one file. `read` (format, density, time step, length scale, the drum's geometry) applies
+/// to other codes' snapshots; run files carry their own setup.
 [[nodiscard]] MeasuredSet measured_from_frames(const std::vector<std::filesystem::path>& files,
-                                               std::optional<double> rpm = std::nullopt, std::size_t windows = 4);
+                                               std::optional<double> rpm = std::nullopt, std::size_t windows = 4,
+                                               const io::ReadOptions& read = {});
 
 struct StudyOptions {
   std::filesystem::path dir;        ///< the work directory (a campaign directory)
@@ -76,7 +80,8 @@ struct Diagnosis {
   SetupKind kind = SetupKind::Drum;
   MeasuredSet measured;
   std::vector<Cause> causes;
-  Estimates base;                                      ///< the base model's estimates
+  fl::diagnose::PooledSd pooled;                       ///< run-to-run sd pooled over the base and sensitivity models
+  Estimates base;                                      ///< the base model's estimates (CIs from the pooled sd)
   std::vector<Residual> before;                        ///< measured against the base model
   std::vector<std::string> unscaled;                   ///< observables without any CI: not compared
   std::vector<Attribution> ranking;                    ///< best first
