@@ -1,6 +1,5 @@
-// flowlayer DEM — contact laws: Hertz–Mindlin (no slip) with tangential history, and the
-// rolling-resistance models A (constant directional torque) and C (elastic–plastic
-// spring–dashpot, Ai et al. 2011).
+// flowlayer DEM — contact laws: Hertz–Mindlin (no slip) with tangential history, and rolling
+// resistance (dem/rolling.hpp: models C and A of Ai et al. 2011, LIGGGHTS' epsd2 and epsd3).
 //
 // Reference: van Benten, Padding, Schott, "Modelling free-flowing sodium borohydride in the
 // dense flow regime using DEM", eqs. 1–13. SI units.
@@ -29,7 +28,8 @@
 //    cohesion sjkr with its default tangential_reduce = off.
 //  * rolling_stiffness [Paper]: k_r = lambda_r k_n mu_r^2 R_r^2 with the tangent stiffness
 //    k_n of eq. 8 (Paper); LIGGGHTS' epsd uses the secant 4/3 E* sqrt(R* delta) (Secant);
-//    LIGGGHTS' epsd2 uses k_r = k_t R_r^2 (Epsd2, no damping).
+//    LIGGGHTS' epsd2 uses k_r = k_t R_r^2 (Epsd2, no damping). Model C only: the models
+//    epsd2 and epsd3 have their own stiffness (dem/rolling.hpp).
 //  * Rolling C: theta_r is integrated from the relative angular velocity omega_i - omega_j
 //    (for walls omega_i - Omega_wall) with the torsional part removed; the spring torque is
 //    kept in the tangent plane; at the limit mu_r R_r F_n the damping is switched off (Ai's
@@ -37,6 +37,7 @@
 #pragma once
 
 #include "dem/cohesion.hpp"
+#include "dem/rolling.hpp"
 #include "dem/vec.hpp"
 
 #include <cmath>
@@ -44,8 +45,6 @@
 
 namespace fl::dem {
 
-enum class RollingModel { None, A, C };
-enum class RollingStiffness { Paper, Secant, Epsd2 };
 enum class RestitutionMapping {
   LogFormula,    ///< beta = -ln e / sqrt(ln^2 e + pi^2), paper eq. 7
   Thornton2013,  ///< Thornton, Cummins & Cleary (2013) fit for Hertz without attraction
@@ -141,6 +140,19 @@ struct ContactForces {
   bool sliding = false;
 };
 
+/// The rolling torque on i (j gets its negative) of the law's model (dem/rolling.hpp), for the
+/// repulsive normal force fn_pos; `spring` is the contact's rolling history (spring models).
+inline Vec3 rolling_torque(const ContactLaw& law, const PairConstants& pc, const ContactGeometry& g,
+                           const EpsdInput& stiffness, double fn_pos, const Vec3& omega_rel, double dt, Vec3& spring) {
+  const Vec3& n = g.n;
+  const Vec3 w_r = omega_rel - omega_rel.dot(n) * n;
+  const double m_max = pc.mu_r * g.R_star * fn_pos;
+  if (law.rolling == RollingModel::A) return rolling_torque_cdt(m_max, w_r);
+  const double k_r = epsd_stiffness(law.rolling, law.rolling_stiffness, stiffness);
+  return rolling_torque_epsd(k_r, m_max, epsd_damped(law.rolling, law.rolling_stiffness), law.eta_r, g.I_r, n, w_r, dt,
+                             spring);
+}
+
 /// Hertz–Mindlin (no slip) with rolling resistance: eqs. 1–13, and SJKR cohesion where
 /// pc.cohesion > 0. Pure function of its inputs
 /// except for `state`, the contact's own history, which it updates.
@@ -201,42 +213,11 @@ inline ContactForces hertz_mindlin(const ContactLaw& law, const PairConstants& p
   out.torque_i = (-g.arm_i * n).cross(f_t);
   out.torque_j = (-g.arm_j * n).cross(f_t);
 
-  // Rolling resistance.
+  // Rolling resistance (dem/rolling.hpp).
   if (law.rolling != RollingModel::None && pc.mu_r > 0.0) {
-    Vec3 w_r = omega_rel - omega_rel.dot(n) * n;
-    const double m_max = pc.mu_r * g.R_star * fn_pos;
-    Vec3 m_r = Vec3::Zero();
-    if (law.rolling == RollingModel::A) {
-      const double w = w_r.norm();
-      if (w > 0.0) m_r = -(m_max / w) * w_r;
-    } else {
-      double k_r = 0.0;
-      switch (law.rolling_stiffness) {
-        case RollingStiffness::Paper:
-          k_r = law.lambda_r * k_n * pc.mu_r * pc.mu_r * g.R_star * g.R_star;
-          break;
-        case RollingStiffness::Secant:
-          k_r = law.lambda_r * (4.0 / 3.0) * pc.E_star * sqrt_Rd * pc.mu_r * pc.mu_r * g.R_star * g.R_star;
-          break;
-        case RollingStiffness::Epsd2:
-          k_r = k_t * g.R_star * g.R_star;
-          break;
-      }
-      Vec3 m_k = state.roll_torque;
-      m_k -= m_k.dot(n) * n;
-      m_k -= k_r * dt * w_r;  // eq. 11, incremental: dM = -k_r dtheta_r
-      const double mk2 = m_k.squaredNorm();
-      if (mk2 > m_max * m_max) {
-        m_k *= m_max / std::sqrt(mk2);
-        m_r = m_k;  // at the limit: no damping (f = 0)
-      } else {
-        m_r = m_k;
-        if (law.rolling_stiffness != RollingStiffness::Epsd2) {
-          m_r -= 2.0 * law.eta_r * std::sqrt(g.I_r * k_r) * w_r;  // eq. 12
-        }
-      }
-      state.roll_torque = m_k;
-    }
+    const Vec3 m_r =
+        rolling_torque(law, pc, g, EpsdInput{law.lambda_r, pc.mu_r, g.R_star, pc.E_star, sqrt_Rd, k_n, k_t}, fn_pos,
+                       omega_rel, dt, state.roll_torque);
     out.torque_i += m_r;
     out.torque_j -= m_r;
   }

@@ -542,7 +542,8 @@ KernelResult pair_rows_simd(const PairRows& a, const ContactLaw& law, std::size_
 
 /// The paper's law and the LIGGGHTS-parity law get specialised kernels (in a non-periodic
 /// domain the AVX2 one where the CPU has it and `simd` is on); any other option set runs the
-/// generic one (same results, option branches at run time).
+/// generic one (same results, option branches at run time). Both are rolling model C: the
+/// other rolling models (A, epsd2, epsd3, none) run the generic scalar kernel and wall law.
 bool paper_law(const ContactLaw& l) {
   return l.attractive_normal && l.tangential_damping && l.rolling == RollingModel::C && l.history_keep_magnitude &&
          l.rolling_stiffness == RollingStiffness::Paper;
@@ -1204,7 +1205,10 @@ double System::resolution_limit() const {
   // material on a wall (tests/dem/test_resolution.cpp checks both sides of each value):
   // with the Hertz-Mindlin tangential spring and damping the tangential-rotational mode
   // becomes unstable at omega_n dt ~ 0.83; model C's rolling spring-damper lowers it to 0.65.
-  return cfg_.law.rolling == RollingModel::C ? 0.65 : 0.83;
+  // The EPSD variants epsd2 and epsd3 (model C's spring with other stiffnesses) are given
+  // model C's value, not measured for them.
+  const RollingModel m = cfg_.law.rolling;
+  return m == RollingModel::C || m == RollingModel::Epsd2 || m == RollingModel::Epsd3 ? 0.65 : 0.83;
 }
 
 int System::active_threads() const {
