@@ -9,6 +9,7 @@ flowlayer_add_gtest(NAME test_contact PREFIX "contact." NO_PRETTY_VALUES
     test_contact_oblique.cpp
     test_contact_properties.cpp
     test_contact_rolling.cpp
+    test_contact_rolling_models.cpp
     test_contact_cohesion.cpp
   LIBS flowlayer_dem)
 # Boost.Math's root finder and minimiser (header-only) solve the cohesive rest and pull-off

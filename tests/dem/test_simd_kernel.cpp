@@ -213,6 +213,31 @@ TEST(SimdKernel, CohesionRunsTheScalarKernelsForPairsAndWalls) {
   EXPECT_STREQ(build_drum(p).system->pair_kernel(), "scalar");
 }
 
+TEST(SimdKernel, RollingModelsOtherThanCRunTheScalarKernelsAndEpsd2IsTheParityLawBitForBit) {
+  // The AVX2 kernels implement rolling model C only: A, epsd2, epsd3 and none run the scalar
+  // pair kernel and wall law. epsd2 with the projected history is the LIGGGHTS-parity law (model
+  // C with rolling_stiffness epsd2, which runs in AVX2 lanes): the same run, bit for bit.
+  if (const char* why = kernels_not_comparable()) GTEST_SKIP() << why;
+  DrumParams p = test::small_drum(1, 0.002, 0.12, 0.01, 9);
+  for (RollingModel m : {RollingModel::A, RollingModel::Epsd2, RollingModel::Epsd3, RollingModel::None}) {
+    DrumParams q = p;
+    q.law.rolling = m;
+    EXPECT_STREQ(build_drum(q).system->pair_kernel(), "scalar");
+  }
+  p.law.history_keep_magnitude = false;
+  DrumParams parity = p;
+  parity.law.rolling_stiffness = RollingStiffness::Epsd2;
+  p.law.rolling = RollingModel::Epsd2;
+  DrumSim v = build_drum(parity);
+  DrumSim s = build_drum(p);
+  EXPECT_STREQ(v.system->pair_kernel(), "avx2");
+  test::advance_drum(v, p.end_time());
+  test::advance_drum(s, p.end_time());
+  ASSERT_GT(s.system->last_stats().pair_contacts, 300u);
+  ASSERT_GT(s.system->last_stats().wall_contacts, 30u);
+  EXPECT_EQ(first_difference(flatten(*v.system), flatten(*s.system)), -1);
+}
+
 TEST(SimdKernel, TheEnvironmentSwitchTakesZeroOrOneAndNamesABadValue) {
   // Each test runs in its own process (gtest_discover_tests), so the variable stays here.
   ::setenv("FLOWLAYER_SIMD", "0", 1);
