@@ -34,8 +34,12 @@ template <class E>
 struct Names;
 template <>
 struct Names<dem::RollingModel> {
-  static constexpr std::array<std::pair<dem::RollingModel, std::string_view>, 3> list = {
-      {{dem::RollingModel::C, "C"}, {dem::RollingModel::A, "A"}, {dem::RollingModel::None, "none"}}};
+  static constexpr std::array<std::pair<dem::RollingModel, std::string_view>, 5> list = {
+      {{dem::RollingModel::C, "C"},
+       {dem::RollingModel::A, "A"},
+       {dem::RollingModel::Epsd2, "epsd2"},
+       {dem::RollingModel::Epsd3, "epsd3"},
+       {dem::RollingModel::None, "none"}}};
 };
 template <>
 struct Names<dem::RollingStiffness> {

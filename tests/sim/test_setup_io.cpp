@@ -116,9 +116,17 @@ TEST(SetupContactLaw, EveryFieldIsSettableFromAFileAndStored) {
     const sim::Setup r = read_setup(to_toml(s), "stored.toml", sim::Setup::defaults(kind));
     std::visit([&](const auto& p) { expect_same(p.law, expected); }, r.params);
   }
-  for (const char* name : {"none", "C"}) {
+  const std::pair<const char*, dem::RollingModel> models[] = {{"none", dem::RollingModel::None},
+                                                              {"C", dem::RollingModel::C},
+                                                              {"A", dem::RollingModel::A},
+                                                              {"epsd2", dem::RollingModel::Epsd2},
+                                                              {"epsd3", dem::RollingModel::Epsd3}};
+  for (const auto& [name, model] : models) {
     const auto p = drum_from_toml(std::string("[contact]\nrolling_model = \"") + name + "\"\n", "m.toml");
-    EXPECT_EQ(p.law.rolling, std::string(name) == "C" ? dem::RollingModel::C : dem::RollingModel::None);
+    EXPECT_EQ(p.law.rolling, model) << name;
+    // Stored and read back.
+    const sim::Setup r = read_setup(to_toml(sim::Setup{p}), "stored.toml", sim::Setup::defaults(SetupKind::Drum));
+    std::visit([&](const auto& q) { EXPECT_EQ(q.law.rolling, model) << name; }, r.params);
   }
   EXPECT_EQ(drum_from_toml("[contact]\nrolling_stiffness = \"epsd2\"\n", "m.toml").law.rolling_stiffness,
             dem::RollingStiffness::Epsd2);
@@ -254,7 +262,9 @@ TEST(SetupErrors, ImpossibleValues) {
   expect_error("[interactions.particle_plates]\nrestitution = 0.0\n", 2, "interactions.particle_plates.restitution");
   expect_error("[contact]\nlambda_r = 0.0\n", 2, "contact.lambda_r", "lambda_r");
   expect_error("[contact]\neta_r = -1.0\n", 2, "contact.eta_r", "eta_r");
-  expect_error("[contact]\nrolling_model = \"B\"\n", 2, "contact.rolling_model", "C, A, none");
+  expect_error("[contact]\nrolling_model = \"B\"\n", 2, "contact.rolling_model", "C, A, epsd2, epsd3, none");
+  expect_error("[contact]\nrolling_model = \"epsd\"\n", 2, "contact.rolling_model", "'epsd'");  // the value
+  expect_error("[contact]\nrolling_model = \"cdt\"\n", 2, "contact.rolling_model", "C, A, epsd2, epsd3, none");
   expect_error("[contact]\nrolling_stiffness = \"tangent\"\n", 2, "contact.rolling_stiffness", "paper, secant, epsd2");
   expect_error("[contact]\nrestitution_mapping = \"\"\n", 2, "contact.restitution_mapping", "log_formula");
   expect_error("[geometry]\nend_plates = \"glass\"\n", 2, "geometry.end_plates", "turning, static");
