@@ -37,6 +37,8 @@ std::vector<Cause> common(const std::string& pp) {
       numeric("particle-friction", pp + ".mu_s", 0.05, 1.0, "particle-particle sliding friction"),
       numeric("particle-rolling", pp + ".mu_r", 0.0, 0.95,
               "particle-particle rolling resistance (particle shape through rolling model C)"),
+      discrete("rolling-model", "contact.rolling_model", {"C", "A", "epsd2", "epsd3"},
+               "the rolling resistance model: Ai et al.'s C (the paper's) or A, LIGGGHTS' epsd2 or epsd3"),
       numeric("cohesion", pp + ".cohesion_energy_density", 0.0, 1e5,
               "particle-particle SJKR cohesion energy density k [J/m3] (F = k A)"),
       numeric("restitution", pp + ".restitution", 0.1, 0.9, "particle-particle coefficient of restitution"),

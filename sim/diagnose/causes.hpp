@@ -1,7 +1,7 @@
 // flowlayer diagnose — the registry of candidate causes: each a model extension with one
 // parameter (a setup key, doc/setups.md), its physical range and the values its sensitivity runs
 // sample. Names are stable (reports and scripts use them): particle-friction, particle-rolling,
-// cohesion, wall-friction, wall-rolling, end-plate-friction, end-plate-rolling, end-plate-motion,
+// rolling-model, cohesion, wall-friction, wall-rolling, end-plate-friction, end-plate-rolling, end-plate-motion,
 // restitution, stiffness, time-step (and, per setup, the walls that setup has). Definitions: doc/diagnose.md.
 #pragma once
 

@@ -21,8 +21,9 @@ const Cause& named(const std::string& name) {
 }
 
 TEST(Causes, TheDrumHasTheIssuesNamesEachOnASetupKeyOfItsOwn) {
-  for (const char* n : {"particle-friction", "particle-rolling", "cohesion", "wall-friction", "wall-rolling",
-                        "end-plate-friction", "end-plate-motion", "restitution", "stiffness", "time-step"})
+  for (const char* n :
+       {"particle-friction", "particle-rolling", "rolling-model", "cohesion", "wall-friction", "wall-rolling",
+        "end-plate-friction", "end-plate-motion", "restitution", "stiffness", "time-step"})
     EXPECT_NO_THROW((void)named(n)) << n;
   const sim::Setup base = sim::Setup::defaults(SetupKind::Drum);
   for (const SetupKind kind : {SetupKind::Drum, SetupKind::Ledge, SetupKind::Incline}) {
@@ -51,6 +52,8 @@ TEST(Causes, TheEndPlatesMotionIsADiscreteCause) {
   EXPECT_EQ(sample_values(m, turning), std::vector<double>{1.0});
   EXPECT_EQ(cause_overlay(m, 1.0), "geometry.end_plates = \"static\"\n");
   EXPECT_DOUBLE_EQ(cause_value(m, drum_with(cause_overlay(m, 1.0))), 1.0);
+  EXPECT_EQ(cause_overlay(named("rolling-model"), 2.0), "contact.rolling_model = \"epsd2\"\n");
+  EXPECT_EQ(sample_values(named("rolling-model"), turning), (std::vector<double>{1.0, 2.0, 3.0}));
   EXPECT_EQ(cause_overlay(named("cohesion"), 20000.0),
             "interactions.particle_particle.cohesion_energy_density = 20000.0\n");
 }
