@@ -8,6 +8,8 @@
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +53,7 @@ std::string exe() {
 int sh(const std::string& cmd) { return std::system(cmd.c_str()); }  // NOLINT(cert-env33-c)
 
 struct Outcome {
+  fs::path dir;  ///< the draw's files, kept when the test fails
   std::string hidden, named;
   double fit_gain = 0.0, held_out_gain = 0.0, score = 0.0;
 };
@@ -60,7 +63,8 @@ Outcome hide_and_find(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const Hidden& h = kHidden[std::uniform_int_distribution<std::size_t>(0, kHidden.size() - 1)(rng)];
   const double value = std::uniform_real_distribution<double>(h.lo, h.hi)(rng);
-  const fs::path dir = fs::path(testing::TempDir()) / ("hidden-" + std::to_string(seed));
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("hidden-" + std::to_string(seed) + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string base = FLOWLAYER_TEST_DATA "/tiny_drum.toml";
@@ -85,7 +89,7 @@ Outcome hide_and_find(std::uint64_t seed) {
                           (dir / "diagnose.log").string() + " 2>&1";
   EXPECT_EQ(sh(cmd), 0) << slurp(dir / "diagnose.log");
   const auto j = nlohmann::json::parse(slurp(report / "report.json"));
-  Outcome o{h.cause, j.at("causes").at(0).at("name").get<std::string>()};
+  Outcome o{dir, h.cause, j.at("causes").at(0).at("name").get<std::string>()};
   o.fit_gain = j.at("gain").at("fit").at("gain").get<double>();
   o.held_out_gain = j.at("gain").at("held_out").at("gain").get<double>();
   o.score = j.at("causes").at(0).at("score").get<double>();
@@ -99,6 +103,7 @@ void expect_found(std::uint64_t seed) {
   const Outcome o = hide_and_find(seed);
   EXPECT_EQ(o.named, o.hidden) << "seed " << seed;
   EXPECT_GT(o.fit_gain, 0.5) << "seed " << seed << ": the extended model removes less than half the fit set's chi2";
+  if (!testing::Test::HasFailure()) fs::remove_all(o.dir);
 }
 
 TEST(HiddenEffect, OneDrawIsNamedAndTheExtensionGains) { expect_found(1); }
