@@ -10,10 +10,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -59,9 +61,11 @@ struct Outcome {
 };
 
 /// Draw a cause and a magnitude from `seed`, make three measured runs with it, diagnose them.
-Outcome hide_and_find(std::uint64_t seed) {
+/// `cause`: the index into kHidden, else drawn from `seed` too.
+Outcome hide_and_find(std::uint64_t seed, std::optional<std::size_t> cause = std::nullopt) {
   std::mt19937_64 rng(seed);
-  const Hidden& h = kHidden[std::uniform_int_distribution<std::size_t>(0, kHidden.size() - 1)(rng)];
+  const std::size_t drawn = std::uniform_int_distribution<std::size_t>(0, kHidden.size() - 1)(rng);
+  const Hidden& h = kHidden[cause.value_or(drawn)];
   const double value = std::uniform_real_distribution<double>(h.lo, h.hi)(rng);
   const fs::path dir =
       fs::path(testing::TempDir()) / ("hidden-" + std::to_string(seed) + "-" + std::to_string(::getpid()));
@@ -99,8 +103,8 @@ Outcome hide_and_find(std::uint64_t seed) {
   return o;
 }
 
-void expect_found(std::uint64_t seed) {
-  const Outcome o = hide_and_find(seed);
+void expect_found(std::uint64_t seed, std::optional<std::size_t> cause = std::nullopt) {
+  const Outcome o = hide_and_find(seed, cause);
   EXPECT_EQ(o.named, o.hidden) << "seed " << seed;
   EXPECT_GT(o.fit_gain, 0.5) << "seed " << seed << ": the extended model removes less than half the fit set's chi2";
   if (!testing::Test::HasFailure()) fs::remove_all(o.dir);
@@ -109,7 +113,12 @@ void expect_found(std::uint64_t seed) {
 TEST(HiddenEffect, OneDrawIsNamedAndTheExtensionGains) { expect_found(1); }
 
 TEST(HiddenEffect, DISABLED_EveryCauseOverSeveralSeeds) {
-  for (std::uint64_t seed = 2; seed <= 10; ++seed) expect_found(seed);
+  // Every cause type three times, in an order drawn from a seeded shuffle, each with its
+  // magnitude drawn from the draw's seed.
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < kHidden.size(); ++k) order.insert(order.end(), 3, k);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(2026));
+  for (std::size_t i = 0; i < order.size(); ++i) expect_found(2 + i, order[i]);
 }
 
 }  // namespace
