@@ -12,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace fl::io {
@@ -48,8 +49,9 @@ class EdemReader final : public FrameReader {
 
   bool next(analysis::Frame& out) override {
     rows_.clear();
+    first_line_.clear();
     if (have_pending_) {
-      rows_.push_back(pending_);
+      add_row(pending_);
       have_pending_ = false;
     } else {
       Row r;
@@ -59,17 +61,18 @@ class EdemReader final : public FrameReader {
                            "no particle rows after the header (line " + std::to_string(header_line_) + ")");
         return false;
       }
-      rows_.push_back(r);
+      add_row(r);
     }
     const double t0 = rows_.front().time;
     Row r;
     while (read_row(r)) {
       if (r.time != t0) {
+        if (r.time < t0) time_went_back(r, t0);
         pending_ = r;
         have_pending_ = true;
         break;
       }
-      rows_.push_back(r);
+      add_row(r);
     }
     fill(out);
     ++returned_;
@@ -100,16 +103,40 @@ class EdemReader final : public FrameReader {
                          std::to_string(kMaxLines) + " lines");
   }
 
+  /// A row of the frame being collected; an id seen before in this frame is an error.
+  void add_row(const Row& r) {
+    const auto [it, inserted] = first_line_.emplace(r.id, r.line);
+    if (!inserted) {
+      const auto c = static_cast<std::size_t>(slot_[static_cast<std::size_t>(Slot::Id)]);
+      throw InputError(file_, r.line, names_[c],
+                       "particle id appears twice in the frame at time " + detail::excerpt(std::to_string(r.time)) +
+                           " (first at line " + std::to_string(it->second) + ")",
+                       std::to_string(r.id));
+    }
+    rows_.push_back(r);
+  }
+
+  [[noreturn]] void time_went_back(const Row& r, double t0) const {
+    const auto c = static_cast<std::size_t>(slot_[static_cast<std::size_t>(Slot::Time)]);
+    throw InputError(file_, r.line, names_[c],
+                     "goes back in time: the rows before (from line " + std::to_string(rows_.front().line) +
+                         ") are at time " + std::to_string(t0) + "; rows must be in time order",
+                     std::string(detail::trim(fields_[c])));
+  }
+
   void setup_columns(const std::vector<CsvColumn>& cols) {
     slot_.fill(-1);
     scale_.fill(1.0);
+    names_.clear();
+    for (const CsvColumn& c : cols) names_.push_back(c.name);  // before the loop: its errors name columns
     for (std::size_t i = 0; i < cols.size(); ++i) {
       const CsvColumn& c = cols[i];
       if (c.slot == Slot::None) continue;
       const auto s = static_cast<std::size_t>(c.slot);
       if (slot_[s] >= 0) {
         throw InputError(file_, header_line_, c.name,
-                         "names the same quantity as column '" + names_[static_cast<std::size_t>(slot_[s])] + "'");
+                         "column " + std::to_string(i + 1) + " names the same quantity as column " +
+                             std::to_string(slot_[s] + 1) + " '" + names_[static_cast<std::size_t>(slot_[s])] + "'");
       }
       slot_[s] = static_cast<int>(i);
       double f = 1.0;
@@ -122,7 +149,6 @@ class EdemReader final : public FrameReader {
       if (c.unit.empty() && detail::is_length_like(c.slot)) f = options_.length_scale;
       scale_[s] = f;
     }
-    for (const CsvColumn& c : cols) names_.push_back(c.name);
     const auto need = [&](Slot s, const char* shown) {
       if (slot_[static_cast<std::size_t>(s)] < 0) {
         throw InputError(file_, header_line_, shown,
@@ -263,6 +289,7 @@ class EdemReader final : public FrameReader {
   std::string buf_;
   std::vector<std::string_view> fields_;
   std::vector<Row> rows_;
+  std::unordered_map<std::int64_t, long> first_line_;  // id -> line, in the frame being collected
   Row pending_;
   bool have_pending_ = false;
   long returned_ = 0;

@@ -121,5 +121,62 @@ TEST_F(Edem, TabsQuotesAndTrailingDelimiter) {
   EXPECT_EQ(f.diameter[0], 0.2);
 }
 
+/// The InputError of reading every frame of `path` as EDEM CSV (fails the test if there is none).
+InputError edem_error(const std::filesystem::path& path) {
+  try {
+    auto r = open_frames(path, Format::EdemCsv);
+    Frame f;
+    while (r->next(f)) {
+    }
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << path << ": no InputError";
+  return InputError("", 0, "", "");
+}
+
+TEST_F(Edem, AnEmptyFileOrAHeaderWithoutPositionsIsRefusedAtLineOne) {
+  const auto empty = tmp("empty.csv");
+  write_text(empty, "");
+  const InputError e = edem_error(empty);
+  EXPECT_EQ(e.file(), empty.string());
+  EXPECT_EQ(e.line(), 1);
+  EXPECT_EQ(e.field(), "header");
+  const auto no_pos = tmp("no_position.csv");
+  write_text(no_pos, "ID,Velocity X,Velocity Y,Velocity Z,Diameter,Mass\n1,0,0,0,0.001,1e-6\n");
+  const InputError h = edem_error(no_pos);
+  EXPECT_EQ(h.field(), "header");
+  EXPECT_NE(std::string(h.what()).find("position"), std::string::npos) << h.what();
+}
+
+TEST_F(Edem, EveryDuplicateOfAColumnIsRefusedNotJustTheSecond) {
+  // Same quantity under two names, and the same name three times: the header line, the later name.
+  const auto p = tmp("dup.csv");
+  write_text(p, "ID,X,Y,Z,Position X [mm],Vx,Vy,Vz,Diameter,Mass\n1,0,0,0,0,0,0,0,0.001,1e-6\n");
+  const InputError e = edem_error(p);
+  EXPECT_EQ(e.line(), 1);
+  EXPECT_EQ(e.field(), "Position X [mm]");
+  EXPECT_NE(e.message().find("'X'"), std::string::npos) << e.what();
+  write_text(p, "ID,ID,ID,X,Y,Z,Vx,Vy,Vz,Diameter,Mass\n1,1,1,0,0,0,0,0,0,0.001,1e-6\n");
+  EXPECT_EQ(edem_error(p).field(), "ID");
+}
+
+TEST_F(Edem, ShortLongAndNonNumericRowsNameTheirLine) {
+  const std::string head = "ID,X,Y,Z,Vx,Vy,Vz,Diameter,Mass\n1,0,0,0,0,0,0,0.001,1e-6\n";
+  const auto p = tmp("rows.csv");
+  for (const auto& [row, field] :
+       std::vector<std::pair<std::string, std::string>>{{"2,0,0,0,0,0,0.001,1e-6", "row"},
+                                                        {"2,0,0,0,0,0,0,0.001,1e-6,5,6", "row"},
+                                                        {"2,0,0,0,0,0,nan,0.001,1e-6", "Vz"},
+                                                        {"2,0,-inf,0,0,0,0,0.001,1e-6", "Y"},
+                                                        {"2,0,0,0,0,0,0,0.001,heavy", "Mass"},
+                                                        {"two,0,0,0,0,0,0,0.001,1e-6", "ID"}}) {
+    write_text(p, head + row + "\n");
+    const InputError e = edem_error(p);
+    EXPECT_EQ(e.line(), 3) << row << ": " << e.what();
+    EXPECT_EQ(e.field(), field) << row << ": " << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fl::io::test
