@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <unordered_map>
 #include <vector>
 
 namespace fl::io {
@@ -151,6 +152,7 @@ class DumpReader final : public FrameReader {
     const long frame_line = line_no_;
     need_line("TIMESTEP", "the step number");
     const std::int64_t step = parse_int(line_, file_, line_no_, "TIMESTEP");
+    check_step_order(step);
 
     if (!next_line()) fail("NUMBER OF ATOMS", "file ends early: expected 'ITEM: NUMBER OF ATOMS'");
     expect_item("NUMBER OF ATOMS", rest);
@@ -174,6 +176,7 @@ class DumpReader final : public FrameReader {
       }
       box.lo[k] = parse_double(tok_[0], file_, line_no_, kAxis[k]);
       box.hi[k] = parse_double(tok_[1], file_, line_no_, kAxis[k]);
+      if (box.lo[k] > box.hi[k]) fail(kAxis[k], "lo is above hi", line_);
       if (triclinic) {
         const double t = parse_double(tok_[2], file_, line_no_, kAxis[k]);
         (k == 0 ? box.xy : k == 1 ? box.xz : box.yz) = t;
@@ -191,6 +194,7 @@ class DumpReader final : public FrameReader {
     expect_item("ATOMS", rest);
     const long header_line = line_no_;
     if (line_ != cols_.header) parse_columns(rest);
+    check_count_fits(n, count_line);
 
     if (n == 0) {
       ++empty_seen_;
@@ -209,6 +213,7 @@ class DumpReader final : public FrameReader {
     const double lx = box.hi[0] - box.lo[0], ly = box.hi[1] - box.lo[1], lz = box.hi[2] - box.lo[2];
     const bool scaled = cols_.pos_kind == PosKind::Scaled || cols_.pos_kind == PosKind::ScaledUnwrapped;
     const std::size_t ncols = cols_.names.size();
+    first_line_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       if (!next_line()) {
         throw InputError(file_, src_.line_no(), "ATOMS",
@@ -232,6 +237,7 @@ class DumpReader final : public FrameReader {
       const auto k = static_cast<Eigen::Index>(i);
       const auto num = [&](int c) { return parse_double(tok_[c], file_, line_no_, cols_.names[c]); };
       out.id[i] = parse_int(tok_[cols_.id], file_, line_no_, "id");
+      check_new_id(out.id[i]);
       if (cols_.type >= 0) {
         const std::int64_t t = parse_int(tok_[cols_.type], file_, line_no_, "type");
         if (t < std::numeric_limits<std::int32_t>::min() || t > std::numeric_limits<std::int32_t>::max()) {
@@ -287,6 +293,41 @@ class DumpReader final : public FrameReader {
       throw InputError(file_, frame_line, e.field(), e.message() + " (frame starting at this line)", e.value());
     }
     return true;
+  }
+
+  /// TIMESTEP never decreases from one frame to the next (equal steps are allowed).
+  void check_step_order(std::int64_t step) {
+    if (have_step_ && step < last_step_) {
+      fail("TIMESTEP",
+           "goes back: the frame before (TIMESTEP at line " + std::to_string(last_step_line_) + ") is at step " +
+               std::to_string(last_step_) + "; frames must be in step order",
+           line_);
+    }
+    have_step_ = true;
+    last_step_ = step;
+    last_step_line_ = line_no_;
+  }
+
+  /// Refuse a NUMBER OF ATOMS the rest of the file cannot hold, before allocating for it: every
+  /// atom line has a value and a separator per column, at least two bytes each.
+  void check_count_fits(std::size_t n, long count_line) const {
+    const std::uint64_t per_atom = 2 * static_cast<std::uint64_t>(cols_.names.size());
+    const std::uint64_t room = src_.remaining_bound();
+    if (static_cast<std::uint64_t>(n) <= room / per_atom) return;
+    throw InputError(file_, count_line, "NUMBER OF ATOMS",
+                     "is more atoms than the rest of the file can hold (" + std::to_string(cols_.names.size()) +
+                         " columns need at least " + std::to_string(per_atom) + " bytes per atom line, at most " +
+                         std::to_string(room) + " bytes remain)",
+                     std::to_string(n));
+  }
+
+  /// A particle id may appear once per frame.
+  void check_new_id(std::int64_t id) {
+    const auto [it, inserted] = first_line_.emplace(id, line_no_);
+    if (!inserted) {
+      fail("id", "particle id appears twice in this frame (first at line " + std::to_string(it->second) + ")",
+           tok_[cols_.id]);
+    }
   }
 
   /// After a frame: the next non-blank line must start a new frame (or the file must end).
@@ -373,6 +414,10 @@ class DumpReader final : public FrameReader {
   Columns cols_;
   long returned_ = 0;
   long empty_seen_ = 0;
+  bool have_step_ = false;
+  std::int64_t last_step_ = 0;
+  long last_step_line_ = 0;
+  std::unordered_map<std::int64_t, long> first_line_;  // id -> line, in the frame being read
 };
 
 // ---------------------------------------------------------------- writer

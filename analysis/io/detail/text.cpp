@@ -8,6 +8,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <system_error>
 
 namespace fl::io::detail {
@@ -20,6 +21,24 @@ LineSource::LineSource(const std::filesystem::path& path) : file_(path.string())
   if (f == nullptr) throw InputError(file_, 0, "", "cannot open file for reading");
   gzbuffer(f, 1 << 17);
   gz_ = f;
+  file_size_ = std::filesystem::file_size(path, ec);
+  if (ec) file_size_ = UINT64_MAX;
+}
+
+std::uint64_t LineSource::remaining_bound() const {
+  auto* f = static_cast<gzFile>(gz_);
+  if (file_size_ == UINT64_MAX) return UINT64_MAX;
+  if (gzdirect(f) != 0) {
+    const z_off_t delivered = gztell(f);  // plain file: the bytes handed out so far
+    const auto used = static_cast<std::uint64_t>(delivered < 0 ? 0 : delivered);
+    return file_size_ > used ? file_size_ - used : 0;
+  }
+  constexpr std::uint64_t kDeflateMaxRatio = 1032;
+  constexpr std::uint64_t kBuffered = std::uint64_t{1} << 20;  // decompressed but not yet handed out
+  const z_off_t consumed = gzoffset(f);
+  const auto used = static_cast<std::uint64_t>(consumed < 0 ? 0 : consumed);
+  const std::uint64_t left = file_size_ > used ? file_size_ - used : 0;
+  return left * kDeflateMaxRatio + kBuffered;
 }
 
 LineSource::~LineSource() {

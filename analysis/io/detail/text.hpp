@@ -25,10 +25,15 @@ class LineSource {
   /// Number of the line last returned by getline (1-based); 0 before the first.
   [[nodiscard]] long line_no() const { return line_no_; }
   [[nodiscard]] const std::string& file() const { return file_; }
+  /// An upper bound on the bytes of text still to come: the rest of a plain file; for gzip the
+  /// rest of the compressed file times deflate's largest expansion (1032). For refusing a count
+  /// that the file cannot hold before allocating for it.
+  [[nodiscard]] std::uint64_t remaining_bound() const;
 
  private:
   void* gz_ = nullptr;  // gzFile
   std::string file_;
+  std::uint64_t file_size_ = 0;
   long line_no_ = 0;
   std::vector<char> buf_;
 };
