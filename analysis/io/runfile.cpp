@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -18,38 +17,6 @@
 namespace fl::io {
 namespace fs = std::filesystem;
 using detail::H5Id;
-
-namespace detail {
-
-void silence_hdf5() {
-  static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
-}
-
-namespace {
-herr_t collect_error(unsigned n, const H5E_error2_t* e, void* data) {
-  auto* out = static_cast<std::string*>(data);
-  if (e->desc != nullptr && e->desc[0] != '\0') {
-    // Walking downward, the last entry is the most specific one; keep the first and the last.
-    if (n == 0) {
-      *out = e->desc;
-    } else {
-      const std::string first = out->substr(0, out->find(" | "));
-      *out = first + " | " + e->desc;
-    }
-  }
-  return 0;
-}
-}  // namespace
-
-std::string hdf5_error_text() {
-  std::string s;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &s);
-  H5Eclear2(H5E_DEFAULT);
-  return s.empty() ? std::string("HDF5 call failed") : "HDF5: " + s;
-}
-
-}  // namespace detail
 
 namespace {
 
@@ -159,9 +126,7 @@ bool open_attr(hid_t loc, const std::string& where, const char* name, const std:
   a = H5Id(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
   if (!a.valid()) throw InputError(file, 0, where + "@" + name, "cannot be opened: " + detail::hdf5_error_text());
   H5Id space(H5Aget_space(a.get()), H5Sclose);
-  if (H5Sget_simple_extent_npoints(space.get()) != 1) {
-    throw InputError(file, 0, where + "@" + name, "must hold a single value");
-  }
+  detail::check_single_value(space.get(), file, where + "@" + name);
   return true;
 }
 
@@ -181,6 +146,11 @@ bool read_attr_num(hid_t loc, const std::string& where, const char* name, hid_t 
 std::string read_string_value(hid_t obj, bool is_attr, const std::string& field, const std::string& file) {
   H5Id t(is_attr ? H5Aget_type(obj) : H5Dget_type(obj), H5Tclose);
   if (H5Tget_class(t.get()) != H5T_STRING) throw InputError(file, 0, field, "must be a string");
+  if (!is_attr) {
+    H5Id space(H5Dget_space(obj), H5Sclose);
+    detail::check_single_value(space.get(), file, field);
+    detail::check_stored(obj, file, field);
+  }
   if (H5Tis_variable_str(t.get()) > 0) {
     H5Id mt = vlen_string_type();
     char* p = nullptr;
@@ -239,6 +209,7 @@ bool open_dataset(hid_t g, const std::string& gpath, const char* name, hsize_t c
     throw InputError(file, 0, field,
                      "has " + std::to_string(dims[0]) + " rows, 'id' has " + std::to_string(n) + " particles");
   }
+  detail::check_stored(d.get(), file, field);
   return true;
 }
 

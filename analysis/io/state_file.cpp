@@ -63,6 +63,10 @@ herr_t read_attr(hid_t loc, const char* name, const H5A_info_t* /*info*/, void* 
   if (!a.valid()) throw InputError(r->file, 0, field, "cannot be opened: " + detail::hdf5_error_text());
   H5Id t(H5Aget_type(a.get()), H5Tclose);
   const H5T_class_t c = H5Tget_class(t.get());
+  {
+    H5Id space(H5Aget_space(a.get()), H5Sclose);
+    detail::check_single_value(space.get(), r->file, field);
+  }
   if (c == H5T_INTEGER) {
     std::int64_t v = 0;
     if (H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0) throw InputError(r->file, 0, field, "cannot be read");
@@ -102,6 +106,7 @@ herr_t read_link(hid_t loc, const char* name, const H5L_info_t* /*info*/, void* 
   H5Id space(H5Dget_space(d.get()), H5Sclose);
   if (c == H5T_STRING) {
     if (H5Tis_variable_str(t.get()) <= 0) throw InputError(r->file, 0, field, "must be a variable-length string");
+    detail::check_single_value(space.get(), r->file, field);
     H5Id mt = string_type();
     char* p = nullptr;
     if (H5Dread(d.get(), mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
@@ -115,6 +120,8 @@ herr_t read_link(hid_t loc, const char* name, const H5L_info_t* /*info*/, void* 
   if (rank < 1 || rank > 2 || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0)
     throw InputError(r->file, 0, field, "must be an array of shape [n] or [n, cols]");
   const std::size_t rows = dims[0], cols = rank == 2 ? dims[1] : 1;
+  (void)detail::checked_elements(space.get(), r->file, field);  // rows * cols does not overflow
+  detail::check_stored(d.get(), r->file, field);
   const auto read = [&](hid_t mtype, void* buf) {
     if (rows * cols > 0 && H5Dread(d.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
       throw InputError(r->file, 0, field, "cannot be read (corrupt or truncated file?): " + detail::hdf5_error_text());

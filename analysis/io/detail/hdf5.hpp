@@ -13,6 +13,14 @@ namespace fl::io::detail {
 void silence_hdf5();
 /// The most specific message on the current HDF5 error stack (then clears the stack).
 std::string hdf5_error_text();
+/// Checks before reading: fl::InputError(file, 0, field, ...) if the dataspace `space` holds
+/// other than one value; the number of values of `space` (refused when it overflows); and for
+/// a dataset, that the file really stores its values (not more than deflate can expand, never
+/// nothing, never more than the file holds), so that an absurd shape is refused before memory
+/// is allocated for it.
+void check_single_value(hid_t space, const std::string& file, const std::string& field);
+hsize_t checked_elements(hid_t space, const std::string& file, const std::string& field);
+void check_stored(hid_t dataset, const std::string& file, const std::string& field);
 
 /// Owns one HDF5 identifier and closes it with the matching H5?close.
 class H5Id {
