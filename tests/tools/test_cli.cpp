@@ -324,6 +324,24 @@ TEST_F(Cli, BadFilesNameFileLineAndFieldAndExitNonZero) {
   }
 }
 
+TEST_F(Cli, InspectRefusesHostileFilesWithExitCodeTwoAndTheReadersMessage) {
+  // tests/io/data/bad: a dump announcing 10^15 atoms, a dump with an id twice in a frame, an EDEM
+  // header with a column twice, a dump whose TIMESTEP goes back (line numbers counted in the files).
+  const BadCase cases[] = {
+      {"dump_huge_count.liggghts", 4, "NUMBER OF ATOMS"},
+      {"dump_duplicate_id.liggghts", 12, "id"},
+      {"edem_duplicate_column.csv", 1, "Position X [m]"},
+      {"dump_step_backward.liggghts", 14, "TIMESTEP"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = std::string(FLOWLAYER_SOURCE_DIR) + "/tests/io/data/bad/" + c.file;
+    const Result r = run("inspect '" + path + "' --dt 1e-5");
+    EXPECT_EQ(r.rc, 2) << c.file << ": " << r.err;
+    EXPECT_NE(r.err.find(c.file + std::string(":") + std::to_string(c.line) + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string("field '") + c.field + "'"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(Cli, ZeroParticlesAndMissingFileFail) {
   Result r = run("layer '" + data("bad/zero_particles.liggghts") + "'");
   EXPECT_EQ(r.rc, 2);
