@@ -253,5 +253,25 @@ TEST_F(Dump, WriterChecksTypesAndBoxAndNeverLeavesAPartialFile) {
   EXPECT_THROW(write_liggghts_dump(p, Frame{}), std::invalid_argument);
 }
 
+TEST_F(Dump, ALineLongerThanOneMebibyteIsRefusedEvenFromAGzipBomb) {
+  // 8 MiB of digits on line 2 compress to a few kB: the reader must stop at 1 MiB of it.
+  const auto plain = tmp("long.liggghts");
+  write_text(plain, "ITEM: TIMESTEP\n" + std::string(std::size_t{8} << 20, '1') + "\n");
+  const auto gz = tmp("long.liggghts.gz");
+  gzip_file(plain, gz);
+  for (const auto& p : {plain, gz}) {
+    try {
+      auto r = open_frames(p, Format::LiggghtsDump);
+      Frame f;
+      r->next(f);
+      ADD_FAILURE() << p << ": no InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_NE(e.message().find("1 MiB"), std::string::npos) << e.what();
+      EXPECT_LE(e.value().size(), 64u);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fl::io::test

@@ -62,6 +62,11 @@ bool LineSource::getline(std::string& line) {
     got = true;
     line.append(r);
     if (!line.empty() && line.back() == '\n') break;
+    if (line.size() > kMaxLineBytes) {
+      throw InputError(file_, line_no_ + 1, "",
+                       "line is longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB: not a text snapshot?",
+                       excerpt(line));
+    }
   }
   if (!got) return false;
   ++line_no_;

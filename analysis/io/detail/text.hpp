@@ -13,6 +13,8 @@ namespace fl::io::detail {
 /// Reads lines from a plain or gzip-compressed file (zlib detects gzip by its magic number).
 class LineSource {
  public:
+  /// Longer lines are refused (no snapshot format needs them; a gzip bomb would fill memory).
+  static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
   /// Throws fl::InputError if the file cannot be opened.
   explicit LineSource(const std::filesystem::path& path);
   ~LineSource();
