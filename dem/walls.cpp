@@ -41,8 +41,9 @@ double Schedule::integral(double t) const {
     if (a >= t) return sum;
   }
   for (std::size_t k = 0; k + 1 < points_.size(); ++k) {
-    const auto& [ta, va] = points_[k];
-    const auto& [tb, vb] = points_[k + 1];
+    // Plain copies, not structured bindings: clang 14 cannot capture those in a lambda.
+    const double ta = points_[k].first, va = points_[k].second;
+    const double tb = points_[k + 1].first, vb = points_[k + 1].second;
     const double lo = std::max(a, ta), hi = std::min(t, tb);
     if (hi <= lo) continue;
     const auto f = [&](double s) { return va + (vb - va) * (s - ta) / (tb - ta); };

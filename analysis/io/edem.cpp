@@ -4,9 +4,11 @@
 #include "analysis/io/detail/text.hpp"
 #include "analysis/io/error.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -128,7 +130,8 @@ class EdemReader final : public FrameReader {
     slot_.fill(-1);
     scale_.fill(1.0);
     names_.clear();
-    for (const CsvColumn& c : cols) names_.push_back(c.name);  // before the loop: its errors name columns
+    // Before the loop: its errors name columns.
+    std::transform(cols.begin(), cols.end(), std::back_inserter(names_), [](const CsvColumn& c) { return c.name; });
     for (std::size_t i = 0; i < cols.size(); ++i) {
       const CsvColumn& c = cols[i];
       if (c.slot == Slot::None) continue;

@@ -71,7 +71,6 @@ class DumpReader final : public FrameReader {
 
   bool next(analysis::Frame& out) override {
     for (;;) {
-      std::string_view item;
       if (!next_line()) {
         if (returned_ == 0) {
           if (empty_seen_ > 0) {
