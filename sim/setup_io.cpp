@@ -378,7 +378,10 @@ class Reader {
         read_psd(t, section, *std::get<dem::Psd*>(f.target));
         return;
       }
-    for (const auto& [k, node] : t) {
+    for (const auto& entry : t) {
+      // Not a structured binding: clang 14 cannot capture those in the lambdas below.
+      const toml::key& k = entry.first;
+      const toml::node& node = entry.second;
       const std::string key = section + "." + std::string(k.str());
       const auto field = std::find_if(b_.fields.begin(), b_.fields.end(),
                                       [&](const Field& f) { return f.section == section && f.key == k.str(); });
@@ -434,7 +437,10 @@ class Reader {
   void read_psd(const toml::table& t, const std::string& section, dem::Psd& psd) {
     std::vector<double> scales, fractions;
     const toml::node* scale_node = nullptr;
-    for (const auto& [k, node] : t) {
+    for (const auto& entry : t) {
+      // Not a structured binding: clang 14 cannot capture those in the lambdas below.
+      const toml::key& k = entry.first;
+      const toml::node& node = entry.second;
       const std::string key = section + "." + std::string(k.str());
       if (k.str() == "base_diameter") {
         set(psd.base_diameter, node, key);
