@@ -14,6 +14,8 @@ option(FLOWLAYER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLOWLAYER_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FLOWLAYER_LONG_TESTS "Register the long tests (ctest label long): the full hidden-effect set of diagnose" OFF)
 option(FLOWLAYER_NATIVE "Compile for this machine's CPU (-march=native): ~11 % faster DEM, results not bit-identical to the portable build" OFF)
+set(FLOWLAYER_SANITIZE "" CACHE STRING "Build with these sanitizers, e.g. 'address,undefined' (doc/reliability.md)")
+option(FLOWLAYER_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; adds address,undefined; doc/reliability.md)" OFF)
 
 # A missing dependency stops the configure step and names the Debian package to install.
 macro(flowlayer_require found pkg what)
@@ -66,6 +68,23 @@ if(FLOWLAYER_NATIVE)
   add_compile_definitions(FLOWLAYER_NATIVE_BUILD)
 endif()
 
+# Sanitizers for every target (compile and link). The fuzz build instruments all code for
+# libFuzzer's coverage and checks it with ASan and UBSan; its harnesses add the fuzzer main.
+if(FLOWLAYER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FLOWLAYER_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                        "-DCMAKE_C_COMPILER=clang (Debian: apt-get install clang libclang-rt-14-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(NOT FLOWLAYER_SANITIZE)
+    set(FLOWLAYER_SANITIZE "address,undefined")
+  endif()
+endif()
+if(FLOWLAYER_SANITIZE)
+  add_compile_options(-fsanitize=${FLOWLAYER_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FLOWLAYER_SANITIZE})
+endif()
+
 add_library(flowlayer_warnings INTERFACE)
 target_compile_options(flowlayer_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
@@ -73,6 +92,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   # GCC 12/13 report false -Wrestrict positives inside libstdc++ for "literal" + std::string
   # at -O2/-O3 (GCC bug 105329); the code is fine.
   target_compile_options(flowlayer_warnings INTERFACE -Wno-restrict)
+endif()
+if(FLOWLAYER_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # With -fsanitize=address GCC 12 reports false -Wmaybe-uninitialized positives inside
+  # libstdc++ (<regex>, std::function); the sanitizers themselves check the real thing.
+  target_compile_options(flowlayer_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 if(FLOWLAYER_WERROR)
   target_compile_options(flowlayer_warnings INTERFACE -Werror)
@@ -82,6 +106,9 @@ add_subdirectory(dem)
 add_subdirectory(analysis)
 add_subdirectory(sim)
 add_subdirectory(tools)
+if(FLOWLAYER_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(FLOWLAYER_BUILD_TESTS)
   find_package(GTest QUIET)
