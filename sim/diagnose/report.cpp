@@ -2,6 +2,7 @@
 
 #include "analysis/kpi/plot.hpp"
 #include "sim/campaign/json_file.hpp"
+#include "sim/campaign/plot_files.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -167,9 +168,8 @@ std::string report_markdown(const Diagnosis& d) {
   return s;
 }
 
-std::string residual_plot_script(const Diagnosis& d, kpi::ImageFormat format) {
-  std::string s = kpi::script_head(format, 1200, 700);
-  s += "set title 'flowlayer diagnose: residuals in units of the combined 95 % CI' noenhanced\n";
+std::string residual_plot_body(const Diagnosis& d) {
+  std::string s = "set title 'flowlayer diagnose: residuals in units of the combined 95 % CI' noenhanced\n";
   s += "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.7 border -1\n";
   s += "set ylabel 'z = (measured - simulated) / combined CI' noenhanced\nset xtics rotate by -45 noenhanced\n";
   s += "set grid ytics\nset key top right noenhanced\n";
@@ -193,11 +193,8 @@ std::vector<fs::path> write_report(const Diagnosis& d, const fs::path& out) {
   std::string md = report_markdown(d);
   std::vector<fs::path> plots;
   if (kpi::find_gnuplot()) {
-    for (const auto& [format, name] :
-         {std::pair{kpi::ImageFormat::Png, "residuals.png"}, {kpi::ImageFormat::Svg, "residuals.svg"}}) {
-      const kpi::PlotFiles p = kpi::render_script(residual_plot_script(d, format), out / name);
-      plots.insert(plots.end(), {p.png, p.script});
-    }
+    for (const fs::path& image : campaign::render_png_svg(residual_plot_body(d), out, "residuals", 1200, 700))
+      plots.insert(plots.end(), {image, fs::path(image.string() + ".gp")});
     md += "\n![residuals before and after](residuals.png)\n";
   } else {
     md += "\n(gnuplot not installed: no residual plot; Debian package gnuplot-nox.)\n";

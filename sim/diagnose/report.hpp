@@ -3,7 +3,6 @@
 // a plot of the residuals before and after (PNG and SVG, each with its gnuplot script).
 #pragma once
 
-#include "analysis/kpi/plot.hpp"
 #include "sim/diagnose/study.hpp"
 
 #include <nlohmann/json.hpp>
@@ -15,8 +14,9 @@ namespace fl::sim::diagnose {
 
 [[nodiscard]] nlohmann::json report_json(const Diagnosis& d);
 [[nodiscard]] std::string report_markdown(const Diagnosis& d);
-/// The gnuplot script of the residual plot (z before and after per observable, the ±1 band).
-[[nodiscard]] std::string residual_plot_script(const Diagnosis& d, kpi::ImageFormat format);
+/// The residual plot after the script head (z before and after per observable, the ±1 band),
+/// rendered as PNG and SVG by campaign::render_png_svg.
+[[nodiscard]] std::string residual_plot_body(const Diagnosis& d);
 
 /// Write report.md, report.json and residuals.png and .svg (each + .gp, when gnuplot is installed; otherwise
 /// the report says so) into `out`, each atomically. Returns the files written.

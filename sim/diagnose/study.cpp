@@ -27,12 +27,6 @@ struct Variant {
   std::map<std::string, double> factors;
 };
 
-std::string toml_number(double x) {
-  std::string s = fmt::format("{}", x);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
 Variant cause_variant(const std::string& name, const Cause& c, double value) {
   return {name, cause_overlay(c, value), {{c.parameter, value}}};
 }
@@ -198,7 +192,7 @@ void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse respons
   const double tolerance = 0.01 * (*hi - *lo);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t it = 0; it < std::max<std::size_t>(o.fit_iterations, 1); ++it) {
-    const std::string name = fmt::format("fit-{}-{:08x}", cause.name, sim::fnv1a64(toml_number(value)) >> 32);
+    const std::string name = fmt::format("fit-{}-{:08x}", cause.name, sim::fnv1a64(cause_overlay(cause, value)) >> 32);
     const auto tasks = tasks_for(base, d.measured, cause_variant(name, cause, value), o.fit_repetitions, o);
     all.insert(all.end(), tasks.begin(), tasks.end());
     run_all(o, all);
