@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 
 namespace fl::sim {
@@ -29,6 +30,22 @@ std::vector<dem::Vec3> to_vec3s(const std::vector<double>& d) {
 void put_contact(std::vector<double>& out, const dem::ContactState& s) {
   for (int k = 0; k < 3; ++k) out.push_back(s.shear[k]);
   for (int k = 0; k < 3; ++k) out.push_back(s.roll_torque[k]);
+}
+// A stored 64-bit integer that must fit [lo, hi] (a narrower type, a count): out of range is
+// refused naming the field and value instead of wrapping round.
+std::int64_t in_range(std::int64_t v, const std::string& file, const std::string& field, std::int64_t lo,
+                      std::int64_t hi = std::numeric_limits<std::int64_t>::max()) {
+  if (v < lo || v > hi)
+    throw InputError(file, 0, field, fmt::format("must lie in [{}, {}]", lo, hi), std::to_string(v));
+  return v;
+}
+template <class T>
+std::vector<T> narrowed(const std::vector<std::int64_t>& v, const std::string& file, const std::string& field) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k)
+    out[k] = static_cast<T>(in_range(v[k], file, fmt::format("{}[{}]", field, k), 0,
+                                     static_cast<std::int64_t>(std::numeric_limits<T>::max())));
+  return out;
 }
 dem::ContactState get_contact(const std::vector<double>& d, std::size_t row) {
   dem::ContactState s;
@@ -128,9 +145,10 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   if (!(std::isfinite(s.time) && s.time >= 0.0))
     throw InputError(file, 0, "/@time", "must be >= 0", std::to_string(s.time));
   if (!(std::isfinite(s.dt) && s.dt > 0.0)) throw InputError(file, 0, "/@dt", "must be > 0", std::to_string(s.dt));
-  s.step = f.get_i64("step");
-  s.next_id = f.get_i64("next_id");
-  s.neighbour_builds = static_cast<std::uint64_t>(f.get_i64("neighbour_builds"));
+  s.step = in_range(f.get_i64("step"), file, "/@step", 0);
+  s.next_id = in_range(f.get_i64("next_id"), file, "/@next_id", 0);
+  s.neighbour_builds =
+      static_cast<std::uint64_t>(in_range(f.get_i64("neighbour_builds"), file, "/@neighbour_builds", 0));
   s.has_forces = f.get_i64("has_forces") != 0;
   c.frames_written = f.get_i64("frames_written");
   c.next_frame = f.get_f64("next_frame");
@@ -147,8 +165,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   s.particles.radius = f.get_f64_array("radius", 1, n);
   s.particles.mass = f.get_f64_array("mass", 1, n);
   s.particles.inertia = f.get_f64_array("inertia", 1, n);
-  const auto& mat = f.get_i64_array("material", 1, n);
-  s.particles.material.assign(mat.begin(), mat.end());
+  s.particles.material = narrowed<std::int32_t>(f.get_i64_array("material", 1, n), file, "/material");
   if (s.has_forces) {
     s.particles.force = to_vec3s(f.get_f64_array("force", 3, n));
     s.particles.torque = to_vec3s(f.get_f64_array("torque", 3, n));
@@ -164,20 +181,25 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   const auto& wid = f.get_i64_array("wall_ids", 3);
   const std::size_t nw = wid.size() / 3;
   const auto& wst = f.get_f64_array("wall_state", 6, nw);
-  for (std::size_t k = 0; k < nw; ++k)
-    s.walls.push_back({wid[3 * k], static_cast<std::int32_t>(wid[3 * k + 1]), static_cast<std::int32_t>(wid[3 * k + 2]),
-                       get_contact(wst, k)});
+  constexpr std::int64_t kInt32Max = std::numeric_limits<std::int32_t>::max();
+  for (std::size_t k = 0; k < nw; ++k) {  // rows of (particle id, wall index, slot)
+    const auto at = [&file, k](const char* col) { return fmt::format("/wall_ids[{}].{}", k, col); };
+    const auto wall = static_cast<std::int32_t>(in_range(wid[3 * k + 1], file, at("wall"), 0, kInt32Max));
+    const auto slot = static_cast<std::int32_t>(in_range(wid[3 * k + 2], file, at("slot"), 0, kInt32Max));
+    s.walls.push_back({wid[3 * k], wall, slot, get_contact(wst, k)});
+  }
   if (f.has("factory_rng")) {
     dem::FactoryState fs;
     fs.rng = f.get_text("factory_rng");
     fs.class_mass = f.get_f64_array("factory_class_mass", 1);
-    const auto& cc = f.get_i64_array("factory_class_count", 1, fs.class_mass.size());
-    fs.class_count.assign(cc.begin(), cc.end());
+    fs.class_count = narrowed<std::uint64_t>(f.get_i64_array("factory_class_count", 1, fs.class_mass.size()), file,
+                                             "/factory_class_count");
     fs.inserted_mass = f.get_f64("factory_inserted_mass");
-    fs.inserted_count = static_cast<std::uint64_t>(f.get_i64("factory_inserted_count"));
+    fs.inserted_count =
+        static_cast<std::uint64_t>(in_range(f.get_i64("factory_inserted_count"), file, "/@factory_inserted_count", 0));
     fs.next_event = f.get_f64("factory_next_event");
     fs.done = f.get_i64("factory_done") != 0;
-    fs.backlog = static_cast<std::uint64_t>(f.get_i64("factory_backlog"));
+    fs.backlog = static_cast<std::uint64_t>(in_range(f.get_i64("factory_backlog"), file, "/@factory_backlog", 0));
     c.factory = fs;
   }
   return c;

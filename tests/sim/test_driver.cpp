@@ -4,6 +4,7 @@
 // and resumed equals the uninterrupted run, counters included.
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
+#include "analysis/io/state_file.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/driver.hpp"
 #include "sim/drum_run.hpp"
@@ -269,6 +270,40 @@ TEST(DriverCheckpoint, OfAnotherSetupOrWithoutARunIdentityIsRefused) {
   }
   c.run_id = "abc";  // the ledge's counters are part of its checkpoint
   EXPECT_THROW(restore_checkpoint(ledge, c, out), InputError);
+}
+
+// Integers stored as 64 bits that the state holds narrower (material and wall indices, slots)
+// or that are counts: a value out of range is refused naming the field, not wrapped round.
+TEST(DriverCheckpoint, IntegersOutOfTheirRangeAreRefusedNotWrapped) {
+  const fs::path path = fs::temp_directory_path() / ("flowlayer_ckpt_range_" + std::to_string(::getpid()) + ".h5");
+  LedgeRun ledge(tiny_ledge());
+  Checkpoint c;
+  c.kind = "checkpoint";
+  c.setup_kind = SetupKind::Ledge;
+  c.run_id = "abc";
+  c.system = ledge.system().checkpoint();
+  c.system.particles.add(1, dem::Vec3(0.01, 0.01, 0.01), dem::Vec3::Zero(), 1e-3, 1000.0, 0);
+  save_checkpoint(path, c);
+  ASSERT_NO_THROW((void)load_checkpoint(path, "checkpoint"));
+  const io::StateFile good = io::read_state_file(path, "flowlayer-state");
+  const auto refused = [&](const std::string& field, const std::string& value, const auto& damage) {
+    io::StateFile bad = good;
+    damage(bad);
+    io::write_state_file(path, bad);
+    try {
+      (void)load_checkpoint(path, "checkpoint");
+      ADD_FAILURE() << field << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field);
+      EXPECT_EQ(e.value(), value);
+    }
+  };
+  // 2^32 would wrap to material 0, a defined material, and be accepted silently.
+  refused("/material[0]", "4294967296", [](io::StateFile& f) { f.i64_arrays["material"].data[0] = 4294967296LL; });
+  refused("/material[0]", "-1", [](io::StateFile& f) { f.i64_arrays["material"].data[0] = -1; });
+  refused("/@step", "-5", [](io::StateFile& f) { f.i64["step"] = -5; });
+  refused("/@neighbour_builds", "-1", [](io::StateFile& f) { f.i64["neighbour_builds"] = -1; });
+  fs::remove(path);
 }
 
 }  // namespace
