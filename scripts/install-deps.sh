@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   slurm-wlm munge # tests/tools/slurm_campaign.sh (starts its own daemons, uses no /etc config)
+  liggghts lammps # tests/export: exported decks run by the engines (binaries liggghts, lmp)
 )
 missing=()
 for p in "${packages[@]}"; do

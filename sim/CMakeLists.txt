@@ -67,3 +67,23 @@ add_library(flowlayer_diagnosis
 target_include_directories(flowlayer_diagnosis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_diagnosis PUBLIC flowlayer_campaign flowlayer_diagnose flowlayer_setup nlohmann_json::nlohmann_json
   PRIVATE flowlayer_kpi flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
+
+# export: a setup (and a bed) as an input deck of LIGGGHTS 3.8 or LAMMPS (20220106): the law
+# restated in each engine's models, walls as meshes or regions, the fill or the bed, dumps
+# flowlayer reads, NOTES.md (doc/export.md). Boost.Math's root finder inverts Tsuji's alpha(e).
+add_library(flowlayer_export
+  export/model.cpp
+  export/data_file.cpp
+  export/stl.cpp
+  export/schedule_formula.cpp
+  export/law_map.cpp
+  export/deck_common.cpp
+  export/liggghts_deck.cpp
+  export/lammps_deck.cpp
+  export/notes.cpp
+  export/export.cpp
+)
+target_include_directories(flowlayer_export PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(flowlayer_export SYSTEM PRIVATE ${FLOWLAYER_BOOST_MATH_INCLUDE})
+target_link_libraries(flowlayer_export PUBLIC flowlayer_sim flowlayer_setup flowlayer_dem flowlayer_frame
+  PRIVATE fmt::fmt flowlayer_warnings)

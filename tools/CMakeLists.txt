@@ -22,9 +22,10 @@ add_executable(flowlayer
   cmd_kpi_heap.cpp
   cmd_campaign.cpp
   cmd_diagnose.cpp
+  cmd_export.cpp
   run_control.cpp
 )
-target_link_libraries(flowlayer PRIVATE flowlayer_cli flowlayer_campaign flowlayer_diagnosis flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
+target_link_libraries(flowlayer PRIVATE flowlayer_cli flowlayer_export flowlayer_campaign flowlayer_diagnosis flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
   fmt::fmt tomlplusplus::tomlplusplus flowlayer_warnings)
 # KPI library (drum CoI/dAoR, statistics, measured data).
 target_link_libraries(flowlayer PRIVATE flowlayer_kpi)

@@ -27,6 +27,7 @@ void register_simulate_incline(CLI::App& app);   // cmd_incline.cpp
 void register_kpi_heap(CLI::App& app);           // cmd_kpi_heap.cpp: kpi ledge, kpi incline
 void register_campaign_commands(CLI::App& app);  // cmd_campaign.cpp: campaign run|exec|status|slurm|report
 void register_diagnose(CLI::App& app);           // cmd_diagnose.cpp
+void register_export(CLI::App& app);             // cmd_export.cpp: export liggghts|lammps
 
 /// The parameters a run starts from: the protocol's setup (the built-in defaults for "paper",
 /// else the overlay datasets/setups/KIND.PROTOCOL.toml), then the --setup-file if given.

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   fl::tools::register_kpi_heap(app);
   fl::tools::register_campaign_commands(app);
   fl::tools::register_diagnose(app);
+  fl::tools::register_export(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,21 @@
+// flowlayer export — the LAMMPS deck (Debian's `lmp`, 20220106): atom style sphere, SI units,
+// the domain, `pair_style granular` with per-pair hertz/material + damping tsuji + tangential
+// mindlin coefficients that reproduce flowlayer's normal and tangential law and a rolling sds
+// spring at a representative contact (sim/export/law_map.hpp), the walls as regions (cylinder
+// with open ends, planes) under `fix wall/gran/region` turning or moving with the setup's
+// schedules (`region ... rotate v_theta`, `move`), the bed (`read_data`) or the fill
+// (`fix pour` over the setup's PSD in number fractions), and a dump flowlayer reads.
+// Rectangular walls (ledge, incline) have no LAMMPS primitive: an fl::InputError names them.
+#pragma once
+
+#include "sim/export/deck_common.hpp"
+
+namespace fl::sim::exporting {
+
+/// in.flowlayer and, with a bed, bed.data. Particles are atom type 1 (the particle material).
+[[nodiscard]] DeckFiles lammps_deck(const ExportModel& m, const std::string& setup_name);
+
+/// The representative contact's rolling spring of the particle material against material b.
+[[nodiscard]] std::string lammps_pair_args(const ExportModel& m, int material_b);
+
+}  // namespace fl::sim::exporting

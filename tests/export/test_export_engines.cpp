@@ -1,0 +1,174 @@
+// Exported decks run by Debian's LIGGGHTS (`liggghts`) and LAMMPS (`lmp`), against flowlayer's
+// own run of the same state. Skipped, with a message, when the binary is not installed.
+//
+// 1. The schedule formulas: each engine evaluates the value and the integral of a ramp at two
+//    times; the closed forms are worked out below (1e-12).
+// 2. Two spheres stacked on the drum's lowest line, touching without overlap and at rest, fall
+//    into their contacts for 300 steps (about two normal contact periods, so the damping
+//    matters): positions and velocities after the last step against flowlayer's run. The law
+//    in the normal direction is the same in all three codes (LIGGGHTS' hertz; LAMMPS'
+//    hertz/material with E = 2 E* and Tsuji's alpha matched to eq. 3), the motion is along z
+//    only (no tangential or rolling forces), and the drum's lowest line is a vertex line of
+//    LIGGGHTS' mesh (so it sees the exact cylinder there). What remains are rounding and the
+//    order of operations: the tolerance 1e-6 of the equilibrium overlap (positions) and 1e-4 of
+//    the largest speed of the fall (velocities) is far below what a wrong stiffness (a factor
+//    of 2 in E* moves the overlap by 59 %) or a wrong damping would give.
+#include "analysis/frame.hpp"
+#include "analysis/io/reader.hpp"
+#include "dem/setups/drum.hpp"
+#include "export_test_util.hpp"
+#include "sim/export/export.hpp"
+#include "sim/export/schedule_formula.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+
+namespace {
+
+using namespace fl::sim::exporting;
+namespace fs = std::filesystem;
+
+std::string engine_binary(Engine e) { return fl::test_export::find_binary(e == Engine::Liggghts ? "liggghts" : "lmp"); }
+const char* engine_name(Engine e) {
+  return e == Engine::Liggghts ? "liggghts (apt-get install liggghts)" : "lmp (apt-get install lammps)";
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flowlayer_export_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Runs `bin -in in.flowlayer` in `dir`; returns its exit status and leaves its output in log.txt.
+int run_engine(const std::string& bin, const fs::path& dir) {
+  const std::string cmd = "cd '" + dir.string() + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
+                          bin + "' -echo screen -in in.flowlayer > log.txt 2>&1";
+  return std::system(cmd.c_str());
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+class EngineTest : public ::testing::TestWithParam<Engine> {
+ protected:
+  void SetUp() override {
+    bin_ = engine_binary(GetParam());
+    if (bin_.empty()) GTEST_SKIP() << "not installed: " << engine_name(GetParam());
+  }
+  std::string bin_;
+};
+
+TEST_P(EngineTest, SchedulesEvaluateAsTheirClosedForms) {
+  // omega: 0 before 0.1 s, ramp to 2 rad/s at 0.3 s, then constant. At 0.2 s: value 1,
+  // integral 10 (0.1)^2 / 2 = 0.05; at 0.5 s: 2 and 0.2 + 2 (0.2) = 0.6.
+  const fl::dem::Schedule s = fl::dem::Schedule::ramp(0.1, 0.3, 2.0);
+  const fs::path dir = fresh_dir(std::string("formula_") + (GetParam() == Engine::Liggghts ? "lig" : "lmp"));
+  std::ofstream(dir / "in.flowlayer") << "variable t equal 0.2\nvariable f equal " << schedule_value_formula(s, "v_t")
+                                      << "\nvariable g equal " << schedule_integral_formula(s, "v_t")
+                                      << "\nprint \"VAL ${f} ${g}\"\nvariable t delete\nvariable t equal 0.5\n"
+                                         "print \"VAL ${f} ${g}\"\n";
+  ASSERT_EQ(run_engine(bin_, dir), 0) << slurp(dir / "log.txt");
+  std::istringstream log(slurp(dir / "log.txt"));
+  std::vector<std::pair<double, double>> got;
+  for (std::string l; std::getline(log, l);)
+    if (l.rfind("VAL ", 0) == 0) {
+      double f = 0, g = 0;
+      std::sscanf(l.c_str(), "VAL %lf %lf", &f, &g);
+      got.emplace_back(f, g);
+    }
+  ASSERT_EQ(got.size(), 2u) << slurp(dir / "log.txt");
+  EXPECT_NEAR(got[0].first, 1.0, 1e-12);
+  EXPECT_NEAR(got[0].second, 0.05, 1e-12);
+  EXPECT_NEAR(got[1].first, 2.0, 1e-12);
+  EXPECT_NEAR(got[1].second, 0.6, 1e-12);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+constexpr int kSteps = 300;
+
+/// The tiny drum, not turning, ending kSteps after the bed's time; its dt.
+fl::sim::Setup stack_setup(double& dt) {
+  fl::sim::Setup s = fl::test_export::tiny_drum_setup();
+  auto& p = s.get<fl::dem::DrumParams>();
+  p.rpm = 0.0;
+  dt = fl::dem::build_drum(p).system->dt();
+  p.rotation_time = kSteps * dt;
+  return s;
+}
+
+/// Two spheres (r 1.35 and 1.65 mm) on the drum's lowest line, touching, at rest, at the
+/// rotation start.
+fl::sim::Checkpoint stack_bed(const fl::sim::Setup& s, double dt) {
+  const auto& p = s.get<fl::dem::DrumParams>();
+  const double R = 0.5 * p.diameter, r1 = 1.35e-3, r2 = 1.65e-3;
+  fl::sim::Checkpoint c;
+  c.kind = "bed";
+  c.setup_kind = fl::sim::SetupKind::Drum;
+  c.system.time = p.rotation_start();
+  c.system.dt = dt;
+  c.system.next_id = 2;
+  c.system.particles.add(0, {0.0, 0.0, -R + r1}, fl::dem::Vec3::Zero(), r1, p.particle.density, 0);
+  c.system.particles.add(1, {0.0, 0.0, -R + 2.0 * r1 + r2}, fl::dem::Vec3::Zero(), r2, p.particle.density, 0);
+  return c;
+}
+
+TEST_P(EngineTest, StackedSpheresFallIntoTheirContactsAsInFlowlayer) {
+  double dt = 0.0;
+  const fl::sim::Setup setup = stack_setup(dt);
+  const fl::sim::Checkpoint bed = stack_bed(setup, dt);
+  ExportModel m = make_export_model(setup, bed, "stack");
+  m.frame_interval = kSteps * dt;
+  ASSERT_EQ(run_steps(m), kSteps);
+  const fs::path dir = fresh_dir(std::string("stack_") + (GetParam() == Engine::Liggghts ? "lig" : "lmp"));
+  write_deck(dir, deck_files(GetParam(), m, "stack"));
+  ASSERT_EQ(run_engine(bin_, dir), 0) << slurp(dir / "log.txt");
+
+  // flowlayer's run of the same state.
+  fl::dem::DrumSim sim = fl::dem::build_drum(setup.get<fl::dem::DrumParams>());
+  sim.system->restore(bed.system, false);
+  sim.system->advance(kSteps);
+  const auto& ours = sim.system->particles();
+
+  fl::io::ReadOptions ro;
+  ro.timestep = dt;
+  auto reader = fl::io::open_frames(dir / "dump.flowlayer", ro);
+  fl::analysis::Frame f, last;
+  while (reader->next(f)) last = f;
+  ASSERT_EQ(last.step, kSteps);
+  ASSERT_EQ(last.size(), 2u);
+  // Equilibrium overlap of the lower sphere on the steel shell under both weights, and the
+  // speed of a 1 g drop through it, set the scales of the tolerances.
+  const double E1 = 2.0 * 3.3e6 * 1.227, E2 = 2.0 * 77e9 * 1.29;
+  const double Es = 1.0 / ((1 - 0.227 * 0.227) / E1 + (1 - 0.29 * 0.29) / E2);
+  const double W = (ours.mass[0] + ours.mass[1]) * 9.81;
+  const double delta = std::pow(3.0 * W / (4.0 * Es * std::sqrt(ours.radius[0])), 2.0 / 3.0);
+  const double vmax = std::sqrt(2.0 * 9.81 * delta);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto k = static_cast<Eigen::Index>(last.id[i] == 1 ? 0 : 1);  // dump id = flowlayer id + 1
+    const auto& x = ours.position[static_cast<std::size_t>(k)];
+    const auto& v = ours.velocity[static_cast<std::size_t>(k)];
+    const auto row = static_cast<Eigen::Index>(i);
+    EXPECT_LT(std::abs(last.position(row, 2) - x.z()), 1e-6 * delta)
+        << "particle " << k << ": z " << last.position(row, 2) << " (engine) vs " << x.z() << " (flowlayer), start "
+        << bed.system.particles.position[static_cast<std::size_t>(k)].z() << ", overlap scale " << delta;
+    EXPECT_LT(std::abs(last.velocity(row, 2) - v.z()), 1e-4 * vmax)
+        << "particle " << k << ": vz " << last.velocity(row, 2) << " (engine) vs " << v.z() << " (flowlayer)";
+    EXPECT_LT(std::abs(last.position(row, 0)) + std::abs(last.position(row, 1)), 1e-15);
+  }
+  // The fall went into the contact: the lower sphere sank by a good part of the overlap.
+  EXPECT_LT(ours.position[0].z() - bed.system.particles.position[0].z(), -0.1 * delta);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, EngineTest, ::testing::Values(Engine::Liggghts, Engine::Lammps),
+                         [](const auto& p) { return p.param == Engine::Liggghts ? "liggghts" : "lammps"; });
+
+}  // namespace
