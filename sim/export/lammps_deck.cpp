@@ -33,7 +33,7 @@ void system_part(Out o, const ExportModel& m) {
   const auto& d = m.config.domain;
   const auto& p = d.periodic;
   fmt::format_to(o,
-                 "atom_style      sphere\natom_modify     map array\nboundary        {} {} {}\nnewton          off\n"
+                 "atom_style      sphere\natom_modify     map hash\nboundary        {} {} {}\nnewton          off\n"
                  "comm_modify     vel yes\nunits           si\n\n",
                  p[0] ? "p" : "f", p[1] ? "p" : "f", p[2] ? "p" : "f");
   if (m.bed)
@@ -145,15 +145,15 @@ void fill_part(Out o, const ExportModel& m) {
     mass += n[k] / nsum * m.particle_density() * M_PI * d * d * d / 6.0;
   }
   const auto count = static_cast<long long>(std::llround(f.total_mass / mass));
-  fmt::format_to(o,
-                 "# The fill: {} particles (the setup's {} kg over the PSD's mean mass), the PSD in number fractions,\n"
-                 "# poured by fix pour from a block inside the setup's fill region.\n"
-                 "region          fill block {} {} {} {} {} {} units box\n"
-                 "fix             ins all pour {} 1 {} region fill diam poly {}{} dens {} {} vel {} {} {} {} {}\n\n",
-                 count, num(f.total_mass), num(b[0]), num(b[1]), num(b[2]), num(b[3]), num(b[4]), num(b[5]), count,
-                 prime_seed(f.seed, 0), n.size(), poly, num(m.particle_density()), num(m.particle_density()),
-                 num(f.velocity.x()), num(f.velocity.x()), num(f.velocity.y()), num(f.velocity.y()),
-                 num(f.velocity.z()));
+  fmt::format_to(
+      o,
+      "# The fill: {} particles (the setup's {} kg over the PSD's mean mass), the PSD in number fractions,\n"
+      "# poured by fix pour from a block inside the setup's fill region.\n"
+      "region          fill block {} {} {} {} {} {} units box\n"
+      "fix             ins all pour {} 1 {} region fill vol 0.4 200 diam poly {}{} dens {} {} vel {} {} {} {} {}\n\n",
+      count, num(f.total_mass), num(b[0]), num(b[1]), num(b[2]), num(b[3]), num(b[4]), num(b[5]), count,
+      prime_seed(f.seed, 0), n.size(), poly, num(m.particle_density()), num(m.particle_density()), num(f.velocity.x()),
+      num(f.velocity.x()), num(f.velocity.y()), num(f.velocity.y()), num(f.velocity.z()));
 }
 
 void run_part(Out o, const ExportModel& m) {

@@ -4,7 +4,8 @@
 // spring at a representative contact (sim/export/law_map.hpp), the walls as regions (cylinder
 // with open ends, planes) under `fix wall/gran/region` turning or moving with the setup's
 // schedules (`region ... rotate v_theta`, `move`), the bed (`read_data`) or the fill
-// (`fix pour` over the setup's PSD in number fractions), and a dump flowlayer reads.
+// (`fix pour` over the setup's PSD in number fractions; `atom_modify map hash`, since fix pour
+// crashes LAMMPS 20220106 with `map array`), and a dump flowlayer reads.
 // Rectangular walls (ledge, incline) have no LAMMPS primitive: an fl::InputError names them.
 #pragma once
 

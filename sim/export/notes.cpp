@@ -163,12 +163,17 @@ std::string lammps_notes(const ExportModel& m, const std::string& setup_name) {
   if (!law.attractive_normal)
     fmt::format_to(o, "- flowlayer clamps F_n >= 0 (`attractive_normal = false`); the deck does not.\n");
   fmt::format_to(o,
+                 "- Wall stiffness: LAMMPS' wall contact came out 1.7 % stiffer than the E* the deck gives it "
+                 "(a settled sphere on the drum shell sits at flowlayer's height when the wall's E is scaled by "
+                 "0.983; doc/export.md); the deck does not correct it.\n");
+  fmt::format_to(o,
                  "- Walls: exact primitives (cylinder with open ends, planes) under `fix wall/gran/region`; "
                  "rotation as the region's angle (the integral of the setup's omega schedule).\n");
   if (!m.bed)
     fmt::format_to(o,
                    "- Fill: `fix pour` of the setup's mass as a particle count over the PSD's number fractions, "
-                   "poured in waves from a block inside the setup's fill region (not at the setup's mass rate).\n");
+                   "poured in waves from a block inside the setup's fill region (not at the setup's mass rate); a log "
+                   "line 'Less insertions than requested' means a wave found no room for all.\n");
   start_and_stops(o, m);
   return s;
 }
