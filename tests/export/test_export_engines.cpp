@@ -32,6 +32,8 @@
 #include <memory>
 #include <string>
 
+#include <unistd.h>
+
 namespace {
 
 using namespace fl::sim::exporting;
