@@ -1,6 +1,7 @@
 #include "sim/export/model.hpp"
 
 #include "analysis/io/error.hpp"
+#include "sim/setup_io.hpp"
 
 #include <string>
 #include <type_traits>
@@ -38,10 +39,21 @@ ExportModel model_of(const dem::InclineParams& p) {
   return from_sim(SetupKind::Incline, dem::build_incline(p), p.timestep_fraction, p.end_time());
 }
 
-/// A drum bed fixes the rotation start: the shell turns from the bed's time on.
-Setup adopt_bed_time(Setup setup, double bed_time, const std::string& bed_file) {
+/// A drum bed fixes how it was made (PSD, fill, seed, particle density; as `simulate drum --bed`)
+/// and the rotation start: the shell turns from the bed's time on.
+Setup adopt_bed(Setup setup, const Checkpoint& bed, const std::string& bed_file) {
   if (setup.kind() != SetupKind::Drum) return setup;
   auto& p = setup.get<dem::DrumParams>();
+  if (!bed.setup_toml.empty()) {
+    const dem::DrumParams b = drum_from_toml(bed.setup_toml, bed_file + ":/setup_toml");
+    p.psd = b.psd;
+    p.fill_mass = b.fill_mass;
+    p.fill_rate = b.fill_rate;
+    p.fill_time = b.fill_time;
+    p.seed = b.seed;
+    p.particle.density = b.particle.density;
+  }
+  const double bed_time = bed.system.time;
   if (bed_time < p.fill_time)
     throw InputError(bed_file, 0, "/system/time",
                      "the bed is older than the setup's fill time (" + std::to_string(p.fill_time) + " s)",
@@ -60,7 +72,7 @@ ExportModel make_export_model(const Setup& setup, const std::optional<Checkpoint
                        "the bed was made by another setup than '" + std::string(to_string(setup.kind())) + "'",
                        std::string(to_string(bed->setup_kind)));
     if (bed->system.size() == 0) throw InputError(bed_file, 0, "particles", "the bed holds no particle", "0");
-    s = adopt_bed_time(s, bed->system.time, bed_file);
+    s = adopt_bed(s, *bed, bed_file);
   }
   ExportModel m = std::visit([](const auto& p) { return model_of(p); }, s.params);
   if (bed) {

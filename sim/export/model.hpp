@@ -36,7 +36,8 @@ struct ExportModel {
 };
 
 /// The model of `setup`, started from `bed` when given (its kind must be the setup's; a drum
-/// bed fixes the rotation start at the bed's time, as `simulate drum --bed` does).
+/// bed fixes its PSD, fill, seed and particle density and the rotation start at the bed's time,
+/// as `simulate drum --bed` does).
 /// fl::InputError naming `bed_file` when the bed does not fit.
 [[nodiscard]] ExportModel make_export_model(const Setup& setup, const std::optional<Checkpoint>& bed = std::nullopt,
                                             const std::string& bed_file = "");
