@@ -34,6 +34,14 @@ std::string rolling_name(const dem::ContactLaw& l) {
   return fmt::format("C (Ai et al. 2011; {}; lambda_r = {}, eta_r = {})", k, num(l.lambda_r), num(l.eta_r));
 }
 
+/// " --drum-radius R" for a drum (its shell's radius), else "".
+std::string drum_radius_option(const ExportModel& m) {
+  for (const auto& w : m.walls)
+    if (m.kind == SetupKind::Drum && w.shape() == dem::Wall::Shape::Cylinder)
+      return " --drum-radius " + num(w.radius());
+  return "";
+}
+
 void head(Out o, const ExportModel& m, const std::string& engine, const std::string& setup_name) {
   fmt::format_to(o, "# {} deck of the {} setup '{}'\n\n", engine, to_string(m.kind), setup_name);
   fmt::format_to(o,
@@ -43,16 +51,16 @@ void head(Out o, const ExportModel& m, const std::string& engine, const std::str
                  num(m.timestep_fraction), run_steps(m), num(m.start_time), num(m.end_time), dump_every_steps(m));
   fmt::format_to(
       o,
-      "Read it back: `flowlayer layer dump.flowlayer --setup {} --dt {}` (the dump has a mass column; its "
+      "Read it back: `flowlayer layer dump.flowlayer --setup {}{} --dt {}` (the dump has a mass column; its "
       "times are steps x dt from deck time 0, which is setup time {} s).\n\n## What differs from flowlayer\n\n",
-      to_string(m.kind), num(m.dt), num(m.start_time));
+      to_string(m.kind), drum_radius_option(m), num(m.dt), num(m.start_time));
 }
 
 void start_and_stops(Out o, const ExportModel& m) {
   if (m.bed)
     fmt::format_to(o,
-                   "- Start: the bed's {} particles (`bed.data`), without their contact histories (both codes "
-                   "start every contact afresh).\n",
+                   "- Start: the bed's {} particles (`bed.data`), without their contact histories: the engine starts "
+                   "every contact afresh, `flowlayer simulate drum --bed` keeps the bed's.\n",
                    m.bed->size());
   if (m.kind == SetupKind::Ledge)
     fmt::format_to(o,
