@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <exception>
 #include <stdexcept>
 
 namespace fl::sim {
@@ -104,7 +105,7 @@ class Loop {
 
   DriverResult run(double progress_from) {
     const StopSignals signals;
-    Progress progress("simulate " + o_.verb, run_.end_time(), "s");
+    Progress progress("simulate " + o_.verb, run_.end_time(), "s", o_.show_progress ? stderr : nullptr);
     progress.resume_from(progress_from, sys_.step_count());
     const auto t0 = std::chrono::steady_clock::now();
     DriverResult r;
@@ -115,6 +116,7 @@ class Loop {
     } else {
       r.signal = g_signal;
       save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
+      if (callback_error_) std::rethrow_exception(callback_error_);
     }
     r.frames = writer_->frames_written();
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -150,9 +152,22 @@ class Loop {
         since_progress = 0;
         if (g_signal != 0) return DriverResult::End::Signal;
         progress.update(sys_.time(), sys_.step_count());
+        if (!report_progress()) return DriverResult::End::Stopped;
       }
     }
     return DriverResult::End::Complete;
+  }
+
+  /// The caller's progress callback; false when it threw (kept for run() to rethrow).
+  bool report_progress() {
+    if (!o_.on_progress) return true;
+    try {
+      o_.on_progress(sys_.time(), run_.end_time());
+    } catch (...) {
+      callback_error_ = std::current_exception();
+      return false;
+    }
+    return true;
   }
 
   void frames_and_checkpoints() {
@@ -229,6 +244,7 @@ class Loop {
   std::optional<io::RunFileWriter> writer_;
   double next_frame_ = 0.0, next_checkpoint_ = HUGE_VAL;
   bool bed_saved_;
+  std::exception_ptr callback_error_;
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -73,8 +74,13 @@ struct DriverOptions {
   std::optional<double> stop_at;  ///< [s] stop with a checkpoint (a run split on purpose)
   std::optional<double> bed_at;   ///< [s] save the bed (--save-bed) at this time
   std::filesystem::path bed_out;
-  bool overwrite = false;  ///< a new run may replace an unfinished run's checkpoint and frames
-  std::string verb;        ///< "drum", "ledge", "incline": for messages and the resume command
+  bool overwrite = false;     ///< a new run may replace an unfinished run's checkpoint and frames
+  std::string verb;           ///< "drum", "ledge", "incline": for messages and the resume command
+  bool show_progress = true;  ///< the progress bar (terminal) or lines on stderr
+  /// Called with the simulated time and the run's end time [s] wherever the progress is updated
+  /// (about every 256 steps). An exception from it ends the run as a signal does (a checkpoint,
+  /// the frames so far in OUT.partial) and is then rethrown to the caller of run_fresh/run_resumed.
+  std::function<void(double time, double end_time)> on_progress;
 };
 
 struct DriverResult {

@@ -12,7 +12,7 @@ Progress::Progress(std::string label, double total, std::string unit, std::FILE*
       unit_(std::move(unit)),
       total_(total),
       out_(out),
-      tty_(isatty(fileno(out)) != 0),
+      tty_(out != nullptr && isatty(fileno(out)) != 0),
       start_(std::chrono::steady_clock::now()),
       last_(start_),
       interval_s_(tty_ ? 0.25 : 10.0) {}
@@ -27,6 +27,7 @@ void Progress::update(double done, long long steps) {
 void Progress::finish(double done, long long steps) { print(done, steps, true); }
 
 void Progress::print(double done, long long steps, bool final) {
+  if (out_ == nullptr) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = total_ > 0.0 ? std::clamp(done / total_, 0.0, 1.0) : 1.0;
   const double rate = elapsed > 0.0 ? static_cast<double>(steps - steps0_) / elapsed : 0.0;

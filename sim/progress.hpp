@@ -9,7 +9,8 @@ namespace fl::sim {
 
 class Progress {
  public:
-  /// total: the amount of work (e.g. simulated seconds); unit: how it is printed ("s").
+  /// total: the amount of work (e.g. simulated seconds); unit: how it is printed ("s");
+  /// out: where it is printed, nullptr for nowhere.
   Progress(std::string label, double total, std::string unit, std::FILE* out = stderr);
   /// Report that `done` of `total` is complete after `steps` integration steps (or items).
   void update(double done, long long steps);
