@@ -1,15 +1,17 @@
-# Option parsing shared by the verbs (numbers, interval lists, atomic writes): a library so
-# tests can use it without the executable.
+# Option parsing shared by the verbs (numbers, interval lists, atomic writes) and the analysis
+# verbs' reader, setup and Algorithm 1 options: a library so tests and the Python module use
+# them without the executable.
 add_library(flowlayer_cli
   cli_util.cpp
+  analysis_options.cpp
 )
 target_include_directories(flowlayer_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flowlayer_cli PUBLIC flowlayer_frame flowlayer_analysis PRIVATE fmt::fmt flowlayer_warnings)
+target_link_libraries(flowlayer_cli PUBLIC flowlayer_frame flowlayer_analysis flowlayer_io CLI11::CLI11 fmt::fmt
+  PRIVATE flowlayer_warnings)
 
 add_executable(flowlayer
   main.cpp
   cmd_simulate.cpp
-  analysis_options.cpp
   cmd_layer.cpp
   cmd_sweep.cpp
   cmd_quiver.cpp
