@@ -20,6 +20,7 @@ add_library(flowlayer_sim
   snapshot.cpp
   run_meta.cpp
   progress.cpp
+  setup_runs.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis flowlayer_setup
@@ -47,7 +48,6 @@ add_library(flowlayer_campaign
   campaign/report_files.cpp
   campaign/adaptive_step.cpp
   campaign/adaptive_campaign.cpp
-  setup_runs.cpp
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame flowlayer_calibration nlohmann_json::nlohmann_json
