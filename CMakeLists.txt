@@ -102,6 +102,8 @@ if(FLOWLAYER_WERROR)
   target_compile_options(flowlayer_warnings INTERFACE -Werror)
 endif()
 
+include(cmake/FlowlayerPython.cmake)
+
 add_subdirectory(dem)
 add_subdirectory(analysis)
 add_subdirectory(sim)
@@ -115,6 +117,9 @@ if(FLOWLAYER_BUILD_TESTS)
   flowlayer_require(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FLOWLAYER_PYTHON)
+  add_subdirectory(python)  # after enable_testing: it registers python.pytest
 endif()
 if(FLOWLAYER_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -7,6 +7,7 @@ packages=(
   libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  pybind11-dev python3-dev python3-numpy python3-pytest # the Python module (python/, doc/python.md)
   slurm-wlm munge # tests/tools/slurm_campaign.sh (starts its own daemons, uses no /etc config)
 )
 missing=()
