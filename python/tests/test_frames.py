@@ -113,3 +113,20 @@ def test_a_bad_option_raises_with_the_cli_message(tmp_path):
     assert p.returncode == 2 and str(e.value) in p.stderr and e.value.field == "--density"
     with pytest.raises(TypeError, match="unexpected keyword argument 'densty'"):
         flowlayer.read_frames(tmp_path / "x.h5", densty=1.0)
+
+
+def test_an_edem_csv_is_read_frame_by_time(tmp_path):
+    # Two time steps of five particles in SI units (the CSV's header gives the units).
+    path = tmp_path / "export.csv"
+    rows = ["Time [s],Particle ID,Position X [m],Position Y [m],Position Z [m],Velocity X [m/s],Velocity Y [m/s],"
+            "Velocity Z [m/s],Diameter [m],Mass [kg]"]
+    for t, v in ((0.5, 0.3), (1.0, 0.15)):
+        rows += [f"{t},{i},{0.001 * i},0,{0.002 * i},{v},0,{-v},0.002,1e-5" for i in range(1, 6)]
+    path.write_text("\n".join(rows) + "\n")
+    frames = flowlayer.read_frames(path, format="edem")
+    assert [f.time for f in frames] == [0.5, 1.0]
+    np.testing.assert_array_equal(frames[1].ids, [1, 2, 3, 4, 5])
+    np.testing.assert_allclose(frames[1].positions[:, 2], [0.002, 0.004, 0.006, 0.008, 0.010], rtol=1e-15)
+    np.testing.assert_allclose(frames[1].velocities[0], [0.15, 0.0, -0.15], rtol=1e-15)
+    np.testing.assert_allclose(frames[0].radii, np.full(5, 0.001), rtol=1e-15)
+    assert flowlayer.read_frame(path, time=0.9).time == 1.0

@@ -2,6 +2,8 @@
 exception in it stopping the run with a checkpoint, resuming, and bad overrides."""
 
 import os
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -78,3 +80,30 @@ def test_bad_overrides_raise_naming_the_key(workdir):
         flowlayer.run_setup("drum", workdir / "bad.h5", overrides={"geometry.diameter": -0.04}, stop_at=1e-3)
     with pytest.raises(flowlayer.InputError, match="kind"):
         flowlayer.setup_toml("silo")
+
+
+def test_the_run_releases_the_gil(workdir):
+    # A Python thread counts while the main thread sleeps 0.1 s (the GIL free) and while it runs a
+    # setup for longer than that (about 0.8 s here): it counts more during the run. With the GIL
+    # held by a call it counts only in the switch intervals around it (a quarter of the 0.1 s
+    # count measured for a 0.5 s call that holds the GIL).
+    count, done = [0], threading.Event()
+
+    def counter():
+        while not done.is_set():
+            count[0] += 1
+
+    t = threading.Thread(target=counter)
+    t.start()
+    try:
+        base = count[0]
+        time.sleep(0.1)
+        asleep = count[0] - base
+        before = count[0]
+        flowlayer.run_setup("drum", workdir / "gil.h5", setup_file=TINY_DRUM, overrides=RUN_OVERRIDES, threads=1,
+                            stop_at=0.1)
+        during = count[0] - before
+    finally:
+        done.set()
+        t.join()
+    assert asleep > 0 and during > asleep
