@@ -21,6 +21,7 @@
 #include <functional>
 #include <memory>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -243,6 +244,65 @@ TEST_P(Driver, AStoppedAndResumedRunEqualsTheUninterruptedOne) {
 
 INSTANTIATE_TEST_SUITE_P(EverySetup, Driver, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
+
+// The progress callback: called at every progress update (every 256 to 511 steps) with the simulated
+// time, increasing, and the run's end time; an exception from it ends the run with a checkpoint
+// at that time and reaches the caller, and the resumed run equals the uninterrupted one.
+TEST(DriverProgress, TheCallbackSeesTheRunAndItsExceptionStopsItWithACheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / ("flowlayer_driver_progress_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  DriverOptions d;
+  d.setup_toml = "# drum";
+  d.meta.setup_text = d.setup_toml;
+  d.frame_interval = 0.01;
+  d.first_frame = 0.12;
+  d.checkpoint_every = 0.0;
+  d.verb = "drum";
+  d.show_progress = false;
+  std::vector<double> times;
+  double end = 0.0;
+  d.out = dir / "a.h5";
+  d.on_progress = [&](double t, double e) {
+    times.push_back(t);
+    end = e;
+  };
+  DrumRun whole(tiny_drum());
+  ASSERT_EQ(run_fresh(whole, d).end, DriverResult::End::Complete);
+  ASSERT_GE(times.size(), 10u);
+  for (std::size_t k = 1; k < times.size(); ++k) EXPECT_GT(times[k], times[k - 1]);
+  EXPECT_EQ(end, whole.end_time());
+  const double dt = whole.system().dt();
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    // at least 256 steps since the last call, and fewer than 512 (advances of at most 256 steps)
+    EXPECT_GE(times[k] - times[k - 1], 255.5 * dt);
+    EXPECT_LT(times[k] - times[k - 1], 512 * dt);
+  }
+
+  std::vector<double> seen;
+  d.out = dir / "b.h5";
+  d.on_progress = [&](double t, double) {
+    seen.push_back(t);
+    if (seen.size() == 5) throw std::runtime_error("enough");
+  };
+  DrumRun first(tiny_drum());
+  try {
+    run_fresh(first, d);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "enough");
+  }
+  EXPECT_FALSE(fs::exists(d.out));
+  const Checkpoint ckpt = load_checkpoint(checkpoint_path(d.out), "checkpoint");
+  EXPECT_EQ(ckpt.system.time, seen.back()) << "the checkpoint is where the callback threw";
+  d.on_progress = nullptr;
+  DrumRun second(tiny_drum());
+  restore_checkpoint(second, ckpt, d.out);
+  ASSERT_EQ(run_resumed(second, ckpt, d, false).end, DriverResult::End::Complete);
+  expect_same_frames(read_all(dir / "a.h5"), read_all(dir / "b.h5"));
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
 
 TEST(DriverCheckpoint, OfAnotherSetupOrWithoutARunIdentityIsRefused) {
   const fs::path out = fs::temp_directory_path() / "flowlayer_driver_kind.h5";
