@@ -239,14 +239,6 @@ Bindings bind(dem::InclineParams& p) {
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-/// Shortest text that reads back as the same double, always with a fraction or an exponent
-/// (so that TOML reads a float).
-std::string float_text(double x) {
-  std::string s = fmt::format("{}", x);
-  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
-  return s;
-}
-
 std::string string_text(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -270,7 +262,7 @@ std::string string_text(std::string_view s) {
 
 std::string float_list(const dem::Psd& psd, double dem::PsdClass::*member) {
   std::string s = "[";
-  for (std::size_t k = 0; k < psd.classes.size(); ++k) s += (k ? ", " : "") + float_text(psd.classes[k].*member);
+  for (std::size_t k = 0; k < psd.classes.size(); ++k) s += (k ? ", " : "") + toml_float(psd.classes[k].*member);
   return s + "]";
 }
 
@@ -279,7 +271,7 @@ void write_value(std::string& out, const std::string& key, const Target& target)
       [&](auto* v) {
         using T = std::remove_pointer_t<decltype(v)>;
         if constexpr (std::is_same_v<T, double>) {
-          out += key + " = " + float_text(*v) + "\n";
+          out += key + " = " + toml_float(*v) + "\n";
         } else if constexpr (std::is_same_v<T, bool>) {
           out += key + " = " + (*v ? "true" : "false") + "\n";
         } else if constexpr (std::is_same_v<T, std::uint64_t> || std::is_same_v<T, int>) {
@@ -287,7 +279,7 @@ void write_value(std::string& out, const std::string& key, const Target& target)
         } else if constexpr (std::is_same_v<T, std::string>) {
           out += key + " = " + string_text(*v) + "\n";
         } else if constexpr (std::is_same_v<T, dem::Psd>) {
-          out += "base_diameter = " + float_text(v->base_diameter) + "\n";
+          out += "base_diameter = " + toml_float(v->base_diameter) + "\n";
           out += "scale = " + float_list(*v, &dem::PsdClass::scale) + "\n";
           out += "mass_fraction = " + float_list(*v, &dem::PsdClass::mass_fraction) + "\n";
         } else {
@@ -584,6 +576,12 @@ std::string read_text_file(const std::filesystem::path& file) {
 
 Setup apply_setup_file(const Setup& base, const std::filesystem::path& file) {
   return read_setup(read_text_file(file), file.string(), base);
+}
+
+std::string toml_float(double x) {
+  std::string s = fmt::format("{}", x);
+  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
+  return s;
 }
 
 std::filesystem::path setups_directory() {

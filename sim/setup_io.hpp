@@ -22,6 +22,11 @@
 
 namespace fl::sim {
 
+/// The shortest text that reads back as exactly `x`, always with a fraction or an exponent so
+/// that TOML reads a float ("0.3", "1.0", "3.3e+07", "-0.0", "inf"): every TOML float the
+/// software writes (setups, campaign overlays and run ids, diagnose overlays) is this text.
+[[nodiscard]] std::string toml_float(double x);
+
 /// The setup as TOML: every bound key, readable by read_setup.
 [[nodiscard]] std::string to_toml(const Setup& setup);
 [[nodiscard]] std::string to_toml(const dem::DrumParams& p);

@@ -47,18 +47,11 @@ std::string text_of(const toml::node& n) {
   return os.str();
 }
 
-/// Shortest round-trip text of a double that TOML reads as a float.
-std::string float_text(double x) {
-  std::string s = fmt::format("{}", x);
-  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
-  return s;
-}
-
 /// A factor value as a TOML value: an integer where the value is integral (so that it also
 /// sets the integer keys, protocol.seed), else the shortest round-trip float.
 std::string value_text(double x) {
   if (x == std::floor(x) && std::abs(x) < 0x1.0p53) return fmt::format("{}", static_cast<long long>(x));
-  return float_text(x);
+  return toml_float(x);
 }
 
 std::string toml_string(std::string_view s) {
@@ -505,7 +498,7 @@ class Reader {
       } else if (node.is_floating_point()) {
         const double x = *node.value<double>();
         if (!std::isfinite(x)) fail(node, key, "must be a finite number");
-        o.value = float_text(x);
+        o.value = toml_float(x);
       } else if (node.is_boolean()) {
         o.value = *node.value<bool>() ? "true" : "false";
       } else if (node.is_string()) {

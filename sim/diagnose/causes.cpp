@@ -127,9 +127,7 @@ double cause_value(const Cause& c, const Setup& setup) {
 
 std::string cause_overlay(const Cause& c, double value) {
   if (c.discrete()) return fmt::format("{} = \"{}\"\n", c.parameter, c.choices.at(static_cast<std::size_t>(value)));
-  std::string number = fmt::format("{}", value);
-  if (number.find_first_of(".eEn") == std::string::npos) number += ".0";
-  return c.parameter + " = " + number + "\n";
+  return c.parameter + " = " + toml_float(value) + "\n";
 }
 
 std::pair<double, double> cause_range(const Cause& c, const Setup& base) {

@@ -6,9 +6,14 @@
 #include "sim/setup_io.hpp"
 
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
+#include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -78,6 +83,33 @@ TEST(SetupRoundTrip, FloatsAreWrittenShortest) {
   EXPECT_NE(t.find("shear_modulus = 33000000.0\n"), std::string::npos) << t;
   EXPECT_NE(t.find("scale = [0.459, 0.644, 0.913, 1.289, 1.598, 1.92]\n"), std::string::npos) << t;
   EXPECT_EQ(t.find("0.2999"), std::string::npos) << t;
+}
+
+// toml_float against toml++'s own parser: the short forms by hand, then doubles drawn over every
+// bit pattern (all exponents, subnormals, both signs) read back bit for bit.
+TEST(TomlFloat, IsTheShortestTextAndEveryDoubleReadsBackExactly) {
+  EXPECT_EQ(sim::toml_float(0.3), "0.3");
+  EXPECT_EQ(sim::toml_float(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(sim::toml_float(1.0), "1.0");
+  EXPECT_EQ(sim::toml_float(-0.0), "-0.0");
+  EXPECT_EQ(sim::toml_float(33e6), "33000000.0");
+  EXPECT_EQ(sim::toml_float(1e22), "1e+22");
+  EXPECT_EQ(sim::toml_float(5e-324), "5e-324");
+  std::mt19937_64 rng(20261222);
+  int checked = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const std::uint64_t bits = rng();
+    double x = 0.0;
+    std::memcpy(&x, &bits, sizeof x);
+    if (!std::isfinite(x)) continue;
+    const std::string text = sim::toml_float(x);
+    const toml::table t = toml::parse("x = " + text);
+    const std::optional<double> back = t["x"].value<double>();
+    ASSERT_TRUE(back.has_value() && t["x"].is_floating_point()) << text;
+    ASSERT_EQ(std::memcmp(&x, &*back, sizeof x), 0) << text;
+    ++checked;
+  }
+  EXPECT_GT(checked, 19000);
 }
 
 TEST(SetupRoundTrip, NamesWithQuotesAndBackslashes) {
