@@ -7,6 +7,7 @@ packages=(
   libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  python3-yaml # tests/docs/check_citation.py (CITATION.cff)
   slurm-wlm munge # tests/tools/slurm_campaign.sh (starts its own daemons, uses no /etc config)
 )
 missing=()

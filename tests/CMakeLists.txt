@@ -11,3 +11,5 @@ add_subdirectory(calibration)
 add_subdirectory(diagnose)
 add_test(NAME docs.records_not_diaries COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_records.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME docs.records_check_can_fail COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_records_fails.sh ${CMAKE_CURRENT_SOURCE_DIR}/docs/data/records)
+add_test(NAME docs.citation COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_citation.py
+  ${PROJECT_SOURCE_DIR}/CITATION.cff ${PROJECT_VERSION})
