@@ -47,13 +47,6 @@ endif()
 flowlayer_require(tomlplusplus_FOUND libtomlplusplus-dev "toml++")
 find_package(nlohmann_json 3 QUIET CONFIG)
 flowlayer_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
-# The commit a build is made from, stored in campaign records (configure time; "unknown" outside
-# a git checkout).
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD OUTPUT_VARIABLE FLOWLAYER_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE flowlayer_git_rc)
-if(NOT flowlayer_git_rc EQUAL 0 OR FLOWLAYER_COMMIT STREQUAL "")
-  set(FLOWLAYER_COMMIT "unknown")
-endif()
 find_package(OpenMP QUIET COMPONENTS CXX)
 flowlayer_require(OpenMP_CXX_FOUND libgomp1 "OpenMP (ships with g++)")
 
@@ -101,6 +94,15 @@ endif()
 if(FLOWLAYER_WERROR)
   target_compile_options(flowlayer_warnings INTERFACE -Werror)
 endif()
+
+# The AVX2 pair kernel's own flags, no FMA (the same bits as the portable scalar kernel); empty
+# where the build has no AVX2 kernel (dem/CMakeLists.txt).
+set(FLOWLAYER_AVX2_KERNEL_FLAGS "")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(FLOWLAYER_AVX2_KERNEL_FLAGS -mavx2 -mno-fma -ffp-contract=off)
+endif()
+# Version, commit and compile flags for provenance (sim/build_info.hpp).
+include(cmake/BuildInfo.cmake)
 
 add_subdirectory(dem)
 add_subdirectory(analysis)

@@ -14,8 +14,9 @@ add_library(flowlayer_dem
 )
 # The AVX2 pair kernel: its own flags, no FMA (the same bits as the portable scalar kernel);
 # System uses it only on CPUs that report AVX2 (dem/pair_kernel_simd.hpp).
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
+# (FLOWLAYER_AVX2_KERNEL_FLAGS: set by the top-level CMakeLists.txt where the build has the kernel.)
+if(FLOWLAYER_AVX2_KERNEL_FLAGS)
+  set_source_files_properties(pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "${FLOWLAYER_AVX2_KERNEL_FLAGS}")
   target_compile_definitions(flowlayer_dem PRIVATE FLOWLAYER_HAVE_AVX2_KERNEL)
 endif()
 target_include_directories(flowlayer_dem PUBLIC ${PROJECT_SOURCE_DIR})

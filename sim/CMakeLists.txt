@@ -20,10 +20,11 @@ add_library(flowlayer_sim
   snapshot.cpp
   run_meta.cpp
   progress.cpp
+  provenance.cpp
 )
 target_include_directories(flowlayer_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_sim PUBLIC flowlayer_dem flowlayer_frame flowlayer_io flowlayer_analysis flowlayer_setup
-  PRIVATE fmt::fmt flowlayer_warnings)
+  PRIVATE flowlayer_build_info fmt::fmt flowlayer_warnings)
 
 # Campaigns: designs of experiments and campaign files (datasets/campaigns/*.toml) expanded into
 # runs with resolved setups; prepared runs (task + setup), their execution through the driver and
@@ -51,9 +52,8 @@ add_library(flowlayer_campaign
 )
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame flowlayer_calibration nlohmann_json::nlohmann_json
-  PRIVATE flowlayer_kpi flowlayer_diagnose flowlayer_io tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
-target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns"
-  FLOWLAYER_VERSION="${PROJECT_VERSION}" FLOWLAYER_COMMIT="${FLOWLAYER_COMMIT}")
+  PRIVATE flowlayer_kpi flowlayer_diagnose flowlayer_io flowlayer_build_info tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
+target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns")
 
 # diagnose: the discrepancy loop (sim/diagnose/): the registry of candidate causes, the measured
 # side (KPIs with CIs, or frames), the base, sensitivity and extended-model runs as a campaign, the

@@ -65,6 +65,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   f.f64["next_checkpoint"] = c.next_checkpoint;
   f.f64["frame_interval"] = c.frame_interval;
   f.f64["checkpoint_every"] = c.checkpoint_every;
+  f.provenance = c.provenance;
   for (const auto& [name, value] : c.setup_progress) f.f64[kProgress + name] = value;
   f.i64_arrays["id"] = {s.particles.id, 1};
   f.f64_arrays["position"] = vec3s(s.particles.position);
@@ -122,6 +123,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   c.setup_kind = setup_kind_from_string(f.get_text("setup_kind"), file, 0, "/setup_kind");
   c.setup_toml = f.get_text("setup_toml");
   if (f.has("run_id")) c.run_id = f.get_text("run_id");
+  c.provenance = f.provenance;
   dem::SystemState& s = c.system;
   s.time = f.get_f64("time");
   s.dt = f.get_f64("dt");

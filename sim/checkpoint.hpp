@@ -5,6 +5,7 @@
 // of rotation, reused by later runs (`--save-bed`, `--bed`). Schema: doc/runfile.md.
 #pragma once
 
+#include "analysis/io/provenance.hpp"
 #include "dem/state.hpp"
 #include "sim/setup.hpp"
 
@@ -35,6 +36,8 @@ struct Checkpoint {
   double next_checkpoint = 0.0;   ///< [s] time of the next scheduled checkpoint
   double frame_interval = 0.0;    ///< [s] between frames
   double checkpoint_every = 0.0;  ///< [s] between scheduled checkpoints (0 = none)
+  /// The execution that wrote it (the state file's /provenance; nullopt: none stored).
+  std::optional<io::Provenance> provenance;
 };
 
 /// Write atomically (PATH.partial, then rename). Throws std::runtime_error naming the file.

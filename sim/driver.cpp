@@ -3,6 +3,7 @@
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
 #include "sim/progress.hpp"
+#include "sim/provenance.hpp"
 #include "sim/snapshot.hpp"
 
 #include <fmt/core.h>
@@ -73,13 +74,19 @@ void claim_out(const DriverOptions& o) {
 class Loop {
  public:
   Loop(SetupRun& run, const DriverOptions& o, std::string run_id)
-      : run_(run), sys_(run.system()), o_(o), run_id_(std::move(run_id)), bed_saved_(o.bed_out.empty()) {}
+      : run_(run),
+        sys_(run.system()),
+        o_(o),
+        run_id_(std::move(run_id)),
+        provenance_(run_provenance(sys_, o.command)),
+        bed_saved_(o.bed_out.empty()) {}
 
   void open_fresh() {
     claim_out(o_);
     if (o_.out.has_parent_path()) fs::create_directories(o_.out.parent_path());
     io::RunFileOptions identity;
     identity.run_id = run_id_;
+    identity.provenance = provenance_;
     writer_.emplace(o_.out, o_.meta, identity);
     next_frame_ = o_.first_frame;
     next_checkpoint_ = o_.checkpoint_every > 0.0 ? sys_.time() + o_.checkpoint_every : HUGE_VAL;
@@ -91,6 +98,7 @@ class Loop {
     io::RunFileOptions bound;
     bound.run_id = run_id_;
     bound.expect_setup_text = c.setup_toml;
+    bound.provenance = provenance_;
     writer_.emplace(io::RunFileWriter::resume(o_.out, c.frames_written, bound));
     next_frame_ = c.next_frame;
     if (o_.checkpoint_every <= 0.0) {
@@ -117,6 +125,7 @@ class Loop {
       save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
     }
     r.frames = writer_->frames_written();
+    r.provenance = provenance_;
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   }
@@ -208,6 +217,7 @@ class Loop {
     c.setup_kind = run_.kind();
     c.setup_toml = o_.setup_toml;
     c.system = sys_.checkpoint();
+    c.provenance = provenance_;
     if (std::string(kind) == "checkpoint") {
       c.run_id = run_id_;
       const dem::Factory* factory = run_.factory();
@@ -226,6 +236,7 @@ class Loop {
   dem::System& sys_;
   const DriverOptions& o_;
   std::string run_id_;
+  io::Provenance provenance_;
   std::optional<io::RunFileWriter> writer_;
   double next_frame_ = 0.0, next_checkpoint_ = HUGE_VAL;
   bool bed_saved_;

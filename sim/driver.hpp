@@ -9,6 +9,7 @@
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "analysis/io/provenance.hpp"
 #include "dem/factory.hpp"
 #include "dem/system.hpp"
 #include "sim/checkpoint.hpp"
@@ -75,6 +76,7 @@ struct DriverOptions {
   std::filesystem::path bed_out;
   bool overwrite = false;  ///< a new run may replace an unfinished run's checkpoint and frames
   std::string verb;        ///< "drum", "ledge", "incline": for messages and the resume command
+  std::string command;     ///< the command line of this execution, for the provenance (sim/provenance.hpp)
 };
 
 struct DriverResult {
@@ -84,6 +86,7 @@ struct DriverResult {
   long frames = 0;
   double wall_s = 0.0;
   long long particle_steps = 0;
+  io::Provenance provenance;  ///< this execution's, as stored in the run file and its checkpoints
   /// The exit status the CLI returns: 0, or 128 + the signal.
   [[nodiscard]] int exit_code() const { return end == End::Signal ? 128 + signal : 0; }
 };

@@ -24,7 +24,7 @@ add_executable(flowlayer
   cmd_diagnose.cpp
   run_control.cpp
 )
-target_link_libraries(flowlayer PRIVATE flowlayer_cli flowlayer_campaign flowlayer_diagnosis flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
+target_link_libraries(flowlayer PRIVATE flowlayer_cli flowlayer_build_info flowlayer_campaign flowlayer_diagnosis flowlayer_sim flowlayer_dem flowlayer_io flowlayer_analysis CLI11::CLI11
   fmt::fmt tomlplusplus::tomlplusplus flowlayer_warnings)
 # KPI library (drum CoI/dAoR, statistics, measured data).
 target_link_libraries(flowlayer PRIVATE flowlayer_kpi)

@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
+#include <utility>
 
 namespace fl::tools {
 
@@ -47,5 +49,39 @@ void write_file_atomic(const std::string& path, const std::string& text, const s
   }
   fs::rename(partial, path);
 }
+
+namespace {
+std::string& stored_command_line() {
+  static std::string line;
+  return line;
+}
+bool shell_safe(const std::string& a) {
+  if (a.empty()) return false;
+  for (const char c : a) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!plain && std::string_view("_./=:,+-@%").find(c) == std::string_view::npos) return false;
+  }
+  return true;
+}
+}  // namespace
+
+std::string shell_command(int argc, const char* const* argv) {
+  std::string line;
+  for (int k = 0; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (k > 0) line += ' ';
+    if (shell_safe(a)) {
+      line += a;
+      continue;
+    }
+    line += '\'';
+    for (const char c : a) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  return line;
+}
+
+void set_command_line(std::string line) { stored_command_line() = std::move(line); }
+const std::string& command_line() { return stored_command_line(); }
 
 }  // namespace fl::tools

@@ -1,5 +1,5 @@
 // flowlayer CLI — small helpers shared by the verbs: option-value parsing (numbers, interval
-// lists) and atomic writes.
+// lists), atomic writes and the process's command line (for the provenance of run files).
 #pragma once
 
 #include "analysis/layer.hpp"
@@ -23,5 +23,14 @@ std::vector<analysis::Interval> parse_interval_list(const std::string& text, con
 /// Write `text` to PATH.partial and rename it onto PATH, so PATH is either the old file or the
 /// complete new one. fl::InputError naming the option if it cannot be opened.
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option);
+
+/// The arguments as one line a POSIX shell reads back as them: an argument with characters other
+/// than letters, digits and _ . / = : , + - @ % is single-quoted ('it'\''s'), an empty one is ''.
+std::string shell_command(int argc, const char* const* argv);
+
+/// The command line of this process (set once by main(), empty until then): what run files,
+/// beds and checkpoints store as their provenance's command.
+void set_command_line(std::string line);
+[[nodiscard]] const std::string& command_line();
 
 }  // namespace fl::tools

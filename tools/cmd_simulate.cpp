@@ -180,6 +180,7 @@ int run_drum(const SimulateOptions& options) {
   }
   d.overwrite = o.control.overwrite;
   d.verb = "drum";
+  d.command = command_line();
   if (bed) {
     try {
       sys.restore(bed->system, false);  // forces recomputed with this run's contact parameters

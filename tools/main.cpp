@@ -1,7 +1,11 @@
 // flowlayer — command-line entry point. Verbs live in cmd_*.cpp; errors end here with a
 // message that says what and where, and a non-zero exit.
 #include "analysis/io/error.hpp"
+#include "sim/build_info.hpp"
+#include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
+
+#include <fmt/core.h>
 
 #include <cstdio>
 #include <exception>
@@ -9,7 +13,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"flowlayer: DEM of dense granular flow and flowing-layer analysis (Algorithm 1)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "flowlayer 0.1.0");
+  app.set_version_flag("--version", fmt::format("flowlayer {} (commit {})", fl::build::version(), fl::build::commit()));
+  fl::tools::set_command_line(fl::tools::shell_command(argc, argv));
   fl::tools::register_simulate(app);
   fl::tools::register_layer(app);
   fl::tools::register_sweep(app);

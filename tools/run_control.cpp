@@ -1,6 +1,7 @@
 #include "tools/run_control.hpp"
 
 #include "analysis/io/error.hpp"
+#include "tools/cli_util.hpp"
 
 #include <fmt/core.h>
 
@@ -61,6 +62,7 @@ sim::DriverOptions driver_options(const std::string& out, const RunControl& c, d
   d.stop_at = c.stop_at;
   d.overwrite = c.overwrite;
   d.verb = verb;
+  d.command = command_line();
   return d;
 }
 

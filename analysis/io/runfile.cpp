@@ -1,6 +1,7 @@
 #include "analysis/io/runfile.hpp"
 
 #include "analysis/io/detail/hdf5.hpp"
+#include "analysis/io/detail/provenance.hpp"
 #include "analysis/io/detail/text.hpp"
 #include "analysis/io/error.hpp"
 
@@ -82,8 +83,9 @@ void write_attr(hid_t loc, const std::string& where, const char* name, const std
   write_attr_raw(loc, where, name, t.get(), t.get(), static_cast<const void*>(&p), file);
 }
 
+/// A scalar string dataset; `units` its units attribute (every dataset of a run file has one).
 void write_string_dataset(hid_t loc, const std::string& where, const char* name, const std::string& v,
-                          const std::string& file) {
+                          const char* units, const std::string& file) {
   H5Id t = vlen_string_type();
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
   H5Id d(H5Dcreate2(loc, name, t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
@@ -91,10 +93,35 @@ void write_string_dataset(hid_t loc, const std::string& where, const char* name,
   if (!d.valid() || H5Dwrite(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) {
     write_fail(file, "cannot write dataset '" + where + "/" + name + "'");
   }
+  write_attr(d.get(), where + "/" + name, "units", std::string(units), file);
 }
 
-void write_array(hid_t group, const std::string& gpath, const char* name, hid_t ftype, hid_t mtype, const void* data,
-                 hsize_t n, hsize_t cols, int level, const std::string& file) {
+/// One per-particle dataset, [n] or [n, cols], with its SI `units` attribute.
+struct ArraySpec {
+  enum class Type { I64, I32, F64 };
+  const char* name;
+  const char* units;
+  Type type;
+  hsize_t cols;
+};
+
+/// The file and memory types of a dataset.
+std::pair<hid_t, hid_t> h5_types(ArraySpec::Type t) {
+  switch (t) {
+    case ArraySpec::Type::I64:
+      return {H5T_STD_I64LE, H5T_NATIVE_INT64};
+    case ArraySpec::Type::I32:
+      return {H5T_STD_I32LE, H5T_NATIVE_INT32};
+    case ArraySpec::Type::F64:
+      break;
+  }
+  return {H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE};
+}
+
+void write_array(hid_t group, const std::string& gpath, const ArraySpec& a, const void* data, hsize_t n, int level,
+                 const std::string& file) {
+  const char* name = a.name;
+  const hsize_t cols = a.cols;
   const int rank = cols > 1 ? 2 : 1;
   const hsize_t dims[2] = {n, cols};
   H5Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
@@ -105,11 +132,23 @@ void write_array(hid_t group, const std::string& gpath, const char* name, hid_t 
     H5Pset_shuffle(dcpl.get());
     H5Pset_deflate(dcpl.get(), static_cast<unsigned>(level));
   }
+  const auto [ftype, mtype] = h5_types(a.type);
   H5Id d(H5Dcreate2(group, name, ftype, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
   if (!d.valid() || H5Dwrite(d.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     write_fail(file, "cannot write dataset '" + gpath + "/" + name + "'");
   }
+  write_attr(d.get(), gpath + "/" + name, "units", std::string(a.units), file);
 }
+
+// The datasets of a frame: name, SI units ("1": a number without dimension), types, columns.
+using Type = ArraySpec::Type;
+constexpr ArraySpec kId{"id", "1", Type::I64, 1};
+constexpr ArraySpec kPosition{"position", "m", Type::F64, 3};
+constexpr ArraySpec kVelocity{"velocity", "m/s", Type::F64, 3};
+constexpr ArraySpec kAngularVelocity{"angular_velocity", "rad/s", Type::F64, 3};
+constexpr ArraySpec kDiameter{"diameter", "m", Type::F64, 1};
+constexpr ArraySpec kMass{"mass", "kg", Type::F64, 1};
+constexpr ArraySpec kMaterial{"material", "1", Type::I32, 1};
 
 // ---------------------------------------------------------------- reading helpers
 
@@ -508,6 +547,7 @@ RunFileWriter::RunFileWriter(const fs::path& path, const analysis::SetupMeta& se
   write_attr(f, "", "version", kVersion, m.file);
   write_attr(f, "", "software", std::string("flowlayer"), m.file);
   if (!options.run_id.empty()) write_attr(f, "", kPartialId, options.run_id, m.file);
+  if (options.provenance) detail::write_provenance_group(f, detail::kProvenanceGroup, *options.provenance, m.file);
   {
     H5Id g(H5Gcreate2(f, "setup", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     if (!g.valid()) write_fail(m.file, "cannot create group '/setup'");
@@ -520,7 +560,7 @@ RunFileWriter::RunFileWriter(const fs::path& path, const analysis::SetupMeta& se
     write_attr(g.get(), w, "ledge_position", setup.ledge_position, m.file);
     write_attr(g.get(), w, "ledge_sign", setup.ledge_sign, m.file);
     write_attr(g.get(), w, "gravity", setup.gravity, m.file);
-    write_string_dataset(g.get(), w, "setup_toml", setup.setup_text, m.file);
+    write_string_dataset(g.get(), w, "setup_toml", setup.setup_text, "1", m.file);
   }
   m.frames = H5Id(H5Gcreate2(f, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!m.frames.valid()) write_fail(m.file, "cannot create group '/frames'");
@@ -562,22 +602,16 @@ void RunFileWriter::append(const analysis::Frame& frame) {
     const int level = m.options.compression;
     write_attr(g.get(), gpath, "time", frame.time, m.file);
     write_attr(g.get(), gpath, "step", frame.step, m.file);
-    write_array(g.get(), gpath, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, frame.id.data(), nn, 1, level, m.file);
-    write_array(g.get(), gpath, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.position.data(), nn, 3, level,
-                m.file);
-    write_array(g.get(), gpath, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.velocity.data(), nn, 3, level,
-                m.file);
-    if (frame.angular_velocity) {
-      write_array(g.get(), gpath, "angular_velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.angular_velocity->data(),
-                  nn, 3, level, m.file);
-    }
-    write_array(g.get(), gpath, "diameter", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.diameter.data(), nn, 1, level,
-                m.file);
-    write_array(g.get(), gpath, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.mass.data(), nn, 1, level, m.file);
-    if (!frame.material.empty()) {
-      write_array(g.get(), gpath, "material", H5T_STD_I32LE, H5T_NATIVE_INT32, frame.material.data(), nn, 1, level,
-                  m.file);
-    }
+    const auto put = [&](const ArraySpec& a, const void* data) {
+      write_array(g.get(), gpath, a, data, nn, level, m.file);
+    };
+    put(kId, frame.id.data());
+    put(kPosition, frame.position.data());
+    put(kVelocity, frame.velocity.data());
+    if (frame.angular_velocity) put(kAngularVelocity, frame.angular_velocity->data());
+    put(kDiameter, frame.diameter.data());
+    put(kMass, frame.mass.data());
+    if (!frame.material.empty()) put(kMaterial, frame.material.data());
     g.reset();
     if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush after " + gpath);
   } catch (...) {
@@ -658,6 +692,7 @@ RunFileWriter RunFileWriter::resume(const fs::path& path, long keep_frames, cons
       write_fail(m->file, "cannot delete '/frames/" + name + "'");
     }
   }
+  if (options.provenance) detail::append_resume_provenance(r.file.get(), *options.provenance, m->file);
   if (H5Fflush(r.file.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m->file, "cannot flush");
   m->file_id = std::move(r.file);
   m->frames = std::move(r.frames);

@@ -1,16 +1,20 @@
 // flowlayer — the HDF5 run file (schema in doc/runfile.md).
 //
 //   /                     attrs: format="flowlayer-run", version=1, software
+//   /provenance           group; attrs: the build, command, threads, kernel, dt, host, date
+//                         (io::Provenance; resume_1, resume_2, ... groups for resumed runs)
 //   /setup                group; attrs: kind, drum_radius, drum_center_x, drum_center_z,
 //                         ledge_axis, ledge_position, ledge_sign, gravity; dataset "setup_toml" (string)
 //   /frames/NNNNNN        one group per frame (zero-padded index), attrs: time, step
 //       id [N] int64, position [N,3] f64, velocity [N,3] f64, angular_velocity [N,3] f64,
 //       diameter [N] f64, mass [N] f64, material [N] int32
 //       (angular_velocity and material only when the frame has them)
+//   every dataset has a string attribute "units" (SI: "m", "m/s", "rad/s", "kg"; "1" none)
 //   FILE.xdmf             XDMF sidecar (temporal collection) so ParaView opens the run.
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "analysis/io/provenance.hpp"
 #include "analysis/io/reader.hpp"
 
 #include <filesystem>
@@ -31,6 +35,9 @@ struct RunFileOptions {
   std::string run_id;
   /// resume() only: when set, the setup stored in the file must be this text.
   std::optional<std::string> expect_setup_text;
+  /// The execution that writes: a new file stores it as /provenance, resume() adds it as
+  /// /provenance/resume_N (nothing when unset).
+  std::optional<Provenance> provenance;
 };
 
 /// Writes a run file without ever leaving a corrupt file in place of a good one: data goes to

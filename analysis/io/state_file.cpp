@@ -1,6 +1,7 @@
 #include "analysis/io/state_file.hpp"
 
 #include "analysis/io/detail/hdf5.hpp"
+#include "analysis/io/detail/provenance.hpp"
 #include "analysis/io/error.hpp"
 
 #include <cstdio>
@@ -98,6 +99,7 @@ herr_t read_attr(hid_t loc, const char* name, const H5A_info_t* /*info*/, void* 
 
 herr_t read_link(hid_t loc, const char* name, const H5L_info_t* /*info*/, void* data) {
   auto* r = static_cast<Reader*>(data);
+  if (std::string(name) == detail::kProvenanceGroup) return 0;  // read by read_provenance()
   const std::string field = std::string("/") + name;
   H5Id d(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose);
   if (!d.valid()) throw InputError(r->file, 0, field, "is not a readable dataset: " + detail::hdf5_error_text());
@@ -191,6 +193,7 @@ void write_state_file(const fs::path& path, const StateFile& s) {
       put_array(f.get(), k, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, a.data.data(), a.data.size(), a.cols, file);
     for (const auto& [k, a] : s.i64_arrays)
       put_array(f.get(), k, H5T_STD_I64LE, H5T_NATIVE_INT64, a.data.data(), a.data.size(), a.cols, file);
+    if (s.provenance) detail::write_provenance_group(f.get(), detail::kProvenanceGroup, *s.provenance, file);
     if (H5Fflush(f.get(), H5F_SCOPE_GLOBAL) < 0) write_fail(file, "cannot flush");
     if (!f.reset()) write_fail(file, "cannot close");
   }
@@ -231,6 +234,8 @@ StateFile read_state_file(const fs::path& path, const std::string& format) {
     if (g.error) std::rethrow_exception(g.error);
     throw InputError(file, 0, "/", "datasets cannot be listed (truncated file?): " + detail::hdf5_error_text());
   }
+  f.reset();
+  s.provenance = read_provenance(path).run;
   return s;
 }
 

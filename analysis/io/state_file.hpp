@@ -3,12 +3,16 @@
 // the file's root: scalars as attributes, strings and arrays as datasets ([n] or [n, cols]).
 // The file is written to "PATH.partial" and renamed onto PATH, so an existing state file is
 // never replaced by a partial one. Reading checks the root attribute `format` and names the
-// file and field of every problem (fl::InputError).
+// file and field of every problem (fl::InputError). An optional /provenance group holds the
+// execution that wrote the file (io::Provenance).
 #pragma once
+
+#include "analysis/io/provenance.hpp"
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,7 +34,8 @@ struct StateFile {
   std::map<std::string, std::string> text;
   std::map<std::string, F64Array> f64_arrays;
   std::map<std::string, I64Array> i64_arrays;
-  std::string path;  ///< set by read_state_file, for error messages
+  std::optional<Provenance> provenance;  ///< the /provenance group (nullopt: none)
+  std::string path;                      ///< set by read_state_file, for error messages
 
   // Checked access: a missing entry, or an array of the wrong width or length, throws
   // fl::InputError naming the file and field. rows = 0 accepts any length.

@@ -7,15 +7,14 @@
 #include "sim/campaign/json_file.hpp"
 #include "sim/campaign/record.hpp"
 #include "sim/checkpoint.hpp"
+#include "sim/provenance.hpp"
 #include "sim/setup_io.hpp"
 #include "sim/setup_runs.hpp"
 
-#include <fmt/chrono.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <fstream>
 #include <limits>
 #include <type_traits>
@@ -26,13 +25,6 @@ namespace fl::sim::campaign {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", tm);
-}
 
 /// One line per execution of the run in runs/ID/executions.log: "WALL_S RESUMED_FROM_S".
 void log_execution(const fs::path& run_dir, double wall_s, double resumed_from) {
@@ -99,7 +91,9 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
   if (const auto done = read_record(run_dir); done && done->status == "done") return {ExecResult::End::AlreadyDone, 0};
   const Task task = read_task(run_dir);
   Record rec = record_for(task);
-  rec.command = command;
+  rec.provenance.command = command;
+  rec.provenance.host = host_name();
+  rec.provenance.date_utc = utc_now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
   const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   try {
@@ -115,6 +109,7 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
     d.checkpoint_every = task.checkpoint_every;
     d.overwrite = true;  // the runner owns the directory: an unfinished run without checkpoint starts anew
     d.verb = std::string(to_string(setup.kind()));
+    d.command = command;
     const fs::path ckpt = checkpoint_path(d.out);
     double resumed_from = 0.0;
     DriverResult r;
@@ -127,6 +122,7 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
       r = run_fresh(*run, d);
     }
     log_execution(run_dir, wall(), resumed_from);
+    rec.provenance = r.provenance;
     if (r.end != DriverResult::End::Complete) return {ExecResult::End::Interrupted, r.exit_code()};
     rec.kpis = run_kpis(d.out, d.verb, task.kpis);
     rec.simulated_s = run->system().time();
@@ -138,7 +134,7 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
     rec.error = e.what();
   }
   count_executions(run_dir, rec);
-  rec.finished_utc = utc_now();
+  rec.finished_utc = utc_now_iso8601();
   write_record(run_dir, rec);
   return rec.status == "done" ? ExecResult{ExecResult::End::Done, 0} : ExecResult{ExecResult::End::Failed, 1};
 }

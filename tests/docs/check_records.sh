@@ -9,8 +9,9 @@
 #     ( [ { < ` ' " = , ; | followed by a letter, "_", "." or "~" (so "m/s", "1/3", "a / b",
 #     "/2" and the "//" of a URL are not paths). It is an offence unless its first component
 #     is one of dev, proc, sys, usr, etc, bin, sbin, lib, lib64 (system locations that name the
-#     same thing on every machine: /dev/null, /usr/bin/time, /proc/loadavg), or setup or frames
-#     (objects inside a run file, doc/runfile.md: /setup/setup_toml, /frames/000003), or it is the
+#     same thing on every machine: /dev/null, /usr/bin/time, /proc/loadavg), or setup, frames or
+#     provenance (objects inside a run file, doc/runfile.md: /setup/setup_toml, /frames/000003,
+#     /provenance/resume_1), or it is the
 #     placeholder /path/to/... . So /work/..., /tmp/..., /home/..., /root/..., /Users/...,
 #     /mnt/..., /opt/..., /var/... are offences. A path that starts with "~/" (a home folder) is
 #     an offence as well.
@@ -36,7 +37,7 @@ if os.path.isfile(os.path.join(root, "README.md")):
     files.append(os.path.join(root, "README.md"))
 
 ALLOWED_ROOTS = {"dev", "proc", "sys", "usr", "etc", "bin", "sbin", "lib", "lib64",  # the system's
-                 "setup", "frames"}  # objects inside a run file (HDF5)
+                 "setup", "frames", "provenance"}  # objects inside a run file (HDF5)
 abs_path = re.compile(r"""(?:^|(?<=[\s(\[{<`'"=,;|]))(/[A-Za-z_.~][^\s`'"()\[\]{}<>,;|]*)""")
 home_path = re.compile(r"""(?:^|(?<=[\s(\[{<`'"=,;|]))(~/[^\s`'"()\[\]{}<>,;|]*)""")
 worklog = re.compile(

@@ -14,8 +14,10 @@ flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
     test_calibrate.cpp
     test_campaign_adaptive.cpp
     test_report_plots.cpp
+    test_campaign_record.cpp
   LIBS flowlayer_sim flowlayer_campaign flowlayer_kpi flowlayer_setup flowlayer_io flowlayer_dem tomlplusplus::tomlplusplus
   NO_PRETTY_VALUES
 )
 target_compile_definitions(test_sim PRIVATE FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FLOWLAYER_TEST_VERSION="${PROJECT_VERSION}"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

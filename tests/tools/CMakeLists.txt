@@ -5,10 +5,14 @@ flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_P
     test_cli.cpp
     test_setup_file.cpp
     test_campaign_cli.cpp
+    test_provenance_cli.cpp
   LIBS flowlayer_sim)
 target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
+  FLOWLAYER_TEST_VERSION="${PROJECT_VERSION}"
+  FLOWLAYER_TEST_NATIVE=$<BOOL:${FLOWLAYER_NATIVE}>
+  FLOWLAYER_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
 
@@ -28,3 +32,9 @@ set_tests_properties(tools.drum_campaign_smoke PROPERTIES TIMEOUT 300)
 add_test(NAME tools.slurm_campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.slurm_campaign PROPERTIES TIMEOUT 240 LABELS slurm SKIP_RETURN_CODE 77)
+
+# The build information: "unknown" outside a git work tree, the work tree's commit inside it,
+# valid C++ whatever the flags hold.
+add_test(NAME tools.build_info
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_info.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND})
+set_tests_properties(tools.build_info PROPERTIES TIMEOUT 60)

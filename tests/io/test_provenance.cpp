@@ -1,0 +1,227 @@
+// Provenance and units in the files the io library writes: the /provenance group of run files
+// and state files (written, resumed, read back, damaged), and a `units` attribute on every
+// dataset of a run file, read with the HDF5 C API (not the library's reader).
+#include "analysis/io/error.hpp"
+#include "analysis/io/provenance.hpp"
+#include "analysis/io/runfile.hpp"
+#include "analysis/io/state_file.hpp"
+#include "io_test_util.hpp"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace fl::io::test {
+namespace {
+
+using analysis::Frame;
+
+Provenance sample_provenance(const std::string& command) {
+  Provenance p;
+  p.version = "9.8.7";
+  p.commit = "0123456789ab-dirty";
+  p.command = command;
+  p.threads = 3;
+  p.simd_kernel = "avx2";
+  p.simd_lanes = 4;
+  p.native_build = true;
+  p.compile_flags = "-O3 -DNDEBUG -fno-math-errno -march=native";
+  p.avx2_kernel_flags = "-mavx2 -mno-fma -ffp-contract=off";
+  p.compiler = "GNU 12.2.0";
+  p.dt = 1.0 / 3.0 * 1e-5;
+  p.host = "node-17";
+  p.date_utc = "2026-01-31T12:34:56Z";
+  return p;
+}
+
+void expect_same(const Provenance& a, const Provenance& b) {
+  EXPECT_EQ(a.version, b.version);
+  EXPECT_EQ(a.commit, b.commit);
+  EXPECT_EQ(a.command, b.command);
+  EXPECT_EQ(a.threads, b.threads);
+  EXPECT_EQ(a.simd_kernel, b.simd_kernel);
+  EXPECT_EQ(a.simd_lanes, b.simd_lanes);
+  EXPECT_EQ(a.native_build, b.native_build);
+  EXPECT_EQ(a.compile_flags, b.compile_flags);
+  EXPECT_EQ(a.avx2_kernel_flags, b.avx2_kernel_flags);
+  EXPECT_EQ(a.compiler, b.compiler);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.host, b.host);
+  EXPECT_EQ(a.date_utc, b.date_utc);
+}
+
+Frame frame(double time, bool omega_and_material) {
+  Frame f;
+  f.resize(2, omega_and_material);
+  f.time = time;
+  f.step = static_cast<std::int64_t>(time * 1000);
+  f.id = {1, 2};
+  f.position << 0.0, 0.0, 0.0, 0.01, 0.0, 0.0;
+  f.velocity.setZero();
+  if (omega_and_material) {
+    f.angular_velocity->setZero();
+    f.material = {0, 1};
+  } else {
+    f.material.clear();
+  }
+  f.diameter << 0.002, 0.002;
+  f.mass << 1e-5, 1e-5;
+  return f;
+}
+
+analysis::SetupMeta setup() {
+  analysis::SetupMeta s;
+  s.kind = "drum";
+  s.setup_text = "kind = \"drum\"\n";
+  return s;
+}
+
+/// Every dataset of the file (its full path) and its `units` attribute ("<none>" when absent).
+std::map<std::string, std::string> dataset_units(const std::filesystem::path& path) {
+  std::map<std::string, std::string> out;
+  const hid_t f = H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0) << path;
+  const auto visit = [](hid_t loc, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    auto& m = *static_cast<std::map<std::string, std::string>*>(data);
+    const std::string key = std::string("/") + name;
+    if (H5Aexists_by_name(loc, name, "units", H5P_DEFAULT) <= 0) {
+      m[key] = "<none>";
+      return 0;
+    }
+    const hid_t a = H5Aopen_by_name(loc, name, "units", H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t t = H5Aget_type(a);
+    char* s = nullptr;
+    const hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    m[key] = H5Tis_variable_str(t) > 0 && H5Aread(a, mt, &s) >= 0 && s != nullptr ? s : "<not a string>";
+    H5free_memory(s);
+    H5Tclose(mt);
+    H5Tclose(t);
+    H5Aclose(a);
+    return 0;
+  };
+  H5Ovisit(f, H5_INDEX_NAME, H5_ITER_INC, visit, &out);
+  H5Fclose(f);
+  return out;
+}
+
+class Provenances : public TempDir {};
+
+TEST_F(Provenances, ARunFileStoresItsProvenanceAndEachResumeAddsItsOwn) {
+  const auto path = tmp("run.h5");
+  const Provenance first = sample_provenance("flowlayer simulate drum --out 'a b.h5'");
+  RunFileOptions o;
+  o.provenance = first;
+  {
+    RunFileWriter w(path, setup(), o);
+    w.append(frame(0.1, false));
+    // stopped here: the partial file already carries the provenance
+  }
+  FileProvenance p = read_provenance(path.string() + ".partial");
+  ASSERT_TRUE(p.run.has_value());
+  expect_same(*p.run, first);
+  EXPECT_TRUE(p.resumes.empty());
+
+  Provenance second = sample_provenance("flowlayer simulate drum --out run.h5 --resume");
+  second.host = "node-18";
+  second.threads = 1;
+  second.simd_kernel = "scalar";
+  second.simd_lanes = 1;
+  Provenance third = second;
+  third.date_utc = "2026-02-01T00:00:00Z";
+  for (const Provenance* r : {&second, &third}) {
+    RunFileOptions ro;
+    ro.provenance = *r;
+    RunFileWriter w = RunFileWriter::resume(path, -1, ro);
+    w.append(frame(0.2 + w.frames_written() * 0.1, false));
+    if (r == &third) w.close();
+  }
+  p = read_provenance(path);
+  ASSERT_TRUE(p.run.has_value());
+  expect_same(*p.run, first);
+  ASSERT_EQ(p.resumes.size(), 2u);
+  expect_same(p.resumes[0], second);
+  expect_same(p.resumes[1], third);
+  EXPECT_EQ(open_frames(path)->frame_count(), 3);
+}
+
+TEST_F(Provenances, AFileWithoutProvenanceHasNoneAndAWriterWithoutOneWritesNone) {
+  const auto path = tmp("plain.h5");
+  RunFileWriter w(path, setup());
+  w.append(frame(0.0, false));
+  w.close();
+  const FileProvenance p = read_provenance(path);
+  EXPECT_FALSE(p.run.has_value());
+  EXPECT_TRUE(p.resumes.empty());
+  const hid_t f = H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_EQ(H5Lexists(f, "provenance", H5P_DEFAULT), 0);
+  H5Fclose(f);
+}
+
+TEST_F(Provenances, AProvenanceLackingAFieldIsAnErrorNamingIt) {
+  const auto path = tmp("damaged.h5");
+  RunFileOptions o;
+  o.provenance = sample_provenance("x");
+  RunFileWriter w(path, setup(), o);
+  w.append(frame(0.0, false));
+  w.close();
+  const hid_t f = H5Fopen(path.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(H5Adelete_by_name(f, "provenance", "host", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  try {
+    (void)read_provenance(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "/provenance@host");
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Provenances, AStateFileStoresItsProvenanceBesideItsEntries) {
+  const auto path = tmp("bed.h5");
+  StateFile s;
+  s.format = "flowlayer-state";
+  s.f64["time"] = 0.5;
+  s.text["kind"] = "bed";
+  s.f64_arrays["position"] = {{1.0, 2.0, 3.0}, 3};
+  s.provenance = sample_provenance("flowlayer simulate drum --save-bed bed.h5");
+  write_state_file(path, s);
+  const StateFile r = read_state_file(path, "flowlayer-state");
+  ASSERT_TRUE(r.provenance.has_value());
+  expect_same(*r.provenance, *s.provenance);
+  EXPECT_EQ(r.get_f64("time"), 0.5);
+  EXPECT_EQ(r.get_text("kind"), "bed");
+  EXPECT_EQ(r.get_f64_array("position", 3, 1), (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_FALSE(r.has("provenance")) << "the group is no entry of the state";
+
+  s.provenance.reset();
+  write_state_file(path, s);
+  EXPECT_FALSE(read_state_file(path, "flowlayer-state").provenance.has_value());
+}
+
+TEST_F(Provenances, EveryDatasetOfARunFileHasItsSiUnits) {
+  const auto path = tmp("units.h5");
+  RunFileOptions o;
+  o.provenance = sample_provenance("x");
+  RunFileWriter w(path, setup(), o);
+  w.append(frame(0.0, true));
+  w.append(frame(0.1, false));
+  w.close();
+  const std::map<std::string, std::string> units = dataset_units(path);
+  const std::map<std::string, std::string> want = {
+      {"/setup/setup_toml", "1"},         {"/frames/000000/id", "1"},
+      {"/frames/000000/position", "m"},   {"/frames/000000/velocity", "m/s"},
+      {"/frames/000000/diameter", "m"},   {"/frames/000000/mass", "kg"},
+      {"/frames/000000/material", "1"},   {"/frames/000000/angular_velocity", "rad/s"},
+      {"/frames/000001/id", "1"},         {"/frames/000001/position", "m"},
+      {"/frames/000001/velocity", "m/s"}, {"/frames/000001/diameter", "m"},
+      {"/frames/000001/mass", "kg"}};
+  EXPECT_EQ(units, want);
+}
+
+}  // namespace
+}  // namespace fl::io::test
