@@ -103,11 +103,15 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID
 endif()
 # Version, commit and compile flags for provenance (sim/build_info.hpp).
 include(cmake/BuildInfo.cmake)
+# Install locations (cmake/Install.cmake); the datasets' is compiled into sim/datasets_dir.cpp.
+include(GNUInstallDirs)
+set(FLOWLAYER_INSTALL_DATASETS_DIR "${CMAKE_INSTALL_DATADIR}/flowlayer/datasets")
 
 add_subdirectory(dem)
 add_subdirectory(analysis)
 add_subdirectory(sim)
 add_subdirectory(tools)
+include(cmake/Install.cmake)
 if(FLOWLAYER_FUZZ)
   add_subdirectory(fuzz)
 endif()

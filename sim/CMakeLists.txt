@@ -5,11 +5,15 @@
 add_library(flowlayer_setup
   setup.cpp
   setup_io.cpp
+  datasets_dir.cpp
 )
 target_include_directories(flowlayer_setup PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_setup PUBLIC flowlayer_dem flowlayer_frame
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
-target_compile_definitions(flowlayer_setup PRIVATE FLOWLAYER_SETUPS_DIR="${PROJECT_SOURCE_DIR}/datasets/setups")
+# The datasets an installed program finds beside it (cmake/Install.cmake), else the source tree's.
+file(RELATIVE_PATH flowlayer_datasets_rel "/${CMAKE_INSTALL_BINDIR}" "/${FLOWLAYER_INSTALL_DATASETS_DIR}")
+target_compile_definitions(flowlayer_setup PRIVATE FLOWLAYER_SOURCE_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets"
+  FLOWLAYER_INSTALLED_DATASETS_REL="${flowlayer_datasets_rel}")
 
 add_library(flowlayer_sim
   driver.cpp
@@ -53,7 +57,6 @@ add_library(flowlayer_campaign
 target_include_directories(flowlayer_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_campaign PUBLIC flowlayer_sim flowlayer_setup flowlayer_frame flowlayer_calibration nlohmann_json::nlohmann_json
   PRIVATE flowlayer_kpi flowlayer_diagnose flowlayer_io flowlayer_build_info tomlplusplus::tomlplusplus fmt::fmt flowlayer_warnings)
-target_compile_definitions(flowlayer_campaign PRIVATE FLOWLAYER_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns")
 
 # diagnose: the discrepancy loop (sim/diagnose/): the registry of candidate causes, the measured
 # side (KPIs with CIs, or frames), the base, sensitivity and extended-model runs as a campaign, the

@@ -1,6 +1,7 @@
 #include "sim/setup_io.hpp"
 
 #include "analysis/io/error.hpp"
+#include "sim/datasets_dir.hpp"
 
 #include <fmt/core.h>
 #include <toml++/toml.h>
@@ -18,10 +19,6 @@
 #include <string_view>
 #include <utility>
 #include <variant>
-
-#ifndef FLOWLAYER_SETUPS_DIR
-#error "FLOWLAYER_SETUPS_DIR (the repository's datasets/setups) must be defined"
-#endif
 
 namespace fl::sim {
 
@@ -586,7 +583,7 @@ std::string toml_float(double x) {
 
 std::filesystem::path setups_directory() {
   if (const char* env = std::getenv("FLOWLAYER_SETUPS"); env && *env) return env;
-  return FLOWLAYER_SETUPS_DIR;
+  return datasets_directory() / "setups";
 }
 
 std::vector<std::string> protocol_names(SetupKind kind, const std::filesystem::path& dir) {

@@ -10,7 +10,8 @@
 // the dotted key.
 //
 // Protocols: "paper" is the built-in defaults; any other protocol P of a setup K is the overlay
-// file K.P.toml in the setups directory (datasets/setups, or $FLOWLAYER_SETUPS).
+// file K.P.toml in the setups directory (datasets/setups, installed or in the source tree, or
+// $FLOWLAYER_SETUPS).
 #pragma once
 
 #include "sim/setup.hpp"
@@ -52,8 +53,8 @@ dem::InclineParams incline_from_toml(const std::string& text, const std::string&
 /// `base` with the setup file `file` applied (read_setup on its text, named by its path).
 [[nodiscard]] Setup apply_setup_file(const Setup& base, const std::filesystem::path& file);
 
-/// Where the protocol overlays are: $FLOWLAYER_SETUPS if set and not empty, else the
-/// repository's datasets/setups (compiled in).
+/// Where the protocol overlays are: $FLOWLAYER_SETUPS if set and not empty, else the setups/ of
+/// datasets_directory() (the installed datasets, or the source tree's; sim/datasets_dir.hpp).
 [[nodiscard]] std::filesystem::path setups_directory();
 /// The protocols of a kind: "paper" first, then every overlay KIND.NAME.toml in `dir`, sorted.
 [[nodiscard]] std::vector<std::string> protocol_names(SetupKind kind,

@@ -2,6 +2,7 @@
 
 #include "analysis/io/error.hpp"
 #include "sim/campaign/task.hpp"
+#include "sim/datasets_dir.hpp"
 #include "sim/setup_io.hpp"
 
 #include <fmt/core.h>
@@ -14,10 +15,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-
-#ifndef FLOWLAYER_CAMPAIGNS_DIR
-#error "FLOWLAYER_CAMPAIGNS_DIR (the repository's datasets/campaigns) must be defined"
-#endif
 
 namespace fl::sim {
 
@@ -605,9 +602,7 @@ Campaign read_campaign_file(const std::filesystem::path& file) {
   return read_campaign(read_text_file(file), file.string());
 }
 
-std::filesystem::path campaigns_directory() { return FLOWLAYER_CAMPAIGNS_DIR; }
-
-std::filesystem::path datasets_directory() { return campaigns_directory().parent_path(); }
+std::filesystem::path campaigns_directory() { return datasets_directory() / "campaigns"; }
 
 std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;

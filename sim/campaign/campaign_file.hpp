@@ -9,6 +9,7 @@
 #pragma once
 
 #include "sim/campaign/design.hpp"
+#include "sim/datasets_dir.hpp"
 #include "sim/setup.hpp"
 
 #include <cstdint>
@@ -103,11 +104,9 @@ struct Campaign {
 [[nodiscard]] Campaign read_campaign(const std::string& text, const std::string& source);
 [[nodiscard]] Campaign read_campaign_file(const std::filesystem::path& file);
 
-/// The repository's datasets/campaigns (compiled in).
+/// The campaigns/ of the datasets (installed, or the source tree's; sim/datasets_dir.hpp, whose
+/// datasets_directory() an adaptive design's measured file is relative to).
 [[nodiscard]] std::filesystem::path campaigns_directory();
-/// The repository's datasets (campaigns_directory()'s parent): an adaptive design's measured file
-/// is relative to it.
-[[nodiscard]] std::filesystem::path datasets_directory();
 
 /// One run of a campaign.
 struct RunSpec {

@@ -33,6 +33,11 @@ add_test(NAME tools.slurm_campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.slurm_campaign PROPERTIES TIMEOUT 240 LABELS slurm SKIP_RETURN_CODE 77)
 
+# cmake --install into a fresh prefix; the installed program from another directory.
+add_test(NAME tools.install_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_smoke.sh ${PROJECT_BINARY_DIR} ${PROJECT_VERSION} ${CMAKE_COMMAND})
+set_tests_properties(tools.install_smoke PROPERTIES TIMEOUT 120)
+
 # The build information: "unknown" outside a git work tree, the work tree's commit inside it,
 # valid C++ whatever the flags hold.
 add_test(NAME tools.build_info
