@@ -94,12 +94,11 @@ std::map<std::string, std::string> dataset_units(const std::filesystem::path& pa
     }
     const hid_t a = H5Aopen_by_name(loc, name, "units", H5P_DEFAULT, H5P_DEFAULT);
     const hid_t t = H5Aget_type(a);
-    char* s = nullptr;
-    const hid_t mt = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mt, H5T_VARIABLE);
-    m[key] = H5Tis_variable_str(t) > 0 && H5Aread(a, mt, &s) >= 0 && s != nullptr ? s : "<not a string>";
+    char* s = nullptr;  // read with the attribute's own type: a variable-length string
+    m[key] = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0 && H5Aread(a, t, &s) >= 0 && s != nullptr
+                 ? s
+                 : "<not a string>";
     H5free_memory(s);
-    H5Tclose(mt);
     H5Tclose(t);
     H5Aclose(a);
     return 0;
@@ -137,7 +136,7 @@ TEST_F(Provenances, ARunFileStoresItsProvenanceAndEachResumeAddsItsOwn) {
     RunFileOptions ro;
     ro.provenance = *r;
     RunFileWriter w = RunFileWriter::resume(path, -1, ro);
-    w.append(frame(0.2 + w.frames_written() * 0.1, false));
+    w.append(frame(0.2 + static_cast<double>(w.frames_written()) * 0.1, false));
     if (r == &third) w.close();
   }
   p = read_provenance(path);

@@ -105,7 +105,9 @@ TEST_F(ProvenanceCli, RunFileBedAndCheckpointNameTheirExecutionAndAResumeAddsIts
   EXPECT_EQ(a.threads, 1);
   EXPECT_TRUE((a.simd_kernel == "avx2" && a.simd_lanes == 4) || (a.simd_kernel == "scalar" && a.simd_lanes == 1))
       << a.simd_kernel << " " << a.simd_lanes;
-  if (a.simd_kernel == "avx2") EXPECT_NE(a.avx2_kernel_flags.find("-mno-fma"), std::string::npos);
+  if (a.simd_kernel == "avx2") {
+    EXPECT_NE(a.avx2_kernel_flags.find("-mno-fma"), std::string::npos) << a.avx2_kernel_flags;
+  }
   const double dt = dt_of_frames(out);
   EXPECT_NEAR(a.dt, dt, 1e-9 * dt);
   const long long started = utc_seconds(a.date_utc);
