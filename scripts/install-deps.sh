@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest # the Python module (python/, doc/python.md)
+  python3-yaml # tests/docs/check_citation.py (CITATION.cff)
   slurm-wlm munge # tests/tools/slurm_campaign.sh (starts its own daemons, uses no /etc config)
   liggghts lammps # tests/export: exported decks run by the engines (binaries liggghts, lmp)
 )

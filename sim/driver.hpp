@@ -9,6 +9,7 @@
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "analysis/io/provenance.hpp"
 #include "dem/factory.hpp"
 #include "dem/system.hpp"
 #include "sim/checkpoint.hpp"
@@ -81,6 +82,7 @@ struct DriverOptions {
   /// (about every 256 steps). An exception from it ends the run as a signal does (a checkpoint,
   /// the frames so far in OUT.partial) and is then rethrown to the caller of run_fresh/run_resumed.
   std::function<void(double time, double end_time)> on_progress;
+  std::string command;  ///< the command line of this execution, for the provenance (sim/provenance.hpp)
 };
 
 struct DriverResult {
@@ -90,6 +92,7 @@ struct DriverResult {
   long frames = 0;
   double wall_s = 0.0;
   long long particle_steps = 0;
+  io::Provenance provenance;  ///< this execution's, as stored in the run file and its checkpoints
   /// The exit status the CLI returns: 0, or 128 + the signal.
   [[nodiscard]] int exit_code() const { return end == End::Signal ? 128 + signal : 0; }
 };

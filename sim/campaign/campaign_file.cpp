@@ -2,6 +2,7 @@
 
 #include "analysis/io/error.hpp"
 #include "sim/campaign/task.hpp"
+#include "sim/datasets_dir.hpp"
 #include "sim/setup_io.hpp"
 
 #include <fmt/core.h>
@@ -14,10 +15,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-
-#ifndef FLOWLAYER_CAMPAIGNS_DIR
-#error "FLOWLAYER_CAMPAIGNS_DIR (the repository's datasets/campaigns) must be defined"
-#endif
 
 namespace fl::sim {
 
@@ -47,18 +44,11 @@ std::string text_of(const toml::node& n) {
   return os.str();
 }
 
-/// Shortest round-trip text of a double that TOML reads as a float.
-std::string float_text(double x) {
-  std::string s = fmt::format("{}", x);
-  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
-  return s;
-}
-
 /// A factor value as a TOML value: an integer where the value is integral (so that it also
 /// sets the integer keys, protocol.seed), else the shortest round-trip float.
 std::string value_text(double x) {
   if (x == std::floor(x) && std::abs(x) < 0x1.0p53) return fmt::format("{}", static_cast<long long>(x));
-  return float_text(x);
+  return toml_float(x);
 }
 
 std::string toml_string(std::string_view s) {
@@ -505,7 +495,7 @@ class Reader {
       } else if (node.is_floating_point()) {
         const double x = *node.value<double>();
         if (!std::isfinite(x)) fail(node, key, "must be a finite number");
-        o.value = float_text(x);
+        o.value = toml_float(x);
       } else if (node.is_boolean()) {
         o.value = *node.value<bool>() ? "true" : "false";
       } else if (node.is_string()) {
@@ -612,9 +602,7 @@ Campaign read_campaign_file(const std::filesystem::path& file) {
   return read_campaign(read_text_file(file), file.string());
 }
 
-std::filesystem::path campaigns_directory() { return FLOWLAYER_CAMPAIGNS_DIR; }
-
-std::filesystem::path datasets_directory() { return campaigns_directory().parent_path(); }
+std::filesystem::path campaigns_directory() { return datasets_directory() / "campaigns"; }
 
 std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
