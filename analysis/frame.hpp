@@ -29,7 +29,10 @@ struct SetupMeta {
 };
 
 struct Frame {
-  double time = 0.0;                         ///< [s]
+  double time = 0.0;  ///< [s]; the step number when time_in_steps
+  /// True when `time` holds the step number, not seconds: a LIGGGHTS/LAMMPS dump read without a
+  /// time step (ReadOptions::timestep) and without "ITEM: TIME".
+  bool time_in_steps = false;
   std::int64_t step = -1;                    ///< integration step, -1 when unknown
   std::vector<std::int64_t> id;              ///< particle ids
   RowMatX3 position;                         ///< [m]

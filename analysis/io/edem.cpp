@@ -269,6 +269,7 @@ class EdemReader final : public FrameReader {
       if (has(Slot::Type)) out.material[i] = r.material;
     }
     out.time = rows_.front().time;
+    out.time_in_steps = false;
     out.step = -1;
     out.setup = options_.setup ? *options_.setup : analysis::SetupMeta{};
     try {

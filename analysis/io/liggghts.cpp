@@ -278,6 +278,7 @@ class DumpReader final : public FrameReader {
     check_no_extra_atoms(n, count_line);
 
     out.step = step;
+    out.time_in_steps = !options_.timestep && !have_time;
     if (options_.timestep) {
       out.time = static_cast<double>(step) * *options_.timestep;
     } else if (have_time) {

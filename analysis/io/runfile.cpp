@@ -262,6 +262,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
     f.material.clear();
   }
   f.time = info.time;
+  f.time_in_steps = false;
   f.step = info.step;
   return info;
 }
