@@ -1,6 +1,7 @@
-# Frame model and error type: shared by readers, analyses and tools.
+# Frame model, time window and error type: shared by readers, analyses and tools.
 add_library(flowlayer_frame
   frame.cpp
+  time_window.cpp
   io/error.cpp
 )
 target_include_directories(flowlayer_frame PUBLIC ${PROJECT_SOURCE_DIR})
