@@ -65,6 +65,11 @@ std::vector<double> rotate_and_integerise(const std::vector<double>& w, int px, 
 }  // namespace
 
 DrumGeometry drum_geometry(const analysis::SetupMeta& setup, const std::string& where) {
+  if (setup.kind == "generic" && setup.setup_text.empty()) {  // no setup of its own: another code's file
+    throw InputError(where, 0, "--drum-radius",
+                     "a drum analysis needs the drum's geometry, which the file does not carry: give --drum-radius R "
+                     "(and --drum-center X,Z when the axis is not at 0,0)");
+  }
   if (setup.kind != "drum") {
     throw InputError(where, 0, "setup.kind", "drum KPIs need a drum setup (give --drum-radius for other codes' files)",
                      setup.kind);
