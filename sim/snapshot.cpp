@@ -7,10 +7,18 @@ namespace fl::sim {
 void print_contact_resolution(const dem::System& sys) {
   const dem::ContactResolution& r = sys.contact_resolution();
   const double limit = sys.resolution_limit();
-  fmt::print("  resolution       stiffest contact omega_n dt = {:.3f} at t = {:.4g} s (stable below ~{:.2f})\n",
-             r.omega_dt, r.time, limit);
-  // Brief peaks past the sustained-contact limit come with every filling (the paper protocol
-  // reaches 0.84-0.99 with model C); warn when a run goes well past it.
+  // The limit is the explicit stability limit of a sustained contact; brief peaks past it come
+  // with every filling (the paper protocol reaches 0.84-0.99 with model C) and are tolerated up
+  // to 1.5x, past which the run warns.
+  const char* verdict = r.omega_dt <= limit ? "within the stable range"
+                        : r.omega_dt <= 1.5 * limit
+                            ? "past the limit, within the 1.5x tolerated for brief peaks (a sustained contact there "
+                              "would be unstable)"
+                            : "NOT within the stable range (past 1.5x the limit)";
+  fmt::print(
+      "  resolution       stiffest contact omega_n dt = {:.3f} at t = {:.4g} s: {} (stable limit {:.2f} for a "
+      "sustained contact; brief peaks tolerated up to {:.2f})\n",
+      r.omega_dt, r.time, verdict, limit, 1.5 * limit);
   if (r.omega_dt > 1.5 * limit)
     fmt::print(stderr,
                "flowlayer simulate: warning: the time step resolves the stiffest contacts poorly: {}. Small "
