@@ -1,10 +1,26 @@
 // flowlayer — command-line entry point. Verbs live in cmd_*.cpp; errors end here with a
-// message that says what and where, and a non-zero exit.
+// message that says what and where, and a non-zero exit: no arguments print the help (exit 0),
+// a usage error (an unknown option, a missing or malformed value) and bad input exit 2, other
+// errors 1, every message prefixed "flowlayer:".
 #include "analysis/io/error.hpp"
 #include "tools/commands.hpp"
 
 #include <cstdio>
 #include <exception>
+#include <iostream>
+
+namespace {
+
+/// CLI11's parse errors under the project's conventions: help and version on stdout (exit 0), a
+/// verb's own exit status (CLI::RuntimeError) as it is, every usage error exit 2 with the prefix.
+int parse_error_exit(const CLI::App& app, const CLI::ParseError& e) {
+  if (e.get_exit_code() == 0) return app.exit(e);  // --help, --help-all, --version
+  if (dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr) return e.get_exit_code();
+  std::fprintf(stderr, "flowlayer: error: %s\nRun with --help for more information.\n", e.what());
+  return 2;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"flowlayer: DEM of dense granular flow and flowing-layer analysis (Algorithm 1)"};
@@ -23,10 +39,14 @@ int main(int argc, char** argv) {
   fl::tools::register_kpi_heap(app);
   fl::tools::register_campaign_commands(app);
   fl::tools::register_diagnose(app);
+  if (argc <= 1) {
+    std::cout << app.help();
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return parse_error_exit(app, e);
   } catch (const fl::InputError& e) {
     std::fprintf(stderr, "flowlayer: error: %s\n", e.what());
     return 2;
