@@ -194,10 +194,15 @@ io::ReadOptions read_options(const Common& o) {
 }
 
 /// The command-line setup options applied over the setup stored with the frame.
-void apply_setup(const Common& o, fa::SetupMeta& s, const std::string& file) {
+void apply_setup(const Common& o, fa::SetupMeta& s, const std::string& file, bool stored) {
   std::string kind = o.setup;
   if (kind.empty() && (o.drum_radius || !o.drum_center.empty())) kind = "drum";
   if (kind.empty() && o.ledge_x) kind = "ledge";
+  if (kind.empty() && !stored) {
+    throw InputError(file, 0, "--drum-radius",
+                     "another code's file carries no setup: give --drum-radius R [--drum-center X,Z] for a drum (its "
+                     "filter), --ledge-x M for a ledge, or --setup incline|generic (no filter)");
+  }
   if (!kind.empty()) s.kind = kind;
   if (o.drum_radius) s.drum_radius = *o.drum_radius;
   if (!o.drum_center.empty()) {
@@ -220,6 +225,11 @@ void apply_setup(const Common& o, fa::SetupMeta& s, const std::string& file) {
   if (s.kind != "drum" && s.kind != "ledge" && s.kind != "incline" && s.kind != "generic") {
     throw InputError(file, 0, "setup kind", "unknown setup kind; give --setup drum|ledge|incline|generic", s.kind);
   }
+}
+
+void add_window_options(CLI::App* c, fa::TimeWindow& w) {
+  c->add_option("--from", w.from, "[s] use the frames at or after this time (a dump needs --dt)");
+  c->add_option("--to", w.to, "[s] use the frames at or before this time (a dump needs --dt)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -250,15 +260,14 @@ void FrameProgress::print(long done) const {
   }
 }
 
-Inputs open_inputs(const Common& o) {
-  Inputs in;
-  const io::ReadOptions ro = read_options(o);
-  for (const auto& f : o.files) {
-    in.readers.push_back(io::open_frames(f, ro));
-    const long n = in.readers.back()->frame_count();
-    in.total = (in.total < 0 || n < 0) ? -1 : in.total + n;
-  }
-  return in;
+std::unique_ptr<io::SeriesReader> open_inputs(const Common& o) { return io::open_series(o.files, read_options(o)); }
+
+void note_time_in_steps(const char* verb, bool quiet) {
+  if (quiet) return;
+  std::fprintf(stderr,
+               "flowlayer %s: the dump gives no time: the time column holds TIMESTEP step numbers, not seconds "
+               "(give --dt S for seconds)\n",
+               verb);
 }
 
 void report_undefined(const char* verb, const std::map<fa::Undefined, long>& counts, long rows, bool have_reason) {

@@ -1,12 +1,15 @@
 // flowlayer CLI — what the analysis verbs (layer, sweep, quiver, inspect, regime) share: the
-// reader, setup and Algorithm 1 options and their translation into library options, the
-// per-frame loop over every input file with progress, and the CSV output (stdout, or FILE
-// written as FILE.partial and renamed on success). Options and formats: doc/analysis.md.
+// reader, setup, time-window and Algorithm 1 options and their translation into library
+// options, the per-frame loop over the input files as one series in time order with progress,
+// and the CSV output (stdout, or FILE written as FILE.partial and renamed on success). Options
+// and formats: doc/analysis.md.
 #pragma once
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
+#include "analysis/io/series.hpp"
 #include "analysis/layer.hpp"
+#include "analysis/time_window.hpp"
 #include "tools/cli_util.hpp"
 
 #include <fmt/format.h>
@@ -74,6 +77,8 @@ struct Common {
   std::optional<int> ledge_sign;
   std::optional<double> gravity;
   std::string plane = "auto";
+  // frames used
+  analysis::TimeWindow window;
   // Algorithm 1
   std::string intervals = "all";
   std::string bins;
@@ -89,8 +94,9 @@ struct Common {
   bool quiet = false;
 };
 
-void add_reader_options(CLI::App* c, Common& o);  ///< --format, --density, --dt, --length-scale
-void add_setup_options(CLI::App* c, Common& o);   ///< --setup, --drum-*, --ledge-*, --gravity, --plane
+void add_reader_options(CLI::App* c, Common& o);                ///< --format, --density, --dt, --length-scale
+void add_setup_options(CLI::App* c, Common& o);                 ///< --setup, --drum-*, --ledge-*, --gravity, --plane
+void add_window_options(CLI::App* c, analysis::TimeWindow& w);  ///< --from, --to [s]
 /// --intervals (when `with_intervals`), --bins/--bins-m, --speed, --normalise, --wall-fraction,
 /// the regime bounds.
 void add_layer_options(CLI::App* c, Common& o, bool with_intervals);
@@ -99,8 +105,10 @@ void add_layer_options(CLI::App* c, Common& o, bool with_intervals);
 analysis::LayerOptions layer_options(const Common& o);
 /// The reader's options from the command line; fl::InputError naming the option.
 io::ReadOptions read_options(const Common& o);
-/// The command-line setup options applied over the setup stored with the frame.
-void apply_setup(const Common& o, analysis::SetupMeta& s, const std::string& file);
+/// The command-line setup options applied over the setup stored with the frame. A frame of
+/// another code's file (`stored` false: no setup of its own) needs them: without any, an
+/// fl::InputError naming --drum-radius, --ledge-x and --setup.
+void apply_setup(const Common& o, analysis::SetupMeta& s, const std::string& file, bool stored);
 
 /// Periodic progress lines on stderr (frames done / total) once the work takes a while.
 class FrameProgress {
@@ -118,33 +126,40 @@ class FrameProgress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-/// Every input file opened first (so a missing or unreadable file fails before any work).
-struct Inputs {
-  std::vector<std::unique_ptr<io::FrameReader>> readers;
-  long total = 0;  ///< frames, or -1 when a reader cannot tell
-};
-Inputs open_inputs(const Common& o);
+/// The input files as one series (io::SeriesReader: directories expanded, files in time order),
+/// every file opened before any work.
+std::unique_ptr<io::SeriesReader> open_inputs(const Common& o);
 
-/// Run `fn(frame, file)` on every frame of every file, with progress and setup overrides.
+/// The stderr note of a verb whose time column holds step numbers (a dump without --dt).
+void note_time_in_steps(const char* verb, bool quiet);
+
+/// Run `fn(frame, file)` on every frame of the series inside --from/--to, with progress and
+/// setup overrides. fl::InputError naming --from/--to when no frame lies in the window.
 template <class Fn>
 long for_each_frame(const Common& o, const char* verb, Fn&& fn) {
-  Inputs in = open_inputs(o);
-  FrameProgress progress(verb, in.total, o.quiet);
-  long done = 0;
+  o.window.validate();
+  auto in = open_inputs(o);
+  FrameProgress progress(verb, in->frame_count(), o.quiet);
+  long done = 0, seen = 0;
+  bool steps = false;
   analysis::Frame frame;
-  for (std::size_t k = 0; k < in.readers.size(); ++k) {
-    const std::string file = o.files[k];
-    long in_file = 0;
-    while (in.readers[k]->next(frame)) {
-      apply_setup(o, frame.setup, file);
-      fn(frame, file);
-      ++done;
-      ++in_file;
-      progress.tick(done);
-    }
-    if (in_file == 0) throw InputError(file, 0, "", "holds no frames");
+  while (in->next(frame)) {
+    const std::string file = in->path().string();
+    ++seen;
+    progress.tick(seen);
+    o.window.check_seconds(frame, file);
+    if (!o.window.contains(frame.time)) continue;
+    apply_setup(o, frame.setup, file, in->format() == io::Format::RunFile);
+    steps = steps || frame.time_in_steps;
+    fn(frame, file);
+    ++done;
   }
-  progress.finish(done);
+  progress.finish(seen);
+  if (done == 0) {
+    throw InputError(in->path().string(), 0, "--from/--to",
+                     fmt::format("none of the {} frames lies in the time window", seen));
+  }
+  if (steps) note_time_in_steps(verb, o.quiet);
   return done;
 }
 

@@ -13,8 +13,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -35,6 +37,7 @@ using kpi::format_ci;
 
 struct KpiArgs {
   std::vector<std::string> files;
+  std::vector<std::vector<std::string>> repetitions;
   int image_px = 800;
   double crop = 0.10;
   long frames = 0;
@@ -84,7 +87,46 @@ kpi::DrumRunKpiOptions run_options(const KpiArgs& a) {
   o.from = a.from;
   o.to = a.to;
   o.windows = a.windows;
+  o.skip_start_up = true;
   return o;
+}
+
+/// The repetitions: each of our run files among FILE..., the other FILE arguments (other codes'
+/// files, directories) together as one series, then each --repetition as one series.
+std::vector<std::vector<std::string>> repetitions(const KpiArgs& a) {
+  std::vector<std::vector<std::string>> reps;
+  std::vector<std::string> foreign;
+  for (const auto& f : a.files) {
+    std::error_code ec;
+    const bool run_file = !std::filesystem::is_directory(f, ec) && io::detect_format(f) == io::Format::RunFile;
+    if (run_file && (a.format == "auto" || io::parse_format(a.format) == io::Format::RunFile)) {
+      reps.push_back({f});
+    } else {
+      foreign.push_back(f);
+    }
+  }
+  if (!foreign.empty()) reps.push_back(foreign);
+  for (const auto& r : a.repetitions) reps.push_back(r);
+  if (reps.empty()) throw InputError(kCmdLine, 0, "FILE", "give the runs: FILE... and/or --repetition FILES...");
+  return reps;
+}
+
+/// The line saying which frames the start-up took, or a warning when a given window holds it.
+void report_start_up(const std::vector<kpi::DrumRunKpi>& runs) {
+  for (const auto& r : runs) {
+    if (!r.steady_from) continue;
+    if (r.start_up_skipped) {
+      fmt::print(
+          "  start-up left out: {}: frames before t = {:.4g} s (rotation start + max({} s, 1/6 revolution); "
+          "doc/kpi.md); --from sets the window\n",
+          r.run, *r.steady_from, kpi::kStartUpMinSeconds);
+    } else if (r.kpi.frame_times.front() < *r.steady_from - 1e-12) {
+      fmt::print(stderr,
+                 "flowlayer kpi drum: warning: {}: the window holds start-up frames (from t = {:.4g} s; the bed is in "
+                 "its regime from t = {:.4g} s, doc/kpi.md)\n",
+                 r.run, r.kpi.frame_times.front(), *r.steady_from);
+    }
+  }
 }
 
 void run_kpi_drum(const KpiArgs& a) {
@@ -93,8 +135,8 @@ void run_kpi_drum(const KpiArgs& a) {
     throw InputError(kCmdLine, 0, "--windows", "needs --from and --to (to > from): the range it splits");
   const kpi::DrumRunKpiOptions o = run_options(a);
   std::vector<kpi::DrumRunKpi> runs;
-  for (const auto& file : a.files)
-    for (auto& r : kpi::drum_run_kpis(file, o)) runs.push_back(std::move(r));
+  for (const auto& rep : repetitions(a))
+    for (auto& r : kpi::drum_run_kpis(rep, o)) runs.push_back(std::move(r));
   // rpm: --rpm, else the run files' setup.
   std::optional<double> rpm = a.rpm;
   if (!rpm) {
@@ -114,8 +156,10 @@ void run_kpi_drum(const KpiArgs& a) {
   fmt::print(
       "  convention: Jenkins granudrum_analysis (find-first interface, CoI in 800-px units, dAoR over D/5 "
       "about the axis); doc/kpi.md\n");
-  fmt::print("  {:<40} {:>7} {:>16} {:>9} {:>11} {:>12}\n", "file", "frames", "t [s]", "CoI", "dAoR [deg]",
-             "line [deg]");
+  report_start_up(runs);
+  const bool steps = std::any_of(runs.begin(), runs.end(), [](const auto& r) { return r.time_in_steps; });
+  fmt::print("  {:<40} {:>7} {:>16} {:>9} {:>11} {:>12}\n", "file", "frames", steps ? "t [steps]" : "t [s]", "CoI",
+             "dAoR [deg]", "line [deg]");
   std::vector<double> coi, daor;
   for (const auto& rr : runs) {
     const auto& r = rr.kpi;
@@ -187,15 +231,23 @@ void register_kpi_commands(CLI::App& app) {
   kpi_cmd->require_subcommand(1);
   {
     auto a = std::make_shared<KpiArgs>();
-    auto* c = kpi_cmd->add_subcommand("drum",
-                                      "GranuDrum-style cohesive index and dynamic angle of repose of drum runs (one "
-                                      "file per repetition: mean ± 95 % CI)");
-    c->add_option("FILE", a->files, "Drum run files (.h5), LIGGGHTS/LAMMPS dumps or EDEM CSV; one per repetition")
-        ->required();
+    auto* c =
+        kpi_cmd->add_subcommand("drum",
+                                "GranuDrum-style cohesive index and dynamic angle of repose of drum runs (several "
+                                "repetitions: mean ± 95 % CI over them)");
+    c->add_option("FILE", a->files,
+                  "Each of our drum run files (.h5) is one repetition; other codes' files (LIGGGHTS/LAMMPS dumps, "
+                  "EDEM CSV) and directories of them are together one run, its frames in time order");
+    c->add_option("--repetition", a->repetitions,
+                  "FILES... of one repetition (files or directories: one run, frames in time order); give it once "
+                  "per repetition")
+        ->expected(1, -1);
     c->add_option("--image-px", a->image_px, "Image size: pixels across the drum diameter (default 800)");
     c->add_option("--crop", a->crop, "Fraction of the diameter cropped at the drum edge (default 0.10)");
     c->add_option("--frames", a->frames, "Use N evenly spaced frames (default 0 = all)");
-    c->add_option("--from", a->from, "[s] first frame time used");
+    c->add_option("--from", a->from,
+                  "[s] first frame time used (default: the run's setup's end of the start-up, rotation start + "
+                  "max(0.5 s, 1/6 revolution), else the first frame)");
     c->add_option("--to", a->to, "[s] last frame time used");
     c->add_option("--windows", a->windows,
                   "Split [--from, --to] of each file into K consecutive windows, each one repetition (mean ± 95 % "
@@ -205,13 +257,18 @@ void register_kpi_commands(CLI::App& app) {
     c->add_option("--segments", a->segments, "Segments of the piecewise-linear surface fit (default 4)");
     c->add_option("--compare", a->compare, "Measured-data TOML, e.g. datasets/measured/table1_ledge_drum.toml");
     c->add_option("--rpm", a->rpm, "Drum speed [rpm] for --compare (default: the run file's setup)");
-    c->add_option("--out", a->out, "Also write the per-file results to this CSV");
+    c->add_option("--out", a->out, "Also write the per-repetition results to this CSV");
     c->add_option("--format", a->format, "Input format: auto, run, liggghts, edem");
     c->add_option("--density", a->density, "[kg/m^3] particle density for dumps/CSV without a mass column");
-    c->add_option("--dt", a->dt, "[s] LIGGGHTS/LAMMPS time step");
+    c->add_option("--dt", a->dt, "[s] LIGGGHTS/LAMMPS time step: frame time = TIMESTEP * dt (needed for --from/--to)");
     c->add_option("--length-scale", a->length_scale, "[m per file unit] for dumps/CSV in other units");
     c->add_option("--drum-radius", a->drum_radius, "[m] drum inner radius, for files without drum setup metadata");
     c->add_option("--drum-center", a->drum_center, "[m] drum axis X,Z (default 0,0; with --drum-radius)");
+    c->footer(
+        "--out CSV columns (units): file, rpm [rpm], frames_used, frames_seen, t_first, t_last [s; TIMESTEP step "
+        "number for a dump read without --dt], image_px [px across D], crop [fraction of D], coi [800-px units], "
+        "daor_deg, line_angle_deg [deg]. --profile-out: run [index], x_m, z_m, sigma_m [m], n_frames, z_cubic_m, "
+        "z_piecewise_m [m]. doc/kpi.md\n");
     c->callback([a] { run_kpi_drum(*a); });
   }
 }

@@ -102,9 +102,13 @@ void register_layer(CLI::App& app) {
       "layer",
       "Algorithm 1 per frame and normalised-speed interval: CSV time,vmin,vmax,n_flowing,d_mean,v_mean,theta_deg,h,"
       "I,regime (I(t) and h(t) per interval)");
-  c->add_option("FILE", o->files, "Snapshot files: our run files (.h5), LIGGGHTS/LAMMPS dumps, EDEM CSV")->required();
+  c->add_option(
+       "FILE", o->files,
+       "Snapshot files or directories, one series in time order: our run files (.h5), LIGGGHTS/LAMMPS dumps, EDEM CSV")
+      ->required();
   add_reader_options(c, *o);
   add_setup_options(c, *o);
+  add_window_options(c, o->window);
   add_layer_options(c, *o, true);
   c->add_option("--out", o->out, "Output CSV (default: stdout); written to FILE.partial and renamed on success");
   c->add_option("--profile", *profile,
@@ -112,6 +116,11 @@ void register_layer(CLI::App& app) {
                 "CSV time,vmin,vmax,bin_width,x_center,n,thickness");
   c->add_flag("--reason", o->reason, "Append a 'reason' column saying why a row is undefined");
   c->add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  c->footer(
+      "CSV columns (units): time [s; TIMESTEP step number for a dump read without --dt], vmin, vmax [normalised "
+      "speed, 1], n_flowing [particles], d_mean [m], v_mean [m/s], theta_deg [deg, < 0 downward], h [m], I [1], "
+      "regime (quasi-static|dense|gaseous|undefined), reason (with --reason). --profile: time [s], vmin, vmax [1], "
+      "bin_width [m], x_center [m], n [particles], thickness [m]. doc/analysis.md\n");
   c->callback([o, profile] { run_layer(*o, *profile); });
 }
 

@@ -82,6 +82,9 @@ void register_regime(CLI::App& app) {
   c->add_option("--gravity", a->gravity, "[m/s^2] (default 9.81)");
   c->add_flag("--fill-below-0.1", a->fill_below, "Fill degree below 0.1: allows Mellmann's slipping regime");
   c->add_option("--out", a->out, "Output CSV (default: stdout)");
+  c->footer(
+      "CSV columns (units): rpm [rpm], omega_rad_s [rad/s], Fr, Fr_mellmann, Fr_c, Fr_c_mellmann [1], omega_c_rad_s "
+      "[rad/s], rpm_c, band_lo_rpm, band_hi_rpm [rpm], regime, mellmann, mellmann_ranges. doc/analysis.md\n");
   c->callback([a] { run_regime(*a); });
 }
 

@@ -64,12 +64,20 @@ void register_sweep(CLI::App& app) {
       "sweep",
       "Per interval over all frames: time-mean/min/max of h and I, fraction of frames quasi-static/dense/gaseous/"
       "undefined (Fig. 13), and dh/dx' (thickness change along the flow)");
-  c->add_option("FILE", o->files, "Snapshot files")->required();
+  c->add_option(
+       "FILE", o->files,
+       "Snapshot files or directories, one series in time order: our run files (.h5), LIGGGHTS/LAMMPS dumps, EDEM CSV")
+      ->required();
   add_reader_options(c, *o);
   add_setup_options(c, *o);
+  add_window_options(c, o->window);
   add_layer_options(c, *o, true);
   c->add_option("--out", o->out, "Output CSV (default: stdout); written to FILE.partial and renamed on success");
   c->add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  c->footer(
+      "CSV columns (units): vmin, vmax [normalised speed, 1], frames, defined [frames], h_mean, h_min, h_max [m], "
+      "I_mean, I_min, I_max [1], quasi_static, dense, gaseous, undefined [fraction of frames], n_flowing_mean "
+      "[particles], v_mean [m/s], theta_deg_mean [deg], dh_dx_mean, dh_dx_min, dh_dx_max [m/m]. doc/analysis.md\n");
   c->callback([o] { run_sweep(*o); });
 }
 

@@ -1,6 +1,7 @@
 // The `flowlayer kpi drum` and `flowlayer plot` verbs, run as the built executable on a run file
 // written here with known surface jitter (expected CoI: the jitter's population std in 800-px
 // units) and on malformed input (exit 2, message naming file and line).
+#include "analysis/io/liggghts.hpp"
 #include "analysis/io/runfile.hpp"
 #include "analysis/kpi/plot.hpp"
 #include "synthetic_bed.hpp"
@@ -53,12 +54,13 @@ class KpiCli : public ::testing::Test {
     return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
   }
   /// A drum run file (setup rpm = 60) whose frames' surfaces jitter by `jitter` (800-px units).
-  fs::path run_file(const std::string& name, const std::vector<double>& jitter) const {
+  fs::path run_file(const std::string& name, const std::vector<double>& jitter,
+                    const std::string& setup_text = "[protocol]\nrpm = 60.0\n") const {
     const auto p = dir / name;
     analysis::SetupMeta m;
     m.kind = "drum";
     m.drum_radius = 0.042;
-    m.setup_text = "[protocol]\nrpm = 60.0\n";
+    m.setup_text = setup_text;
     io::RunFileWriter w(p, m);
     for (std::size_t k = 0; k < jitter.size(); ++k) {
       test::BedSpec s;
@@ -70,6 +72,36 @@ class KpiCli : public ::testing::Test {
     }
     w.close();
     return p;
+  }
+  /// The frames of run_file as another code writes them: one dump per frame, FOLDER/STEP.dump
+  /// with TIMESTEP 500 k (t = 0.5 k s with --dt 1e-3), no setup; the paths in frame order.
+  std::vector<std::string> dumps(const std::string& folder, const std::vector<double>& jitter) const {
+    std::vector<std::string> out;
+    fs::create_directories(dir / folder);
+    for (std::size_t k = 0; k < jitter.size(); ++k) {
+      test::BedSpec s;
+      s.offset = 0.75 * 0.084 / 800.0 + jitter[k] * 0.084 / 800.0;
+      auto f = test::bed_frame(s, 0.0);
+      f.step = static_cast<std::int64_t>(500 * k);
+      const auto p = dir / folder / (std::to_string(500 * k) + ".dump");
+      io::DumpWriteOptions w;
+      w.type_offset = 1;  // LIGGGHTS types start at 1
+      io::write_liggghts_dump(p, f, w);
+      out.push_back("'" + p.string() + "'");
+    }
+    return out;
+  }
+  /// The data row of a `kpi drum --out` CSV with one repetition.
+  static std::vector<std::string> only_row(const std::string& csv) {
+    std::vector<std::string> lines;
+    std::stringstream in(csv);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    EXPECT_EQ(lines.size(), 2u) << csv;
+    std::vector<std::string> f;
+    if (lines.size() < 2) return f;
+    std::stringstream ls(lines[1]);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    return f;
   }
 };
 
@@ -126,6 +158,79 @@ TEST_F(KpiCli, TimeWindowsOfOneRunAreRepetitions) {
   r = run("kpi drum '" + a.string() + "' --from 0 --to 2.5 --windows 20");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("holds none of the 6 frames"), std::string::npos) << r.err;
+}
+
+TEST_F(KpiCli, AnotherCodesRunDumpedOneFilePerStepIsOneRepetition) {
+  // 4 dumps given out of time order: one run of 4 frames, its CoI the population std of the
+  // jitter (not 4 repetitions with a CI); the folder of the dumps gives the same.
+  const std::vector<double> j = {0, 2, -2, 4};
+  const auto d = dumps("run", j);
+  const auto res = dir / "res.csv";
+  const std::string opts = " --drum-radius 0.042 --dt 1e-3 --out '" + res.string() + "'";
+  auto r = run("kpi drum " + d[2] + " " + d[0] + " " + d[3] + " " + d[1] + opts);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.out.find("repetitions"), std::string::npos) << r.out;
+  auto f = only_row(slurp(res));
+  ASSERT_GE(f.size(), 11u);
+  EXPECT_EQ(f[2], "4");  // frames_used
+  EXPECT_NEAR(std::stod(f[4]), 0.0, 1e-12);
+  EXPECT_NEAR(std::stod(f[5]), 1.5, 1e-12);
+  EXPECT_NEAR(std::stod(f[8]), test::pop_std(j), 1e-6);
+  r = run("kpi drum '" + (dir / "run").string() + "'" + opts);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  f = only_row(slurp(res));
+  ASSERT_GE(f.size(), 11u);
+  EXPECT_NEAR(std::stod(f[8]), test::pop_std(j), 1e-6);
+  // without the drum's geometry, and a window without --dt: refused, the flag named
+  r = run("kpi drum " + d[0] + " --dt 1e-3");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("field '--drum-radius'"), std::string::npos) << r.err;
+  r = run("kpi drum " + d[0] + " " + d[1] + " --drum-radius 0.042 --from 500");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("field '--dt'"), std::string::npos) << r.err;
+  r = run("kpi drum " + d[0] + " " + d[1] + " --drum-radius 0.042");  // no window: the times are steps
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("t [steps]"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("t [s]"), std::string::npos) << r.out;
+}
+
+TEST_F(KpiCli, EachRepetitionOptionIsOneSeries) {
+  // the jitters of RepetitionsGiveMeanAndStudentTInterval: CoI 1.633 and 3.266, mean 2.449 ± 10.37
+  const auto a = dumps("a", {0, 2, -2});
+  dumps("b", {0, 4, -4});
+  const auto r = run("kpi drum --repetition " + a[1] + " " + a[0] + " " + a[2] + " --repetition '" +
+                     (dir / "b").string() + "' --drum-radius 0.042 --dt 1e-3");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("over 2 repetitions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CoI 2.449 ± 10"), std::string::npos) << r.out;
+}
+
+TEST_F(KpiCli, TheStartUpOfTheStoredProtocolIsLeftOut) {
+  // Rotation from 0.25 + 0.25 s at 60 rpm: in its regime from 0.5 + max(0.5 s, 1/6 s) = 1.0 s.
+  // Frames at 0, 0.5, ..., 2.5 s: the last four (jitter 0, 2, -2, 0) are used.
+  const std::string setup = "[protocol]\nfill_time = 0.25\nsettle_time = 0.25\nrpm = 60.0\n";
+  const auto a = run_file("a.h5", {20, -20, 0, 2, -2, 0}, setup);
+  const auto res = dir / "res.csv";
+  auto r = run("kpi drum '" + a.string() + "' --out '" + res.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("start-up left out"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames before t = 1 s"), std::string::npos) << r.out;
+  auto f = only_row(slurp(res));
+  ASSERT_GE(f.size(), 11u);
+  EXPECT_EQ(f[2], "4");
+  EXPECT_NEAR(std::stod(f[4]), 1.0, 1e-12);  // t_first
+  EXPECT_NEAR(std::stod(f[5]), 2.5, 1e-12);  // t_last
+  EXPECT_NEAR(std::stod(f[8]), test::pop_std({0, 2, -2, 0}), 1e-6);
+  // a window from 0 s holds the start-up: used, with a warning
+  r = run("kpi drum '" + a.string() + "' --from 0");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("holds start-up frames"), std::string::npos) << r.err;
+  // at 1 rpm the bed needs 1/6 revolution = 10 s: every frame of this run is start-up
+  const auto slow = run_file("slow.h5", {0, 2, -2}, "[protocol]\nfill_time = 0.25\nsettle_time = 0.25\nrpm = 1\n");
+  r = run("kpi drum '" + slow.string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("after the start-up (t >= 10.5 s"), std::string::npos) << r.err;
 }
 
 TEST_F(KpiCli, BadInputsExitWithTwoAndSayWhere) {

@@ -1,10 +1,11 @@
-# tests/tools: the built `flowlayer` executable on hand-written snapshots and bad files.
+# tests/tools: the built `flowlayer` executable on hand-written snapshots, series of them and bad files.
 # Waiting OpenMP threads sleep: ctest -j2 runs two tests on the 2 cores (tests/dem/CMakeLists.txt).
 flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_POLICY=passive"
   SOURCES
     test_cli.cpp
     test_setup_file.cpp
     test_campaign_cli.cpp
+    test_series_cli.cpp
   LIBS flowlayer_sim)
 target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

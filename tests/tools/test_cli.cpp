@@ -128,8 +128,8 @@ TEST_F(Cli, LayerOnAHandWrittenLiggghtsDump) {
   //  0-1.0:   n = 5, V = 0.4, h = 7 mm, I = 2.5 * 0.4 * 0.002 / (0.007 sqrt(9.81 * 0.007)) = 1.0903061
   // frame 2 (t = 0.02 s): speeds halved, I halved.
   const fs::path out = dir_ / "layer.csv";
-  const Result r =
-      run("layer '" + data("layer.liggghts") + "' --dt 1e-5 --intervals 0.1-1.0,0-1.0 --out '" + out.string() + "'");
+  const Result r = run("layer '" + data("layer.liggghts") +
+                       "' --setup generic --dt 1e-5 --intervals 0.1-1.0,0-1.0 --out '" + out.string() + "'");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = parse_csv(slurp(out));
   ASSERT_EQ(rows.size(), 5u);
@@ -161,7 +161,7 @@ TEST_F(Cli, LayerOnAHandWrittenEdemCsv) {
   // 0-1.0: the resting particle lies 6.08 mm downstream: for widths 2, 4, 6 mm it has a bin of its
   //   own (t = 0), so h_b = 1.3 mm; for 8 and 10 mm one bin (3.56 mm): median 1.3 mm; V = 0.4,
   //   I = 2.5 * 0.4 * 0.002 / (0.0013 sqrt(9.81 * 0.0013 * 0.6)) = 17.587529
-  const Result r = run("layer '" + data("layer_edem.csv") + "' --intervals 0.1-1.0,0-1.0");
+  const Result r = run("layer '" + data("layer_edem.csv") + "' --setup generic --intervals 0.1-1.0,0-1.0");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = parse_csv(r.out);
   ASSERT_EQ(rows.size(), 5u);
@@ -182,7 +182,8 @@ TEST_F(Cli, DensityForDumpsWithoutMassAndUndefinedRowsWithReason) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("mass"), std::string::npos) << r.err;
   // with a density it reads; the narrow interval 0.9-0.95 holds nobody: undefined with a reason
-  r = run("layer '" + data("nomass.liggghts") + "' --density 1500 --intervals 0.1-1.0,0.9-0.95 --reason");
+  r = run("layer '" + data("nomass.liggghts") +
+          "' --setup generic --density 1500 --intervals 0.1-1.0,0.9-0.95 --reason");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = parse_csv(r.out);
   ASSERT_EQ(rows.size(), 5u);
@@ -198,7 +199,8 @@ TEST_F(Cli, DensityForDumpsWithoutMassAndUndefinedRowsWithReason) {
 
 TEST_F(Cli, ProfileOptionWritesThicknessAlongTheFlow) {
   const fs::path prof = dir_ / "profile.csv";
-  const Result r = run("layer '" + data("layer_edem.csv") + "' --intervals 0-1.0 --profile '" + prof.string() + "'");
+  const Result r =
+      run("layer '" + data("layer_edem.csv") + "' --setup generic --intervals 0-1.0 --profile '" + prof.string() + "'");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = parse_csv(slurp(prof));
   ASSERT_EQ(rows[0].size(), 7u);
@@ -214,7 +216,7 @@ TEST_F(Cli, ProfileOptionWritesThicknessAlongTheFlow) {
 }
 
 TEST_F(Cli, SweepSummarisesEveryIntervalWithRegimeFractions) {
-  const Result r = run("sweep '" + data("layer.liggghts") + "' --intervals all");
+  const Result r = run("sweep '" + data("layer.liggghts") + "' --setup generic --intervals all");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = parse_csv(r.out);
   ASSERT_EQ(rows.size(), 56u);
@@ -245,7 +247,7 @@ TEST_F(Cli, SweepSummarisesEveryIntervalWithRegimeFractions) {
 }
 
 TEST_F(Cli, QuiverGivesPerParticleFlags) {
-  Result r = run("quiver '" + data("layer.liggghts") + "' --interval 0.1-1.0 --frame 1");
+  Result r = run("quiver '" + data("layer.liggghts") + "' --setup generic --interval 0.1-1.0 --frame 1");
   ASSERT_EQ(r.rc, 0) << r.err;
   auto rows = parse_csv(r.out);
   ASSERT_EQ(rows.size(), 6u);
@@ -254,10 +256,10 @@ TEST_F(Cli, QuiverGivesPerParticleFlags) {
   EXPECT_EQ(rows[1][6], "1");
   EXPECT_EQ(rows[5][6], "0");  // the particle at rest
   EXPECT_EQ(num(rows[5][5]), 0.0);
-  r = run("quiver '" + data("layer.liggghts") + "' --interval 0.1-1.0 --frame 5");
+  r = run("quiver '" + data("layer.liggghts") + "' --setup generic --interval 0.1-1.0 --frame 5");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--frame"), std::string::npos) << r.err;
-  r = run("quiver '" + data("layer_edem.csv") + "' --time 0.9");  // nearest: t = 1.0
+  r = run("quiver '" + data("layer_edem.csv") + "' --setup generic --time 0.9");  // nearest: t = 1.0
   ASSERT_EQ(r.rc, 0) << r.err;
   rows = parse_csv(r.out);
   EXPECT_NEAR(num(rows[1][3]), 0.15, 1e-12);
@@ -315,7 +317,7 @@ TEST_F(Cli, BadFilesNameFileLineAndFieldAndExitNonZero) {
       {"bad/nan.csv", 4, "Diameter [m]"},               // 'NaN'
   };
   for (const auto& c : cases) {
-    const Result r = run("layer '" + data(c.file) + "' --intervals 0.1-1.0");
+    const Result r = run("layer '" + data(c.file) + "' --setup generic --intervals 0.1-1.0");
     EXPECT_EQ(r.rc, 2) << c.file;
     EXPECT_NE(r.err.find(c.file), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(":" + std::to_string(c.line) + ":"), std::string::npos) << r.err;
@@ -343,7 +345,7 @@ TEST_F(Cli, InspectRefusesHostileFilesWithExitCodeTwoAndTheReadersMessage) {
 }
 
 TEST_F(Cli, ZeroParticlesAndMissingFileFail) {
-  Result r = run("layer '" + data("bad/zero_particles.liggghts") + "'");
+  Result r = run("layer '" + data("bad/zero_particles.liggghts") + "' --setup generic");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("zero_particles.liggghts"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no particles"), std::string::npos) << r.err;
@@ -356,16 +358,16 @@ TEST_F(Cli, FailedRunLeavesAnExistingOutputUnchanged) {
   const fs::path out = dir_ / "result.csv";
   { std::ofstream(out) << "previous good result\n"; }
   // the good file first, then a bad one: the run fails after rows were produced
-  Result r =
-      run("layer '" + data("layer.liggghts") + "' '" + data("bad/nan.liggghts") + "' --out '" + out.string() + "'");
+  Result r = run("layer '" + data("layer.liggghts") + "' '" + data("bad/nan.liggghts") + "' --setup generic --out '" +
+                 out.string() + "'");
   EXPECT_EQ(r.rc, 2);
   EXPECT_EQ(slurp(out), "previous good result\n");
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
-  r = run("sweep '" + data("bad/truncated.liggghts") + "' --out '" + out.string() + "'");
+  r = run("sweep '" + data("bad/truncated.liggghts") + "' --setup generic --out '" + out.string() + "'");
   EXPECT_EQ(r.rc, 2);
   EXPECT_EQ(slurp(out), "previous good result\n");
   // a good run replaces it
-  r = run("sweep '" + data("layer.liggghts") + "' --intervals 0.1-1.0 --out '" + out.string() + "'");
+  r = run("sweep '" + data("layer.liggghts") + "' --setup generic --intervals 0.1-1.0 --out '" + out.string() + "'");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(slurp(out).rfind("vmin,vmax", 0), 0u);
 }
@@ -374,10 +376,10 @@ TEST_F(Cli, DrumSetupNeedsARadiusAndBadOptionsAreNamed) {
   Result r = run("layer '" + data("layer.liggghts") + "' --setup drum");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--drum-radius"), std::string::npos) << r.err;
-  r = run("layer '" + data("layer.liggghts") + "' --intervals 0.7-0.2");
+  r = run("layer '" + data("layer.liggghts") + "' --setup generic --intervals 0.7-0.2");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--intervals"), std::string::npos) << r.err;
-  r = run("layer '" + data("layer.liggghts") + "' --bins 1,2 --bins-m 0.002");
+  r = run("layer '" + data("layer.liggghts") + "' --setup generic --bins 1,2 --bins-m 0.002");
   EXPECT_NE(r.rc, 0);
   // a drum filter with the particles inside the drum: Vx >= 0 and Vz <= 0 hold, all kept
   r = run("layer '" + data("layer.liggghts") + "' --drum-radius 0.05 --intervals 0-1.0");
@@ -430,6 +432,13 @@ TEST_F(Cli, TheQuickProtocolResolvesTheContactsThatEjectedAParticleAt60Percent) 
   const double omega_dt = std::stod(r.out.substr(at + std::string("stiffest contact omega_n dt = ").size()));
   EXPECT_GT(omega_dt, 0.3);
   EXPECT_LT(omega_dt, 1.0) << "the paper protocol's own peak on this bed is 0.97";
+  // The line says plainly where the peak stands against model C's sustained-contact limit 0.65
+  // (doc/dem.md, "Contact resolution") and the 1.5x = 0.975 tolerated for brief peaks.
+  const std::string verdict = omega_dt <= 0.65    ? "within the stable range"
+                              : omega_dt <= 0.975 ? "past the limit, within the 1.5x tolerated for brief peaks"
+                                                  : "NOT within the stable range";
+  EXPECT_NE(r.out.find(verdict, at), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stable limit 0.65 for a sustained contact", at), std::string::npos) << r.out;
   double fastest = 0.0;
   for (const auto& f : read_all(b))
     for (Eigen::Index k = 0; k < f.velocity.rows(); ++k) fastest = std::max(fastest, f.velocity.row(k).norm());
