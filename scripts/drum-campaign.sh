@@ -17,6 +17,7 @@
 #   FILL            ""            options for the bed runs, e.g. "--fill-rate 0.11 --settle 0.25"
 #   EXTRA           ""            options for every run, e.g. "--shear-modulus 0.33e6 --mu-s 0.6"
 #   THREADS         0             OpenMP threads per run (0 = all cores)
+#   KPI_FROM        ""            [s] kpi drum --from (default: kpi drum leaves out the start-up, doc/kpi.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fl=${FL:-./build/tools/flowlayer}
@@ -30,6 +31,8 @@ frame_interval=${FRAME_INTERVAL:-0.1}
 threads=${THREADS:-0}
 read -r -a fill <<< "${FILL:-}"
 read -r -a extra <<< "${EXTRA:-}"
+kpi_window=()
+[ -n "${KPI_FROM:-}" ] && kpi_window+=(--from "$KPI_FROM")
 [ -x "$fl" ] || { echo "drum-campaign: $fl is not an executable flowlayer (set FL)" >&2; exit 2; }
 mkdir -p "$out"
 summary="$out/campaign.txt"
@@ -62,7 +65,7 @@ for rpm in $rpms; do
   files=()
   for seed in $seeds; do files+=("$out/run_s${seed}_${rpm}rpm.h5"); done
   echo "== KPIs at $rpm rpm over seeds [$seeds] ==" | tee -a "$summary.partial"
-  "$fl" kpi drum "${files[@]}" --compare datasets/measured/table1_ledge_drum.toml --out "$out/kpi_${rpm}rpm.csv" \
+  "$fl" kpi drum "${files[@]}" "${kpi_window[@]}" --compare datasets/measured/table1_ledge_drum.toml --out "$out/kpi_${rpm}rpm.csv" \
     | tee -a "$summary.partial"
 done
 mv "$summary.partial" "$summary"

@@ -11,7 +11,8 @@
 # Outputs go to ${OUT:-out}/. Each step writes its file atomically.
 #
 # Knobs (environment): OUT, ROTATE (s), and for the ctest smoke version FL (a built flowlayer:
-# skips install and build), FILL_MASS (kg), SETTLE (s), FRAME_INTERVAL (s).
+# skips install and build), FILL_MASS (kg), SETTLE (s), FRAME_INTERVAL (s), KPI_FROM (s: `kpi drum
+# --from`; default: kpi drum leaves out the start-up, doc/kpi.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ -z "${FL:-}" ]; then
@@ -40,7 +41,9 @@ echo "== 3/6 drum regimes (Froude) =="
 "$fl" regime --drum-diameter 0.084 --rpm 1,10,60 --dv 0.0018 --sphericity 0.85 | tee "$out/regime.txt"
 "$fl" regime --drum-diameter 0.084 --rpm 1,10,60 --dv 0.0018 --sphericity 1.0 | tee -a "$out/regime.txt"
 echo "== 4/6 drum KPIs against Table 1 =="
-"$fl" kpi drum "$out/drum.h5" --compare datasets/measured/table1_ledge_drum.toml \
+kpi_window=()
+[ -n "${KPI_FROM:-}" ] && kpi_window+=(--from "$KPI_FROM")
+"$fl" kpi drum "$out/drum.h5" "${kpi_window[@]}" --compare datasets/measured/table1_ledge_drum.toml \
   --profile-out "$out/surface.csv" --out "$out/kpi.csv" | tee "$out/kpi.txt"
 echo "== 5/6 plots =="
 "$fl" plot layer "$out/layer.csv" --intervals 0.1-1.0,0.3-0.7,0.5-0.9,0.8-1.0 --out "$out/layer.png"

@@ -6,7 +6,7 @@ fl=$1
 src=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-export FL=$fl SEEDS="1 2" RPMS="60" ROTATE=0.03 SKIP=0 FRAME_INTERVAL=0.005 THREADS=1
+export FL=$fl SEEDS="1 2" RPMS="60" ROTATE=0.03 SKIP=0 KPI_FROM=0 FRAME_INTERVAL=0.005 THREADS=1
 export FILL="--fill-mass 0.002 --fill-rate 0.1 --settle 0.1"
 "$src/scripts/drum-campaign.sh" "$dir/c" > "$dir/log1" 2>&1 || { cat "$dir/log1"; exit 1; }
 grep -q "over 2 repetitions" "$dir/c/campaign.txt" || { cat "$dir/c/campaign.txt"; exit 1; }

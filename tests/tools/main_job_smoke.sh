@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # A short version of the README's main job (scripts/main-job.sh with a 2 g fill and 0.06 s of
-# rotation): every output exists and is well formed.
+# rotation, all of it start-up: the KPIs from every frame): every output exists and is well formed.
 set -euo pipefail
 fl=$1
 src=$2
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-FL="$fl" OUT="$out" ROTATE=0.06 FILL_MASS=0.002 SETTLE=0.05 FRAME_INTERVAL=0.01 \
+FL="$fl" OUT="$out" KPI_FROM=0 ROTATE=0.06 FILL_MASS=0.002 SETTLE=0.05 FRAME_INTERVAL=0.01 \
   bash "$src/scripts/main-job.sh" > "$out/log.txt" 2>&1 || { cat "$out/log.txt"; exit 1; }
 fail() { echo "main job smoke: $*"; cat "$out/log.txt"; exit 1; }
 for f in drum.h5 drum.h5.xdmf layer.csv sweep.csv quiver.csv regime.txt kpi.csv kpi.txt surface.csv \
