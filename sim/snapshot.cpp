@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <string>
+
 namespace fl::sim {
 
 void print_contact_resolution(const dem::System& sys) {
@@ -10,15 +12,14 @@ void print_contact_resolution(const dem::System& sys) {
   // The limit is the explicit stability limit of a sustained contact; brief peaks past it come
   // with every filling (the paper protocol reaches 0.84-0.99 with model C) and are tolerated up
   // to 1.5x, past which the run warns.
-  const char* verdict = r.omega_dt <= limit ? "within the stable range"
-                        : r.omega_dt <= 1.5 * limit
-                            ? "past the limit, within the 1.5x tolerated for brief peaks (a sustained contact there "
-                              "would be unstable)"
-                            : "NOT within the stable range (past 1.5x the limit)";
-  fmt::print(
-      "  resolution       stiffest contact omega_n dt = {:.3f} at t = {:.4g} s: {} (stable limit {:.2f} for a "
-      "sustained contact; brief peaks tolerated up to {:.2f})\n",
-      r.omega_dt, r.time, verdict, limit, 1.5 * limit);
+  const std::string bound = fmt::format("stable limit {:.2f} for a sustained contact", limit);
+  const std::string verdict =
+      r.omega_dt <= limit ? fmt::format("within the stable range ({})", bound)
+      : r.omega_dt <= 1.5 * limit
+          ? fmt::format("past the {}, within the 1.5x ({:.3g}) tolerated for brief peaks", bound, 1.5 * limit)
+          : fmt::format("NOT within the stable range: past 1.5x ({:.3g}) the {}", 1.5 * limit, bound);
+  fmt::print("  resolution       stiffest contact omega_n dt = {:.3f} at t = {:.4g} s: {}\n", r.omega_dt, r.time,
+             verdict);
   if (r.omega_dt > 1.5 * limit)
     fmt::print(stderr,
                "flowlayer simulate: warning: the time step resolves the stiffest contacts poorly: {}. Small "

@@ -434,9 +434,10 @@ TEST_F(Cli, TheQuickProtocolResolvesTheContactsThatEjectedAParticleAt60Percent) 
   EXPECT_LT(omega_dt, 1.0) << "the paper protocol's own peak on this bed is 0.97";
   // The line says plainly where the peak stands against model C's sustained-contact limit 0.65
   // (doc/dem.md, "Contact resolution") and the 1.5x = 0.975 tolerated for brief peaks.
-  const std::string verdict = omega_dt <= 0.65    ? "within the stable range"
-                              : omega_dt <= 0.975 ? "past the limit, within the 1.5x tolerated for brief peaks"
-                                                  : "NOT within the stable range";
+  const std::string verdict = omega_dt <= 0.65    ? "within the stable range ("
+                              : omega_dt <= 0.975 ? "past the stable limit 0.65 for a sustained contact, within the "
+                                                    "1.5x (0.975) tolerated for brief peaks"
+                                                  : "NOT within the stable range: past 1.5x (0.975)";
   EXPECT_NE(r.out.find(verdict, at), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("stable limit 0.65 for a sustained contact", at), std::string::npos) << r.out;
   double fastest = 0.0;
