@@ -1,4 +1,4 @@
-# tests/io: readers and writers (run file, LIGGGHTS dumps, EDEM CSV, detection, bad-file corpus).
+# tests/io: readers and writers (run file, LIGGGHTS dumps, EDEM CSV, detection, series, bad-file corpus).
 flowlayer_add_gtest(NAME test_io PREFIX "io." DISCOVERY_TIMEOUT 60
   SOURCES
     test_runfile.cpp
@@ -7,6 +7,7 @@ flowlayer_add_gtest(NAME test_io PREFIX "io." DISCOVERY_TIMEOUT 60
     test_reader.cpp
     test_state_file.cpp
     test_corrupt_hdf5.cpp
+    test_series.cpp
   LIBS flowlayer_io ${HDF5_C_LIBRARIES} ZLIB::ZLIB GTest::gtest)
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_io PRIVATE FLOWLAYER_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
