@@ -117,7 +117,7 @@ void report_start_up(const std::vector<kpi::DrumRunKpi>& runs) {
     if (!r.steady_from) continue;
     if (r.start_up_skipped) {
       fmt::print(
-          "  start-up left out: {}: frames before t = {:.4g} s (rotation start + max({} s, 1/6 revolution); "
+          "  start-up left out: {}: frames before t = {:.4g} s (rotation start + spin-up + max({} s, 1/6 revolution); "
           "doc/kpi.md); --from sets the window\n",
           r.run, *r.steady_from, kpi::kStartUpMinSeconds);
     } else if (r.kpi.frame_times.front() < *r.steady_from - 1e-12) {
