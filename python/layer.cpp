@@ -163,10 +163,12 @@ py::dict quiver(const py::handle& source, const std::string& interval, std::opti
   fa::Frame picked;
   fa::Frame* f = nullptr;
   std::string where = "frame";
+  bool stored = true;  // a frame made in Python carries its setup
   if (src.from_files()) {
     where = src.files.front();
     py::gil_scoped_release free;
     auto reader = io::open_frames(where, tools::read_options(o));
+    stored = io::detect_format(where) == io::Format::RunFile;
     picked = pick_frame(*reader, where, index, time);
     f = &picked;
   } else {
@@ -175,7 +177,7 @@ py::dict quiver(const py::handle& source, const std::string& interval, std::opti
   const fa::SetupMeta saved = f->setup;
   fa::FlowingView v;
   try {
-    tools::apply_setup(o, f->setup, where);
+    tools::apply_setup(o, f->setup, where, stored);
     tools::with_file_context(where, [&] { v = fa::flowing_view(*f, ivs.front(), lo); });
   } catch (...) {
     f->setup = saved;

@@ -28,7 +28,7 @@ void for_each_source_frame(const tools::Common& options, const Source& src, cons
   for (analysis::Frame* f : src.frames) {
     const analysis::SetupMeta saved = f->setup;
     try {
-      tools::apply_setup(options, f->setup, "frame");
+      tools::apply_setup(options, f->setup, "frame", true);  // a frame made in Python carries its setup
       tools::with_file_context("frame", [&] { fn(*f, std::string("frame")); });
     } catch (...) {
       f->setup = saved;
