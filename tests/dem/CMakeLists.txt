@@ -31,4 +31,5 @@ flowlayer_add_gtest(NAME test_engine DISCOVERY_TIMEOUT 60 ENVIRONMENT "OMP_WAIT_
     test_resolution.cpp
     test_simd_kernel.cpp
     test_drum_plates.cpp
+    test_force_pass_bits.cpp
   LIBS flowlayer_dem)
