@@ -5,6 +5,16 @@ add_library(flowlayer_dem
   walls.cpp
   neighbours.cpp
   system.cpp
+  force_pass.cpp
+  pair_kernels.cpp
+  pair_geometry.cpp
+  history_transfer.cpp
+  wall_reach.cpp
+  wall_contacts.cpp
+  force_schedule.cpp
+  thread_buffers.cpp
+  integrator.cpp
+  stiffest.cpp
   factory.cpp
   state.cpp
   setups/drum.cpp

@@ -21,10 +21,10 @@ SystemState System::checkpoint() const {
   s.particles = p_;
   // The list's build positions: restore() rebuilds the very same list from them (same order,
   // same pairs, same displacement trigger), so nothing has to be rebuilt here.
-  if (!force_rebuild_ && nlist_.builds() > 0 && nlist_.build_positions().size() == p_.size() &&
+  if (!stale_.neighbours && nlist_.builds() > 0 && nlist_.build_positions().size() == p_.size() &&
       pair_state_.size() == nlist_.pair_count())
     s.build_position = nlist_.build_positions();
-  s.has_forces = forces_valid_ && p_.force.size() == p_.size();
+  s.has_forces = !stale_.forces && p_.force.size() == p_.size();
   for (const ContactRecord& r : pair_history()) s.pairs.push_back({r.id_a, r.id_b, r.state});
   for (std::size_t i = 0; i < p_.size(); ++i) {
     for (int k = 0; k < kWallSlots; ++k) {
@@ -121,15 +121,15 @@ void System::restore(const SystemState& s, bool use_forces) {
                  active_threads());
     transfer_history(old_i, old_j, old_state, nullptr);
     if (same_list && s.neighbour_builds > 0) nlist_.set_builds(static_cast<std::size_t>(s.neighbour_builds));
-    force_rebuild_ = false;
+    stale_.neighbours = false;
   } else {
     pair_state_.clear();
     pair_touch_.clear();
-    force_rebuild_ = true;
+    stale_.neighbours = true;
   }
-  walls_dirty_ = true;
-  pair_geom_dirty_ = true;
-  forces_valid_ = use_forces && n > 0;
+  stale_.wall_reach = true;
+  stale_.pair_geometry = true;
+  stale_.forces = !(use_forces && n > 0);
 }
 
 FactoryState Factory::state() const {

@@ -4,14 +4,26 @@
 // forces, half kick), forces evaluated with the half-step velocities, as LIGGGHTS' nve/sphere.
 // Forces are accumulated without atomics: each OpenMP thread owns a contiguous block of the
 // pair list and its own force buffer, reduced in a fixed order, so a run is bit-for-bit
-// reproducible for a fixed thread count.
+// reproducible for a fixed thread count. The force pass (dem/force_pass.cpp) is a sequence of
+// parts, each in its own file: the pair kernels (pair_kernels.*), the wall contacts
+// (wall_contacts.*, wall_reach.*), the threads' work (force_schedule.*), their buffers and
+// reduction (thread_buffers.*), the kick and drift (integrator.*), the stiffest contact
+// (stiffest.*); the pair arrays follow a rebuild in history_transfer.* and pair_geometry.*.
 #pragma once
 
 #include "dem/contact.hpp"
+#include "dem/force_schedule.hpp"
+#include "dem/integrator.hpp"
 #include "dem/material.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/pair_geometry.hpp"
+#include "dem/pair_kernels.hpp"
 #include "dem/particles.hpp"
 #include "dem/state.hpp"
+#include "dem/stiffest.hpp"
+#include "dem/thread_buffers.hpp"
+#include "dem/wall_contacts.hpp"
+#include "dem/wall_reach.hpp"
 #include "dem/walls.hpp"
 
 #include <cmath>
@@ -41,43 +53,14 @@ struct SystemConfig {
   bool simd = true;
 };
 
-namespace detail {
-struct ForceTorque {  ///< a per-thread accumulator entry
-  Vec3 f, t;
-};
-struct PairGeometry {  ///< per listed pair, fixed while the list lives
-  double R_star, m_star, I_r;
-  double cut2;  ///< (r_i + r_j)^2: the contact test's bound, one aligned record of four with the rest
-};
-struct Stiffest {  ///< the stiffest contact of a pass: max k_n/m* and where
-  double q = 0.0;
-  std::uint32_t i = 0, j = 0;  ///< particle indices (j unused for walls)
-  int wall = -1;               ///< wall index for a wall contact, -1 for a pair
-};
-}  // namespace detail
-
 struct StepStats {
   std::size_t pair_contacts = 0;
   std::size_t wall_contacts = 0;
 };
 
-/// How well the time step resolves the stiffest contact: omega_n dt = dt sqrt(k_n / m*), k_n
-/// the tangent normal stiffness (eq. 8) at the contact's overlap, m* its effective mass (the
-/// particle's mass for a wall). The Rayleigh step bounds wave propagation, not this: a small
-/// particle squeezed by a large one or pressed on a wall can exceed the explicit limit of its
-/// tangential-rotational mode (about 0.65 for a loaded sphere with the paper's law, 0.83
-/// without rolling resistance; tests/dem/test_resolution.cpp, doc/dem.md) and spin up.
-struct ContactResolution {
-  double omega_dt = 0.0;  ///< the largest omega_n dt seen so far
-  double time = 0.0;      ///< when it was seen [s]
-  std::int64_t id_a = -1;
-  std::int64_t id_b = -1;  ///< the other particle's id, -1 for a wall contact
-  int wall = -1;           ///< the wall's index for a wall contact, else -1
-};
-
 class System {
  public:
-  static constexpr int kWallSlots = 4;  ///< simultaneous wall contacts tracked per particle
+  static constexpr int kWallSlots = detail::kWallSlots;  ///< simultaneous wall contacts tracked per particle
 
   explicit System(SystemConfig config);
 
@@ -111,14 +94,14 @@ class System {
   [[nodiscard]] const Particles& particles() const { return p_; }
   Particles& particles_mutable() {
     nlist_.forget_outer();  // (the caller may reorder or replace particles)
-    forces_valid_ = false;
-    walls_dirty_ = true;
-    pair_geom_dirty_ = true;
+    stale_.forces = true;
+    stale_.wall_reach = true;
+    stale_.pair_geometry = true;
     return p_;
   }
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
   [[nodiscard]] Wall& wall(int k) {
-    walls_dirty_ = true;
+    stale_.wall_reach = true;
     return walls_[static_cast<std::size_t>(k)];
   }
   [[nodiscard]] const std::vector<Material>& materials() const { return materials_; }
@@ -189,15 +172,32 @@ class System {
   /// Forces and torques of the current state; with kick, also the closing half kick
   /// v += dt/2 a (fused into the per-particle reduction pass); with drift (needs kick), also
   /// the next step's opening half kick and drift. Returns whether that drift moved a particle
-  /// far enough that the list must be rebuilt (always false without drift).
+  /// far enough that the list must be rebuilt (always false without drift). (dem/force_pass.cpp)
   bool compute_forces(bool kick, bool drift = false);
   /// The opening half kick and drift of a step as its own pass; returns whether the list must
   /// be rebuilt before the forces.
   bool kick_drift();
-  /// Which particles each wall can touch before the next neighbour rebuild (see system.cpp).
-  void update_wall_candidates();
+  // The parts of compute_forces (dem/force_pass.cpp).
+  void prepare_pass(int nthreads);
+  [[nodiscard]] detail::PairRows pair_inputs();
+  [[nodiscard]] detail::WallInputs wall_inputs();
+  std::size_t run_kernels(detail::PairKernel kernel, const detail::PairRows& rows, int nthreads,
+                          detail::ForceSchedule::Claimer& claimer);
+  int pass_chunk(std::size_t ck, int nthreads, detail::WallContacts& wall_pass, const detail::Drift& drift_one,
+                 bool kick, bool drift);
+  /// The histories of the old list carried onto the new one (detail::transfer_history).
   void transfer_history(const std::vector<std::uint32_t>& old_i, const std::vector<std::uint32_t>& old_j,
                         const std::vector<ContactState>& old_state, const std::vector<std::size_t>* inverse);
+
+  /// What must be recomputed before the next force pass (true: stale).
+  struct Stale {
+    bool setup = true;          ///< pair constants, thread buffers, walls' poses (prepare())
+    bool forces = true;         ///< the particles' forces are not those of their state
+    bool neighbours = true;     ///< the list must be rebuilt before the next pass
+    bool wall_reach = true;     ///< which particles each wall can touch (detail::WallReach)
+    bool pair_geometry = true;  ///< the listed pairs' geometry (detail::PairGeometry)
+    bool work_split = true;     ///< the rows' split among threads and the pass's chunks
+  };
 
   SystemConfig cfg_;
   Particles p_;
@@ -206,56 +206,22 @@ class System {
   std::vector<PairConstants> pair_constants_;  // [n_mat * n_mat]
   std::vector<Wall> walls_;
   NeighbourList nlist_;
-  std::vector<ContactState> pair_state_;  // parallel to the neighbour list
-  std::vector<std::uint8_t> pair_touch_;  // parallel: 1 while the pair's history may be non-zero
-  using PairGeometry = detail::PairGeometry;
-  std::vector<PairGeometry> pair_geom_;  // parallel to the neighbour list
-  bool pair_geom_dirty_ = true;
-  bool row_split_dirty_ = true;
-  void update_pair_geometry();
-  /// After a rebuild that kept the particle order: histories, touch flags and geometry carried
-  /// row by row from the old list (see system.cpp).
-  void merge_rows(const std::vector<std::uint32_t>& old_off, const std::vector<std::uint32_t>& old_j,
-                  const std::vector<ContactState>& old_state, const std::vector<PairGeometry>& old_geo);
-  struct WallSlot {
-    std::int32_t wall = -1;
-    ContactState state;
-  };
+  std::vector<ContactState> pair_state_;         // parallel to the neighbour list
+  std::vector<std::uint8_t> pair_touch_;         // parallel: 1 while the pair's history may be non-zero
+  std::vector<detail::PairGeometry> pair_geom_;  // parallel to the neighbour list
+  using WallSlot = detail::WallSlot;
   std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
-  using ForceTorque = detail::ForceTorque;
-  std::vector<std::vector<ForceTorque>> thread_ft_;  // per-thread force + torque buffers
-  std::vector<ForceTorque*> thread_bufs_;            // their data, for the pass
-  // The buffers are all zero (the pass zeroes what it sums) for this many threads; 0: unknown
-  // (new, resized, or a pass did not complete), so they are cleared before the kernels.
-  int thread_ft_zero_ = 0;
-  std::vector<std::size_t> row_split_;   // thread t owns rows [row_split_[t], row_split_[t+1])
-  std::vector<std::uint64_t> row_work_;  // prefix of the rows' estimated work (update_row_split)
-  void update_row_split(int nthreads);
-  std::vector<std::size_t> row_reach_;  // thread t's buffer is written only in [row_split_[t], row_reach_[t])
-  // The per-particle pass runs in chunks of pass_chunk_ particles, each taken by whichever
-  // thread claims it first once the kernels of the threads whose buffers it reads are done
-  // (chunk_need_: bit t = thread t writes into it): no barrier between kernel and pass.
-  std::size_t pass_chunk_ = 0;
-  std::vector<std::uint64_t> chunk_need_;
-  std::vector<std::uint32_t> chunk_claim_;  // per chunk: claimed this pass (std::atomic_ref)
-  std::vector<std::uint64_t> kernel_done_;  // [8 t]: the pass number thread t's kernel finished (atomic_ref)
-  std::uint64_t pass_number_ = 0;
-  void update_pass_chunks(int nthreads);
-  std::vector<std::uint32_t> wall_mask_;        // per particle: bit w = test wall w (w < 32)
-  std::uint32_t wall_always_ = 0;               // walls tested against every particle
-  std::vector<std::uint32_t> wall_candidates_;  // particles with a non-zero wall_mask_, ascending
-  bool walls_dirty_ = true;
+  detail::WallReach wall_reach_;
+  detail::ThreadBuffers buffers_;
+  detail::ForceSchedule schedule_;
+  detail::StiffestContacts stiffest_;
+  Stale stale_;
   double time_ = 0.0;
   double dt_ = 0.0;
   std::int64_t step_ = 0;
   std::int64_t next_id_ = 0;
-  bool prepared_ = false;
-  bool forces_valid_ = false;
-  bool force_rebuild_ = true;
   StepStats stats_;
   ContactResolution resolution_;
-  std::vector<detail::Stiffest> thread_stiff_;  // per thread: [2t] its stiffest pair, [2t+1] wall contact
-  double min_diameter_ = 0.0;
 };
 
 }  // namespace fl::dem
