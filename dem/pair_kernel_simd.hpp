@@ -1,5 +1,5 @@
 // flowlayer DEM — the pair kernel with four contacts per instruction (AVX2), internal to
-// System. It evaluates the same contact law as the scalar kernel in system.cpp (contact.hpp's
+// System. It evaluates the same contact law as the scalar kernel in pair_kernels.cpp (contact.hpp's
 // hertz_mindlin with the options fixed at compile time) with the same IEEE operations in the
 // same order, lane by lane: no FMA, no reciprocal approximations, both sides of each branch
 // computed and the taken one selected. The forces are added in the list's order, so a run
