@@ -1,4 +1,4 @@
-// Contact resolution (dem/system.hpp, ContactResolution): the omega_n dt the system reports
+// Contact resolution (dem/stiffest.hpp, ContactResolution): the omega_n dt the system reports
 // for a loaded contact equals the Hertz value computed here from the load, and the explicit
 // stability limit it is compared with (System::resolution_limit) is real — a sphere pressed on
 // a wall stays at rest below it and spins up above it.
