@@ -28,6 +28,14 @@ struct SetupMeta {
   std::string setup_text;        ///< the full setup description (TOML) the run was made from, if any
 };
 
+/// The walls of a setup at one instant as a triangulated surface (for viewers: the run file's
+/// XDMF draws it beside the particles). Vertices in metres; each triangle names its wall by index.
+struct WallMesh {
+  RowMatX3 vertices;                                                          ///< [V,3] [m]
+  Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor> triangles;  ///< [T,3] vertex rows
+  std::vector<std::int32_t> wall;                                             ///< [T] the wall of each triangle
+};
+
 struct Frame {
   double time = 0.0;                         ///< [s]
   std::int64_t step = -1;                    ///< integration step, -1 when unknown
@@ -39,6 +47,7 @@ struct Frame {
   Eigen::VectorXd mass;                      ///< [kg]; readers fill it from diameter and density when absent
   std::vector<std::int32_t> material;        ///< material / type index; may be empty
   SetupMeta setup;
+  std::optional<WallMesh> walls;  ///< the walls at `time`, when the source knows them
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
   /// Resize every per-particle field to n (contents unspecified).

@@ -18,6 +18,7 @@ add_library(flowlayer_sim
   incline_run.cpp
   checkpoint.cpp
   snapshot.cpp
+  wall_mesh.cpp
   run_meta.cpp
   progress.cpp
 )

@@ -1,5 +1,7 @@
 #include "sim/snapshot.hpp"
 
+#include "sim/wall_mesh.hpp"
+
 #include <fmt/core.h>
 
 namespace fl::sim {
@@ -36,6 +38,7 @@ analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setu
     f.mass[k] = p.mass[i];
     f.material[i] = p.material[i];
   }
+  if (!sys.walls().empty()) f.walls = wall_mesh(sys.walls(), f.time);
   return f;
 }
 

@@ -9,7 +9,8 @@
 
 namespace fl::sim {
 
-/// Copy the system's particles into a Frame (time, step, ids, x, v, omega, d, m, material).
+/// Copy the system's particles into a Frame (time, step, ids, x, v, omega, d, m, material) with
+/// the walls at the frame's time (wall_mesh).
 analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup);
 
 /// The summary line on how well the time step resolved the stiffest contact of the run

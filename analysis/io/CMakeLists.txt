@@ -8,6 +8,7 @@ add_library(flowlayer_io
   detail/text.cpp
   detail/csv.cpp
   detail/hdf5.cpp
+  detail/xdmf.cpp
 )
 target_include_directories(flowlayer_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(flowlayer_io PRIVATE ${HDF5_DEFINITIONS} H5_USE_110_API)

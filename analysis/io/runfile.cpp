@@ -2,6 +2,7 @@
 
 #include "analysis/io/detail/hdf5.hpp"
 #include "analysis/io/detail/text.hpp"
+#include "analysis/io/detail/xdmf.hpp"
 #include "analysis/io/error.hpp"
 
 #include <algorithm>
@@ -25,13 +26,7 @@ constexpr const char* kPartialId = "partial_id";
 constexpr int kVersion = 1;
 constexpr hsize_t kChunkRows = 32768;
 
-struct FrameInfo {
-  double time = 0.0;
-  std::int64_t step = -1;
-  hsize_t n = 0;
-  bool omega = false;
-  bool material = false;
-};
+using FrameInfo = detail::FrameRecord;
 
 std::string frame_name(long i) {
   char b[32];
@@ -109,6 +104,24 @@ void write_array(hid_t group, const std::string& gpath, const char* name, hid_t 
   if (!d.valid() || H5Dwrite(d.get(), mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     write_fail(file, "cannot write dataset '" + gpath + "/" + name + "'");
   }
+}
+
+/// GPATH/walls: vertices [V,3] f64, triangles [T,3] int32, wall [T] int32 (checked first).
+void write_walls(hid_t frame, const std::string& gpath, const analysis::WallMesh& w, int level,
+                 const std::string& file) {
+  const auto nv = static_cast<hsize_t>(w.vertices.rows()), nt = static_cast<hsize_t>(w.triangles.rows());
+  if (nv == 0 || nt == 0 || w.wall.size() != nt)
+    throw std::invalid_argument(file + ": " + gpath +
+                                "/walls: a wall mesh needs vertices, triangles and one wall "
+                                "index per triangle");
+  if (w.triangles.minCoeff() < 0 || static_cast<hsize_t>(w.triangles.maxCoeff()) >= nv)
+    throw std::invalid_argument(file + ": " + gpath + "/walls: a triangle names a vertex that does not exist");
+  const std::string wpath = gpath + "/walls";
+  H5Id g(H5Gcreate2(frame, "walls", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) write_fail(file, "cannot create group '" + wpath + "'");
+  write_array(g.get(), wpath, "vertices", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, w.vertices.data(), nv, 3, level, file);
+  write_array(g.get(), wpath, "triangles", H5T_STD_I32LE, H5T_NATIVE_INT32, w.triangles.data(), nt, 3, level, file);
+  write_array(g.get(), wpath, "wall", H5T_STD_I32LE, H5T_NATIVE_INT32, w.wall.data(), nt, 1, level, file);
 }
 
 // ---------------------------------------------------------------- reading helpers
@@ -219,6 +232,41 @@ void read_dataset(const H5Id& d, hid_t mtype, void* buf, const std::string& fiel
   }
 }
 
+/// The optional walls/ subgroup of a frame: its vertex and triangle counts (checked shapes).
+void read_wall_dims(hid_t frame, const std::string& gpath, const std::string& file, FrameInfo& info) {
+  const htri_t ex = H5Lexists(frame, "walls", H5P_DEFAULT);
+  if (ex <= 0) return;
+  const std::string wpath = gpath + "/walls";
+  H5Id w(H5Gopen2(frame, "walls", H5P_DEFAULT), H5Gclose);
+  if (!w.valid()) throw InputError(file, 0, wpath, "is not a readable group: " + detail::hdf5_error_text());
+  H5Id v, t, k;
+  open_dataset(w.get(), wpath, "vertices", 3, info.wall_vertices, true, file, v);
+  open_dataset(w.get(), wpath, "triangles", 3, info.wall_triangles, true, file, t);
+  open_dataset(w.get(), wpath, "wall", 1, info.wall_triangles, true, file, k);
+}
+
+void read_walls(hid_t frame, const std::string& gpath, const std::string& file, const FrameInfo& info,
+                analysis::Frame& f) {
+  f.walls.reset();
+  if (info.wall_triangles == 0) return;
+  const std::string wpath = gpath + "/walls";
+  H5Id w(H5Gopen2(frame, "walls", H5P_DEFAULT), H5Gclose);
+  hsize_t nv = info.wall_vertices, nt = info.wall_triangles;
+  H5Id v, t, k;
+  open_dataset(w.get(), wpath, "vertices", 3, nv, true, file, v);
+  open_dataset(w.get(), wpath, "triangles", 3, nt, true, file, t);
+  open_dataset(w.get(), wpath, "wall", 1, nt, true, file, k);
+  analysis::WallMesh& m = f.walls.emplace();
+  m.vertices.resize(static_cast<Eigen::Index>(nv), 3);
+  m.triangles.resize(static_cast<Eigen::Index>(nt), 3);
+  m.wall.resize(nt);
+  read_dataset(v, H5T_NATIVE_DOUBLE, m.vertices.data(), wpath + "/vertices", file);
+  read_dataset(t, H5T_NATIVE_INT32, m.triangles.data(), wpath + "/triangles", file);
+  read_dataset(k, H5T_NATIVE_INT32, m.wall.data(), wpath + "/wall", file);
+  if (m.triangles.minCoeff() < 0 || static_cast<hsize_t>(m.triangles.maxCoeff()) >= nv)
+    throw InputError(file, 0, wpath + "/triangles", "names a vertex that does not exist");
+}
+
 /// Check frame `index` of /frames and, when `out` is given, read it. Returns its description.
 FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis::Frame* out) {
   const std::string name = frame_name(index);
@@ -245,6 +293,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   info.omega = open_dataset(g.get(), gpath, "angular_velocity", 3, n, false, file, d_omega);
   info.material = open_dataset(g.get(), gpath, "material", 1, n, false, file, d_mat);
   info.n = n;
+  read_wall_dims(g.get(), gpath, file, info);
   if (out == nullptr) return info;
 
   analysis::Frame& f = *out;
@@ -261,6 +310,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   } else {
     f.material.clear();
   }
+  read_walls(g.get(), gpath, file, info, f);
   f.time = info.time;
   f.step = info.step;
   return info;
@@ -341,72 +391,6 @@ analysis::SetupMeta read_setup(hid_t file_id, const std::string& file) {
     s.setup_text = read_string_value(d.get(), false, "/setup/setup_toml", file);
   }
   return s;
-}
-
-// ---------------------------------------------------------------- XDMF sidecar
-
-std::string xml_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        r += "&amp;";
-        break;
-      case '<':
-        r += "&lt;";
-        break;
-      case '>':
-        r += "&gt;";
-        break;
-      case '"':
-        r += "&quot;";
-        break;
-      default:
-        r += c;
-    }
-  }
-  return r;
-}
-
-void write_xdmf(const fs::path& target, const std::string& h5_name, const std::vector<FrameInfo>& frames) {
-  std::string x;
-  x += "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
-  x += "    <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  const std::string h5 = xml_escape(h5_name);
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const FrameInfo& f = frames[i];
-    const std::string name = frame_name(static_cast<long>(i));
-    const std::string n = std::to_string(f.n);
-    const auto item = [&](const char* ds, const char* dims, const char* type, int precision) {
-      return std::string("          <DataItem Dimensions=\"") + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
-             std::to_string(precision) + "\" Format=\"HDF\">" + h5 + ":/frames/" + name + "/" + ds + "</DataItem>\n";
-    };
-    const std::string n3 = n + " 3";
-    const auto attribute = [&](const char* ds, bool vector, const char* type, int precision) {
-      return std::string("        <Attribute Name=\"") + ds + "\" AttributeType=\"" + (vector ? "Vector" : "Scalar") +
-             "\" Center=\"Node\">\n" + item(ds, vector ? n3.c_str() : n.c_str(), type, precision) +
-             "        </Attribute>\n";
-    };
-    x += "      <Grid Name=\"" + name + "\" GridType=\"Uniform\">\n";
-    x += "        <Time Value=\"";
-    detail::append_number(x, f.time);
-    x += "\"/>\n";
-    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"" + n + "\"/>\n";
-    x += "        <Geometry GeometryType=\"XYZ\">\n" + item("position", n3.c_str(), "Float", 8) +
-         "        </Geometry>\n";
-    x += attribute("id", false, "Int", 8);
-    x += attribute("diameter", false, "Float", 8);
-    x += attribute("mass", false, "Float", 8);
-    x += attribute("velocity", true, "Float", 8);
-    if (f.omega) x += attribute("angular_velocity", true, "Float", 8);
-    if (f.material) x += attribute("material", false, "Int", 4);
-    x += "      </Grid>\n";
-  }
-  x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  std::ofstream out(target, std::ios::binary | std::ios::trunc);
-  out << x;
-  out.close();
-  if (!out) throw std::runtime_error(target.string() + ": cannot write the XDMF sidecar");
 }
 
 // ---------------------------------------------------------------- reader
@@ -578,6 +562,7 @@ void RunFileWriter::append(const analysis::Frame& frame) {
       write_array(g.get(), gpath, "material", H5T_STD_I32LE, H5T_NATIVE_INT32, frame.material.data(), nn, 1, level,
                   m.file);
     }
+    if (frame.walls) write_walls(g.get(), gpath, *frame.walls, level, m.file);
     g.reset();
     if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush after " + gpath);
   } catch (...) {
@@ -586,8 +571,13 @@ void RunFileWriter::append(const analysis::Frame& frame) {
     H5Eclear2(H5E_DEFAULT);
     throw;
   }
-  m.records.push_back(FrameInfo{frame.time, frame.step, static_cast<hsize_t>(n), frame.angular_velocity.has_value(),
-                                !frame.material.empty()});
+  FrameInfo info{frame.time, frame.step, static_cast<hsize_t>(n), frame.angular_velocity.has_value(),
+                 !frame.material.empty()};
+  if (frame.walls) {
+    info.wall_vertices = static_cast<hsize_t>(frame.walls->vertices.rows());
+    info.wall_triangles = static_cast<hsize_t>(frame.walls->triangles.rows());
+  }
+  m.records.push_back(info);
 }
 
 void RunFileWriter::close() {
@@ -601,7 +591,7 @@ void RunFileWriter::close() {
   if (!m.file_id.reset()) write_fail(m.file, "cannot close");
   const fs::path xdmf = xdmf_sidecar_path(m.path);
   const fs::path xdmf_partial = with_suffix(xdmf, ".partial");
-  write_xdmf(xdmf_partial, m.path.filename().string(), m.records);
+  detail::write_xdmf(xdmf_partial, m.path.filename().string(), m.records);
   std::error_code ec;
   fs::rename(m.partial, m.path, ec);
   if (ec) throw std::runtime_error(m.file + ": cannot rename onto " + m.path.string() + ": " + ec.message());

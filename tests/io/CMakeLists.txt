@@ -7,6 +7,7 @@ flowlayer_add_gtest(NAME test_io PREFIX "io." DISCOVERY_TIMEOUT 60
     test_reader.cpp
     test_state_file.cpp
     test_corrupt_hdf5.cpp
+    test_xdmf.cpp
   LIBS flowlayer_io ${HDF5_C_LIBRARIES} ZLIB::ZLIB GTest::gtest)
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_io PRIVATE FLOWLAYER_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
