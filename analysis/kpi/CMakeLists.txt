@@ -16,6 +16,8 @@ add_library(flowlayer_kpi
   fit.cpp
   csv_table.cpp
   plot.cpp
+  plot_layer.cpp
+  plot_style.cpp
   heap.cpp
   compare.cpp
   drum_run.cpp

@@ -3,6 +3,8 @@
 
 #include "analysis/io/error.hpp"
 #include "analysis/kpi/csv_table.hpp"
+#include "analysis/kpi/fit.hpp"
+#include "analysis/kpi/plot_text.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -48,43 +50,29 @@ std::string gp_string(const std::string& s) {
   return out + "'";
 }
 
-std::string script_head(ImageFormat format, int width, int height) {
-  const char* ext = format == ImageFormat::Svg ? "svg" : "png";
-  std::string s = "# Self-contained: the data are in the datablocks below. Edit freely and re-run with\n";
-  s += fmt::format("#   gnuplot THIS_FILE            (writes the {} named in 'outfile' below)\n",
-                   format == ImageFormat::Svg ? "SVG" : "PNG");
-  s += fmt::format("#   gnuplot -e \"outfile='x.{}'\" THIS_FILE\n", ext);
-  s += fmt::format("if (!exists(\"outfile\")) outfile = 'plot.{}'\n", ext);
-  if (format == ImageFormat::Svg) {
-    s += fmt::format("set terminal svg size {},{} dynamic enhanced font 'Sans,11' background rgb 'white'\n", width,
-                     height);
-  } else {
-    s += fmt::format(
-        "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {{\n"
-        "  set terminal pngcairo size {0},{1} enhanced font 'Sans,11'\n"
-        "}} else {{\n"
-        "  set terminal png size {0},{1}\n"
-        "}}\n",
-        width, height);
-  }
-  s += "set output outfile\n";
-  s += "set datafile missing 'NaN'\n";
-  s += "set grid\n";
-  return s;
-}
-
 namespace {
 
 constexpr const char* kPackage = "gnuplot-nox";
+
+}  // namespace
+
+namespace detail {
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("NaN"); }
 
 std::string preamble(const std::string& verb, const fs::path& csv, const PlotOptions& o, const std::string& title) {
   std::string s = fmt::format("# flowlayer plot {}: generated from {}\n", verb, gp_string(csv.string()));
-  s += script_head(ImageFormat::Png, o.width, o.height);
+  s += script_head(o.format.value_or(ImageFormat::Png), o.width, o.height);
   s += fmt::format("set title {} noenhanced\n", gp_string(o.title.empty() ? title : o.title));
   return s;
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::num;
+using detail::preamble;
 
 /// Resolve a program name on PATH.
 std::optional<fs::path> on_path(const std::string& name) {
@@ -123,7 +111,7 @@ struct WorkNames {
 WorkNames work_names(const fs::path& image) {
   static std::atomic<unsigned> counter{0};
   const std::string stem = fmt::format(".flowlayer-plot-{}-{}", static_cast<long>(::getpid()), counter.fetch_add(1));
-  const std::string ext = image.extension() == ".svg" ? ".svg" : ".png";
+  const std::string ext = std::string(".") + format_name(format_of_extension(image).value_or(ImageFormat::Png));
   return {stem + ext + ".partial", stem + ".gp.partial", stem + ".log"};
 }
 
@@ -196,12 +184,6 @@ PlotFiles render_script(const std::string& script, const fs::path& png) {
   return f;
 }
 
-namespace {
-
-bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
-
-}  // namespace
-
 std::optional<fs::path> find_gnuplot() {
   if (const char* e = std::getenv("FLOWLAYER_GNUPLOT"); e != nullptr && *e != '\0') {
     if (::access(e, X_OK) == 0) return fs::path(e);
@@ -212,101 +194,38 @@ std::optional<fs::path> find_gnuplot() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// layer (Fig. 13)
+// quiver (Fig. 12)
 
-std::string layer_script(const fs::path& csv, const PlotOptions& o) {
-  const CsvTable t = read_csv_table(csv);
-  const std::size_t ct = t.column("time"), c0 = t.column("vmin"), c1 = t.column("vmax"), ch = t.column("h"),
-                    ci = t.column("I"), cr = t.column("regime");
-  struct Series {
-    double vmin, vmax;
-    std::vector<std::array<double, 3>> rows;  // t, h, I
-  };
-  std::vector<Series> series;
-  std::map<std::pair<std::string, std::string>, std::size_t> index;
-  double imin = INFINITY, imax = -INFINITY;
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const double time = t.number(r, ct), vmin = t.number(r, c0), vmax = t.number(r, c1);
-    const std::string& regime = t.rows[r][cr];
-    std::optional<double> h = t.optional_number(r, ch), in = t.optional_number(r, ci);
-    if (regime != "undefined" && (!h || !in)) {
-      throw InputError(t.path, t.row_line[r], !h ? "h" : "I", "is empty but the regime is '" + regime + "'");
-    }
-    if (h && *h < 0.0) throw InputError(t.path, t.row_line[r], "h", "must be >= 0", t.rows[r][ch]);
-    if (in && !(*in > 0.0) && regime != "undefined") {
-      throw InputError(t.path, t.row_line[r], "I", "must be > 0 (log scale)", t.rows[r][ci]);
-    }
-    if (!o.intervals.empty()) {
-      const bool wanted = std::any_of(o.intervals.begin(), o.intervals.end(),
-                                      [&](const auto& iv) { return same(iv.first, vmin) && same(iv.second, vmax); });
-      if (!wanted) continue;
-    }
-    const auto key = std::make_pair(t.rows[r][c0], t.rows[r][c1]);
-    auto it = index.find(key);
-    if (it == index.end()) {
-      it = index.emplace(key, series.size()).first;
-      series.push_back(Series{vmin, vmax, {}});
-    }
-    const double iv = in && *in > 0.0 ? *in : NAN;
-    if (std::isfinite(iv)) {
-      imin = std::min(imin, iv);
-      imax = std::max(imax, iv);
-    }
-    series[it->second].rows.push_back({time, h ? *h : NAN, iv});
+namespace {
+
+/// The reference speed: 1, 2 or 5 x 10^k, the largest not above v (v > 0).
+double round_speed(double v) {
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (const double m : {5.0, 2.0, 1.0})
+    if (m * p <= v) return m * p;
+  return p;
+}
+
+/// The drum's outline, the frame's time and the reference arrow (from x0, z0 [mm], along +x).
+std::string quiver_decorations(const PlotOptions& o, double scale, double vmax, double x0, double z0) {
+  std::string s;
+  if (o.drum_radius) {
+    s += fmt::format("set object 20 circle at first {},{} size first {} fs empty border lc rgb 'black' lw 1.5 front\n",
+                     num(o.drum_center_x * 1e3), num(o.drum_center_z * 1e3), num(*o.drum_radius * 1e3));
   }
-  if (series.empty()) {
-    throw InputError(t.path, 0, o.intervals.empty() ? "" : "--intervals",
-                     o.intervals.empty() ? "no data rows" : "none of the requested intervals is in the file");
+  if (o.time) s += fmt::format("set label 11 't = {} s' at graph 0.98, graph 0.96 right front\n", num(*o.time));
+  const double vref = o.reference_speed ? *o.reference_speed : (vmax > 0.0 ? round_speed(vmax) : 0.0);
+  if (vref > 0.0 && scale > 0.0) {
+    const double len = vref * scale * 1e3;
+    s += fmt::format("set arrow 10 from {0},{1} to {2},{1} head size 0.6,20 filled lw 1.5 lc rgb 'black' front\n",
+                     num(x0), num(z0), num(x0 + len));
+    s += fmt::format("set label 10 '{} m/s' at {},{} left offset character 1,0 front\n", num(vref), num(x0 + len),
+                     num(z0));
   }
-  std::sort(series.begin(), series.end(),
-            [](const Series& a, const Series& b) { return a.vmin != b.vmin ? a.vmin < b.vmin : a.vmax < b.vmax; });
-  const double lo = std::min(o.quasi_static_below / 10.0, std::isfinite(imin) ? imin / 2.0 : INFINITY);
-  const double hi = std::max(o.gaseous_above * 10.0, std::isfinite(imax) ? imax * 2.0 : -INFINITY);
-  std::string s = preamble("layer", csv, o, "Flowing layer: h(t) and I(t) per normalised-velocity interval");
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    auto& rows = series[k].rows;
-    std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
-    s += fmt::format("# interval {}-{}: t [s], h [m], I [-]\n$d{} << EOD\n", num(series[k].vmin), num(series[k].vmax),
-                     k);
-    for (const auto& row : rows) s += fmt::format("{} {} {}\n", num(row[0]), num(row[1]), num(row[2]));
-    s += "EOD\n";
-  }
-  const auto plot_cmd = [&](const std::string& using_expr) {
-    std::string p = "plot ";
-    for (std::size_t k = 0; k < series.size(); ++k) {
-      p += fmt::format("{}$d{} using {} with linespoints pt 7 ps 0.5 lw 1.5 title '{}-{}'", k ? ", \\\n     " : "", k,
-                       using_expr, num(series[k].vmin), num(series[k].vmax));
-    }
-    return p + "\n";
-  };
-  s += "set multiplot layout 2,1\n";
-  s += "set key outside right top title 'v/v_{max}'\n";
-  s += "set xlabel 't [s]'\nset ylabel 'h [mm]'\nset yrange [0:*]\n";
-  s += plot_cmd("1:($2*1e3)");
-  s += "unset title\n";
-  s += fmt::format("set logscale y\nset yrange [{}:{}]\nset ylabel 'I [-]'\nset format y '10^{{%L}}'\n", num(lo),
-                   num(hi));
-  s += fmt::format(
-      "set object 1 rect from graph 0, first {0} to graph 1, first {1} fc rgb '#e6f2e6' fs solid 1.0 "
-      "noborder behind\n",
-      num(o.quasi_static_below), num(o.gaseous_above));
-  s +=
-      fmt::format("set arrow 1 from graph 0, first {0} to graph 1, first {0} nohead dt 2 lw 1.5 lc rgb 'black' front\n",
-                  num(o.quasi_static_below));
-  s +=
-      fmt::format("set arrow 2 from graph 0, first {0} to graph 1, first {0} nohead dt 2 lw 1.5 lc rgb 'black' front\n",
-                  num(o.gaseous_above));
-  s += fmt::format("set label 1 'gaseous' at graph 0.01, first {} left front\n", num(o.gaseous_above * 2.0));
-  s += fmt::format("set label 2 'dense' at graph 0.01, first {} left front\n",
-                   num(std::sqrt(o.quasi_static_below * o.gaseous_above)));
-  s += fmt::format("set label 3 'quasi-static' at graph 0.01, first {} left front\n", num(o.quasi_static_below / 2.0));
-  s += plot_cmd("1:3");
-  s += "unset multiplot\n";
   return s;
 }
 
-// ---------------------------------------------------------------------------------------------
-// quiver (Fig. 12)
+}  // namespace
 
 std::string quiver_script(const fs::path& csv, const PlotOptions& o) {
   const CsvTable t = read_csv_table(csv);
@@ -339,7 +258,15 @@ std::string quiver_script(const fs::path& csv, const PlotOptions& o) {
     }
   }
   if (still.empty() && flow.empty()) throw InputError(t.path, 0, "", "no data rows");
-  const double extent = std::max(xmax - xmin, zmax - zmin);
+  if (o.drum_radius) {
+    const double ax = o.drum_center_x, az = o.drum_center_z, r = *o.drum_radius;
+    if (!(r > 0.0)) throw InputError("command line", 0, "--drum-radius", "must be > 0", num(r));
+    xmin = std::min(xmin, ax - r);
+    xmax = std::max(xmax, ax + r);
+    zmin = std::min(zmin, az - r);
+    zmax = std::max(zmax, az + r);
+  }
+  const double extent = std::max({xmax - xmin, zmax - zmin, 1e-9});
   const double scale = o.arrow_scale ? *o.arrow_scale : (vmax > 0.0 ? 0.06 * extent / vmax : 0.0);
   std::string s =
       preamble("quiver", csv, o,
@@ -355,8 +282,14 @@ std::string quiver_script(const fs::path& csv, const PlotOptions& o) {
   }
   s += "EOD\n";
   s += fmt::format("set size ratio -1\nset xlabel {} noenhanced\nset ylabel 'z [mm]'\n", gp_string(a + " [mm]"));
-  s += "set palette defined (0 '#3b4cc0', 0.5 '#dddddd', 1 '#b40426')\nset cbrange [0:1]\nset cblabel 'v/v_{max}'\n";
+  // A fixed view (autoscaling ignores the outline and the arrows): the data and the drum, with room
+  // below for the reference arrow.
+  s += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", num((xmin - 0.05 * extent) * 1e3),
+                   num((xmax + 0.05 * extent) * 1e3), num((zmin - 0.14 * extent) * 1e3),
+                   num((zmax + 0.05 * extent) * 1e3));
+  s += "set cbrange [0:1]\nset cblabel 'v/v_{max}'\n";
   s += "set key top left\n";
+  s += quiver_decorations(o, scale, vmax, xmin * 1e3, (zmin - 0.08 * extent) * 1e3);
   std::string plot = "plot $still using 1:2 with points pt 7 ps 0.35 lc rgb 'black' title 'not flowing'";
   if (!flow.empty()) {
     plot += ", \\\n     $flow using 1:2:3:4:5 with vectors head size 0.6,20 filled lc palette lw 1.2 title 'flowing'";
@@ -367,6 +300,30 @@ std::string quiver_script(const fs::path& csv, const PlotOptions& o) {
 
 // ---------------------------------------------------------------------------------------------
 // surface (profile of `flowlayer kpi drum --profile-out`)
+
+namespace {
+
+struct SurfaceAngle {
+  double angle_deg = NAN, slope = NAN, intercept_mm = NAN;
+};
+
+/// The straight line through the averaged interface (x, z rows in m) and its angle, positive when
+/// the surface descends toward +x: the `line [deg]` of `kpi drum` (doc/kpi.md).
+SurfaceAngle surface_angle(const std::vector<std::array<double, 5>>& rows) {
+  std::vector<double> x, z;
+  for (const auto& q : rows) {
+    x.push_back(q[0] * 1e3);
+    z.push_back(q[1] * 1e3);
+  }
+  try {
+    const LineFit f = fit_line(x, z);
+    return {-std::atan(f.slope) * 180.0 / M_PI, f.slope, f.intercept};
+  } catch (const std::invalid_argument&) {
+    return {};  // fewer than two columns: no angle
+  }
+}
+
+}  // namespace
 
 std::string surface_script(const fs::path& csv, const PlotOptions& o) {
   const CsvTable t = read_csv_table(csv);
@@ -396,14 +353,25 @@ std::string surface_script(const fs::path& csv, const PlotOptions& o) {
   s += "set size ratio -1\nset xlabel 'x [mm]'\nset ylabel 'z [mm]'\nset key top right\n";
   std::string plot = "plot ";
   bool first = true;
+  int k = 0;
   for (const auto& [run, rows] : runs) {
     const std::string tag = runs.size() > 1 ? fmt::format(" (run {})", run) : "";
+    plot += first ? "" : ", \\\n     ";
+    const SurfaceAngle line = surface_angle(rows);
+    if (std::isfinite(line.angle_deg)) {
+      s += fmt::format("set label {} 'angle of the line fit{}: {:.1f}°' at graph 0.02, graph {} left front\n", 30 + k,
+                       tag, line.angle_deg, num(0.05 + 0.05 * k));
+      plot +=
+          fmt::format("$r{} using 1:({}+({})*$1) with lines dt 4 lw 1.5 lc {} title 'line fit{}: {:.1f}°', \\\n     ",
+                      run, num(line.intercept_mm), num(line.slope), run + 1, tag, line.angle_deg);
+    }
+    ++k;
     plot += fmt::format(
         "{0}$r{1} using 1:($2-$3):($2+$3) with filledcurves fc rgb '#c6dbef' fs transparent solid 0.6 notitle, \\\n"
         "     $r{1} using 1:2 with lines lw 2 lc {2} title 'averaged interface{3}', \\\n"
         "     $r{1} using 1:4 with lines dt 2 lw 1.5 lc {2} title 'cubic fit{3}', \\\n"
         "     $r{1} using 1:5 with lines dt 3 lw 1.5 lc {2} title 'piecewise-linear fit{3}'",
-        first ? "" : ", \\\n     ", run, run + 1, tag);
+        "", run, run + 1, tag);
     first = false;
   }
   s += plot + "\n";
@@ -455,17 +423,24 @@ std::string heap_script(const fs::path& csv, const PlotOptions& o) {
   return s;
 }
 
+namespace {
+PlotOptions resolved(PlotOptions o, const fs::path& image) {
+  o.format = resolve_format(o.format, image);
+  return o;
+}
+}  // namespace
+
 PlotFiles plot_layer(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render_script(layer_script(csv, o), png);
+  return render_script(layer_script(csv, resolved(o, png)), png);
 }
 PlotFiles plot_quiver(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render_script(quiver_script(csv, o), png);
+  return render_script(quiver_script(csv, resolved(o, png)), png);
 }
 PlotFiles plot_surface(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render_script(surface_script(csv, o), png);
+  return render_script(surface_script(csv, resolved(o, png)), png);
 }
 PlotFiles plot_heap(const fs::path& csv, const fs::path& png, const PlotOptions& o) {
-  return render_script(heap_script(csv, o), png);
+  return render_script(heap_script(csv, resolved(o, png)), png);
 }
 
 }  // namespace fl::kpi

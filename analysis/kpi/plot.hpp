@@ -12,6 +12,8 @@
 // temporary names in the output's directory and renamed only when gnuplot succeeds. Forms and examples: doc/plots.md.
 #pragma once
 
+#include "analysis/kpi/plot_style.hpp"
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -23,12 +25,21 @@ namespace fl::kpi {
 /// The gnuplot executable: $FLOWLAYER_GNUPLOT when set, else `gnuplot` on PATH. nullopt if none.
 std::optional<std::filesystem::path> find_gnuplot();
 
+/// layer: one curve per interval, one heat map row per interval, or lines up to 8 intervals.
+enum class LayerStyle { Auto, Lines, Heatmap };
+
 struct PlotOptions {
   std::string title;                                      ///< empty: a default title
-  int width = 1000, height = 800;                         ///< [px]
+  int width = 1000, height = 800;                         ///< [px] (PDF: 100 px per inch)
+  std::optional<ImageFormat> format;                      ///< empty: by the output's extension, else PNG
   std::vector<std::pair<double, double>> intervals;       ///< layer: intervals to draw (empty: all)
   double quasi_static_below = 1e-3, gaseous_above = 0.3;  ///< layer: regime bands
+  LayerStyle layer_style = LayerStyle::Auto;              ///< layer: lines or heat map
   std::optional<double> arrow_scale;                      ///< quiver: [s] arrow length = v * scale; default auto
+  std::optional<double> reference_speed;                  ///< quiver: [m/s] reference arrow; default 1, 2, 5 x 10^k
+  std::optional<double> drum_radius;                      ///< quiver: [m] draw the drum's outline
+  double drum_center_x = 0.0, drum_center_z = 0.0;        ///< quiver: [m] the drum's axis in the view
+  std::optional<double> time;                             ///< quiver: [s] the frame's time, shown on the plot
 };
 
 struct PlotFiles {
@@ -36,20 +47,14 @@ struct PlotFiles {
   std::filesystem::path script;  ///< the image's path + ".gp"
 };
 
-enum class ImageFormat { Png, Svg };
-
-/// The head of a self-contained script: how to re-run it, `outfile` defaulting to plot.png or
-/// plot.svg, the terminal (pngcairo, else png; or svg) of the given size, `set output outfile`,
-/// NaN as missing data and the grid. The caller adds the title, the datablocks and the plots.
-std::string script_head(ImageFormat format, int width, int height);
-
 /// Write `script` (from script_head on) and run gnuplot on it in the image's directory, on names
 /// of flowlayer's own; the image and image.gp replace their old versions only when gnuplot
-/// succeeds. The image's extension (.png, .svg) must match the script's terminal. Throws as the
-/// plot_* functions do.
+/// succeeds. The script's terminal makes the image's format (script_head). Throws as the plot_*
+/// functions do.
 PlotFiles render_script(const std::string& script, const std::filesystem::path& image);
 
-/// Each reads and checks the CSV (fl::InputError with file, line, column, value), writes the
+/// Each writes the image in the format of o.format or the image's extension (resolve_format);
+/// each reads and checks the CSV (fl::InputError with file, line, column, value), writes the
 /// script and runs gnuplot. Throws std::runtime_error naming the Debian package when gnuplot is
 /// missing, and std::runtime_error with gnuplot's message when it fails.
 PlotFiles plot_layer(const std::filesystem::path& csv, const std::filesystem::path& png, const PlotOptions& o = {});

@@ -143,7 +143,6 @@ std::string contour_script(const CaseSurface& s, const std::string& xf, const st
   }
   out += axes(xf, yf, s.surface->bounds());
   out += fmt::format("set cblabel {} noenhanced\n", gp_string(s.kpi));
-  out += "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n";
   out += "set key outside bottom center horizontal noenhanced\nset grid front\n";
   out += "plot $grid using 1:2:3 with image notitle";
   if (shaded)

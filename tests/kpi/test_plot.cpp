@@ -5,13 +5,17 @@
 #include "analysis/io/error.hpp"
 
 #include <gtest/gtest.h>
+#include <boost/property_tree/ptree.hpp>
+#include <boost/property_tree/xml_parser.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -46,10 +50,25 @@ class Plot : public ::testing::Test {
     ss << in.rdbuf();
     return ss.str();
   }
-  static void expect_png(const fs::path& p) {
+  static void expect_png(const fs::path& p) { expect_image(p, ImageFormat::Png); }
+  /// A PNG by its 8-byte signature, a PDF by its header and trailer, an SVG by its XML root.
+  static void expect_image(const fs::path& p, ImageFormat f) {
     ASSERT_TRUE(fs::exists(p)) << p;
     EXPECT_GT(fs::file_size(p), 1000u);
-    EXPECT_EQ(slurp(p).substr(1, 3), "PNG");
+    const std::string bytes = slurp(p);
+    if (f == ImageFormat::Png) {
+      EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    }
+    if (f == ImageFormat::Pdf) {
+      EXPECT_EQ(bytes.substr(0, 5), "%PDF-");
+      EXPECT_NE(bytes.find("%%EOF", bytes.size() > 64 ? bytes.size() - 64 : 0), std::string::npos);
+    }
+    if (f == ImageFormat::Svg) {
+      boost::property_tree::ptree tree;
+      std::istringstream in(bytes);
+      EXPECT_NO_THROW(boost::property_tree::read_xml(in, tree)) << p;
+      EXPECT_TRUE(tree.get_child_optional("svg").has_value()) << "the XML root is <svg>";
+    }
     EXPECT_FALSE(fs::exists(p.string() + ".partial"));
     EXPECT_TRUE(fs::exists(p.string() + ".gp"));
   }
@@ -225,13 +244,17 @@ class HostilePlot : public Plot {
     }
     EXPECT_FALSE(fs::exists("PWNED_REL"));
   }
+  static ImageFormat format_of(int k) {
+    return k % 3 == 0 ? ImageFormat::Png : (k % 3 == 1 ? ImageFormat::Svg : ImageFormat::Pdf);
+  }
   fs::path hostile_out(int k) const {
     const fs::path d = dir / ("out'dir\n" + std::to_string(k));
     fs::create_directories(d);
-    return d / "plot 'x'\nsystem('touch PWNED_REL').png";
+    return d / (std::string("plot 'x'\nsystem('touch PWNED_REL').") + format_name(format_of(k)));
   }
 };
 
+// Every verb in every format (PNG, SVG, PDF), by the output's extension: the format is used.
 TEST_F(HostilePlot, NoVerbRunsCodeFromTitlesPathsColumnsOrRunNames) {
   if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
   std::string quiver = "id,x" + payload(3) + ",z,vx" + payload(3) + ",vz,v_norm,flowing\n";
@@ -263,7 +286,7 @@ TEST_F(HostilePlot, NoVerbRunsCodeFromTitlesPathsColumnsOrRunNames) {
       const fs::path in = write(name + "'in\nsystem('touch PWNED_REL').csv", csv);
       const fs::path out = hostile_out(k);
       const PlotFiles f = verb(in, out, o);
-      expect_png(out);
+      expect_image(out, format_of(k));
       EXPECT_EQ(f.png, out);
       const std::string gp = slurp(f.script);
       EXPECT_NE(gp.find(gp_string(o.title)), std::string::npos) << "the title is shown as given";
@@ -307,6 +330,158 @@ TEST_F(Plot, MissingGnuplotNamesTheDebianPackage) {
     ::unsetenv("FLOWLAYER_GNUPLOT");
   }
   EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// formats, the layer heat map, the quiver's outline and reference arrow, the surface's angle
+
+const std::string kSurfaceCsv = [] {
+  // z = -tan(30 deg) x: the line fit's angle is 30 deg, descending toward +x.
+  std::string csv = "run,x_m,z_m,sigma_m,n_frames,z_cubic_m,z_piecewise_m\n";
+  for (int i = 0; i < 41; ++i) {
+    const double x = -0.03 + 0.0015 * i, z = -std::tan(30.0 * M_PI / 180.0) * x;
+    csv += "0," + std::to_string(x) + "," + std::to_string(z) + ",0.0005,40," + std::to_string(z) + "," +
+           std::to_string(z) + "\n";
+  }
+  return csv;
+}();
+
+std::string quiver_csv() {
+  // 20 flowing particles at |v| = hypot(0.2, 0.1) = 0.2236 m/s, 20 resting ones.
+  std::string csv = "id,x,z,vx,vz,v_norm,flowing\n";
+  for (int i = 0; i < 40; ++i) {
+    const double x = -0.03 + 0.0015 * i, z = -0.5 * x - 0.01;
+    csv += std::to_string(i) + "," + std::to_string(x) + "," + std::to_string(z) +
+           (i % 2 ? ",0.2,-0.1,0.9,1\n" : ",0,0,0.01,0\n");
+  }
+  return csv;
+}
+
+TEST_F(Plot, EveryVerbWritesPngSvgAndPdfByExtensionOrByFormat) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  std::string heap = "run,s_m,top_m,fit_m\nl1.h5,0,0.02,0.02\nl1.h5,0.003,0.018,0.018\nl1.h5,0.006,0.016,0.016\n";
+  using Verb = PlotFiles (*)(const fs::path&, const fs::path&, const PlotOptions&);
+  const std::vector<std::tuple<std::string, std::string, Verb>> verbs = {{"layer", kLayerCsv, &plot_layer},
+                                                                         {"quiver", quiver_csv(), &plot_quiver},
+                                                                         {"surface", kSurfaceCsv, &plot_surface},
+                                                                         {"heap", heap, &plot_heap}};
+  for (const auto& [name, csv, verb] : verbs) {
+    const fs::path in = write(name + ".csv", csv);
+    for (const auto f : {ImageFormat::Png, ImageFormat::Svg, ImageFormat::Pdf}) {
+      SCOPED_TRACE(name + " " + format_name(f));
+      const fs::path by_ext = dir / (name + "." + format_name(f));
+      verb(in, by_ext, {});
+      expect_image(by_ext, f);
+      PlotOptions o;
+      o.format = f;
+      const fs::path by_option = dir / (name + "-" + format_name(f));  // no extension: --format decides
+      verb(in, by_option, o);
+      expect_image(by_option, f);
+    }
+  }
+  // A --format that contradicts the extension is refused, naming both.
+  PlotOptions o;
+  o.format = ImageFormat::Pdf;
+  try {
+    plot_layer(dir / "layer.csv", dir / "x.svg", o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--format");
+    EXPECT_NE(std::string(e.what()).find("svg"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.svg"));
+}
+
+TEST_F(Plot, TheLayerHeatMapOfFiftyFiveIntervalsHasOneSharedXRange) {
+  // 55 intervals (the default of `flowlayer layer --intervals all`) at 6 frames 0.5 s apart.
+  std::string csv = "time,vmin,vmax,n_flowing,d_mean,v_mean,theta_deg,h,I,regime\n";
+  int n = 0;
+  for (int f = 0; f < 6; ++f)
+    for (int a = 0; a < 10; ++a)
+      for (int b = a + 1; b <= 10; ++b, ++n)
+        csv += std::to_string(10.0 + 0.5 * f) + "," + std::to_string(0.1 * a) + "," + std::to_string(0.1 * b) +
+               ",50,0.0017,0.05,-30,0.00" + std::to_string(1 + b % 8) + ",0.0" + std::to_string(1 + a % 9) + ",dense\n";
+  ASSERT_EQ(n, 6 * 55);
+  const std::string gp = layer_script(write("layer55.csv", csv));
+  EXPECT_NE(gp.find("with boxxyerror"), std::string::npos) << "a heat map, not 55 curves";
+  EXPECT_EQ(gp.find("with linespoints"), std::string::npos);
+  // One x range for both panels, set before the multiplot: the first cell starts 0.25 s before the
+  // first frame, the last ends 0.25 s after the last (half the 0.5 s spacing).
+  const std::regex xrange(R"(set xrange \[([^:\]]+):([^\]]+)\])");
+  const auto first = std::sregex_iterator(gp.begin(), gp.end(), xrange);
+  ASSERT_EQ(std::distance(first, std::sregex_iterator()), 1) << gp;
+  EXPECT_DOUBLE_EQ(std::stod((*first)[1].str()), 9.75);
+  EXPECT_DOUBLE_EQ(std::stod((*first)[2].str()), 12.75);
+  EXPECT_LT(gp.find("set xrange"), gp.find("set multiplot"));
+  EXPECT_EQ(gp.find("autoscale x"), std::string::npos);
+  // One plot area: the margins are set once, at fixed screen positions, before both panels.
+  EXPECT_LT(gp.find("set lmargin at screen"), gp.find("set multiplot"));
+  EXPECT_EQ(gp.find("set lmargin", gp.find("set multiplot")), std::string::npos);
+  EXPECT_EQ(gp.find("set rmargin", gp.find("set multiplot")), std::string::npos);
+  // Both panels: h in mm, then I on a log colour scale.
+  EXPECT_NE(gp.find("set cblabel 'h [mm]'"), std::string::npos);
+  EXPECT_NE(gp.find("set logscale cb"), std::string::npos);
+  // The lines form (few intervals) shares its x range the same way.
+  const std::string lines = layer_script(dir / "layer55.csv", [] {
+    PlotOptions o;
+    o.intervals = {{0.1, 1.0}, {0.5, 0.9}};
+    return o;
+  }());
+  EXPECT_NE(lines.find("with linespoints"), std::string::npos);
+  EXPECT_NE(lines.find("set xrange [10:12.5]"), std::string::npos) << lines;
+  EXPECT_LT(lines.find("set lmargin at screen"), lines.find("set multiplot"));
+}
+
+TEST_F(Plot, TheQuiverHasTheDrumOutlineTheFrameTimeAndAReferenceArrowOfItsSpeed) {
+  PlotOptions o;
+  o.arrow_scale = 0.05;  // [s]
+  o.reference_speed = 0.2;
+  o.drum_radius = 0.042;
+  o.drum_center_x = 0.001;
+  o.time = 12.5;
+  const std::string gp = quiver_script(write("quiver.csv", quiver_csv()), o);
+  EXPECT_NE(gp.find("set object 20 circle at first 1,0 size first 42 "), std::string::npos) << gp;
+  EXPECT_NE(gp.find("'t = 12.5 s'"), std::string::npos) << gp;
+  // The reference arrow is 0.2 m/s x 0.05 s = 10 mm long, horizontal, labelled with its speed.
+  const std::regex arrow(R"(set arrow 10 from ([-0-9.e]+),([-0-9.e]+) to ([-0-9.e]+),([-0-9.e]+) )");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(gp, m, arrow)) << gp;
+  EXPECT_NEAR(std::stod(m[3].str()) - std::stod(m[1].str()), 0.2 * 0.05 * 1e3, 1e-9);
+  EXPECT_EQ(m[2].str(), m[4].str());
+  EXPECT_NE(gp.find("'0.2 m/s'"), std::string::npos);
+  // The outline is in the view: the y range reaches below the drum's bottom (-42 mm).
+  const std::regex yr(R"(set yrange \[([-0-9.e]+):([-0-9.e]+)\])");
+  ASSERT_TRUE(std::regex_search(gp, m, yr));
+  EXPECT_LT(std::stod(m[1].str()), -42.0);
+  EXPECT_GT(std::stod(m[2].str()), 42.0);
+  // Without --reference-speed: 1, 2 or 5 x 10^k below the fastest arrow (0.2236 m/s): 0.2 m/s.
+  const std::string auto_ref = quiver_script(dir / "quiver.csv", [] {
+    PlotOptions p;
+    p.arrow_scale = 0.1;
+    return p;
+  }());
+  ASSERT_TRUE(std::regex_search(auto_ref, m, arrow)) << auto_ref;
+  EXPECT_NEAR(std::stod(m[3].str()) - std::stod(m[1].str()), 0.2 * 0.1 * 1e3, 1e-9);
+  EXPECT_EQ(auto_ref.find("circle"), std::string::npos) << "no outline without a drum radius";
+}
+
+TEST_F(Plot, TheSurfacePlotAnnotatesTheAngleOfItsLineFit) {
+  const std::string gp = surface_script(write("profile.csv", kSurfaceCsv));
+  EXPECT_NE(gp.find("angle of the line fit: 30.0°"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("title 'line fit: 30.0°'"), std::string::npos) << gp;
+}
+
+// The campaign and diagnose plots take the same head (terminal, font, palette, line colours).
+TEST(PlotStyle, OneHeadForEveryFormatWithTheSharedPaletteAndFont) {
+  const std::string png = script_head(ImageFormat::Png, 1000, 800), svg = script_head(ImageFormat::Svg, 1000, 800),
+                    pdf = script_head(ImageFormat::Pdf, 1000, 800);
+  EXPECT_NE(png.find("set terminal pngcairo size 1000,800 enhanced font 'Sans,11'"), std::string::npos);
+  EXPECT_NE(svg.find("set terminal svg size 1000,800"), std::string::npos);
+  EXPECT_NE(pdf.find("set terminal pdfcairo size 10in,8in"), std::string::npos) << pdf;
+  const auto style = [](const std::string& h) { return h.substr(h.find("# the shared style")); };
+  EXPECT_EQ(style(png), style(svg));
+  EXPECT_EQ(style(png), style(pdf));
+  EXPECT_NE(style(png).find("set palette defined (0 '#440154'"), std::string::npos);
 }
 
 }  // namespace
