@@ -58,10 +58,16 @@ void Frame::validate(const std::string& where) const {
     throw InputError(where, 0, "material",
                      "has " + std::to_string(material.size()) + " rows for " + std::to_string(n) + " particles");
   }
+  if (force) check_rows(where, "force", force->rows(), n);
+  if (!contacts.empty() && contacts.size() != n) {
+    throw InputError(where, 0, "contacts",
+                     "has " + std::to_string(contacts.size()) + " rows for " + std::to_string(n) + " particles");
+  }
   if (!std::isfinite(time)) throw InputError(where, 0, "time", "is not finite", num(time));
   check_finite(where, "position", position, id);
   check_finite(where, "velocity", velocity, id);
   if (angular_velocity) check_finite(where, "angular_velocity", *angular_velocity, id);
+  if (force) check_finite(where, "force", *force, id);
   for (std::size_t i = 0; i < n; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     if (!(std::isfinite(diameter[k]) && diameter[k] > 0.0)) {

@@ -46,6 +46,8 @@ struct Frame {
   Eigen::VectorXd diameter;                  ///< [m]
   Eigen::VectorXd mass;                      ///< [kg]; readers fill it from diameter and density when absent
   std::vector<std::int32_t> material;        ///< material / type index; may be empty
+  std::optional<RowMatX3> force;             ///< [N] contact force of the last evaluation, when asked for
+  std::vector<std::int32_t> contacts;        ///< touching particles and walls per particle; may be empty
   SetupMeta setup;
   std::optional<WallMesh> walls;  ///< the walls at `time`, when the source knows them
 

@@ -19,6 +19,7 @@ add_library(flowlayer_sim
   checkpoint.cpp
   snapshot.cpp
   wall_mesh.cpp
+  frame_fields.cpp
   run_meta.cpp
   progress.cpp
 )

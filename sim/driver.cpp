@@ -167,7 +167,7 @@ class Loop {
   /// A frame; an extra one (a setup's) leaves the regular schedule where it is.
   void write_frame(bool extra) {
     sys_.check_stable();
-    writer_->append(snapshot(sys_, o_.meta));
+    writer_->append(snapshot(sys_, o_.meta, o_.frame_fields));
     if (!extra) next_frame_ += o_.frame_interval;
     run_.frame_written(extra);
   }
@@ -189,7 +189,7 @@ class Loop {
     maybe_save_bed();
     if (run_.finish() && sys_.particles().size() > 0) {
       sys_.check_stable();
-      writer_->append(snapshot(sys_, o_.meta));
+      writer_->append(snapshot(sys_, o_.meta, o_.frame_fields));
     }
     if (writer_->frames_written() == 0)  // the partial file is kept, nothing is renamed
       throw InputError(o_.out.string(), 0, "--frames-from",

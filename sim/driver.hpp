@@ -12,6 +12,7 @@
 #include "dem/factory.hpp"
 #include "dem/system.hpp"
 #include "sim/checkpoint.hpp"
+#include "sim/frame_fields.hpp"
 #include "sim/setup.hpp"
 
 #include <cstdint>
@@ -68,6 +69,7 @@ struct DriverOptions {
   std::string setup_toml;     ///< the resolved setup, stored in the run file and checkpoints
   analysis::SetupMeta meta;   ///< the run file's setup metadata (meta.setup_text = setup_toml)
   double frame_interval = 0.05;
+  FrameFields frame_fields;       ///< the optional per-particle fields of every frame
   double first_frame = 0.0;       ///< [s] time of the first regular frame
   double checkpoint_every = 1.0;  ///< [s] of simulated time between checkpoints; 0 = only at the end
   std::optional<double> stop_at;  ///< [s] stop with a checkpoint (a run split on purpose)

@@ -21,7 +21,7 @@ void print_contact_resolution(const dem::System& sys) {
                sys.describe_resolution());
 }
 
-analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup) {
+analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup, const FrameFields& fields) {
   const dem::Particles& p = sys.particles();
   analysis::Frame f;
   f.resize(p.size(), true);
@@ -38,6 +38,11 @@ analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setu
     f.mass[k] = p.mass[i];
     f.material[i] = p.material[i];
   }
+  if (fields.force) {
+    f.force.emplace(static_cast<Eigen::Index>(p.size()), 3);
+    for (std::size_t i = 0; i < p.size(); ++i) f.force->row(static_cast<Eigen::Index>(i)) = p.force[i].transpose();
+  }
+  if (fields.contacts) f.contacts = contact_counts(sys);
   if (!sys.walls().empty()) f.walls = wall_mesh(sys.walls(), f.time);
   return f;
 }

@@ -4,14 +4,15 @@
 
 #include "analysis/frame.hpp"
 #include "dem/system.hpp"
+#include "sim/frame_fields.hpp"
 
 #include <string>
 
 namespace fl::sim {
 
 /// Copy the system's particles into a Frame (time, step, ids, x, v, omega, d, m, material) with
-/// the walls at the frame's time (wall_mesh).
-analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup);
+/// the walls at the frame's time (wall_mesh) and the optional fields asked for (FrameFields).
+analysis::Frame snapshot(const dem::System& sys, const analysis::SetupMeta& setup, const FrameFields& fields = {});
 
 /// The summary line on how well the time step resolved the stiffest contact of the run
 /// (dem::ContactResolution), and a warning on stderr when it went past the explicit limit.

@@ -171,6 +171,7 @@ int run_drum(const SimulateOptions& options) {
   d.setup_toml = sim::to_toml(p);
   d.meta = sim::drum_meta(p, d.setup_toml);
   d.frame_interval = o.frame_interval;
+  d.frame_fields = sim::parse_frame_fields(o.control.frame_fields, "--frame-fields");
   d.first_frame = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
   d.checkpoint_every = o.control.checkpoint_every;
   d.stop_at = o.control.stop_at;

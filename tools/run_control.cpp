@@ -22,6 +22,9 @@ void RunControl::add_to(CLI::App* cmd) {
   cmd->add_flag("--overwrite", overwrite,
                 "Start anew even though OUT.ckpt holds the checkpoint of an unfinished run (deletes it and its "
                 "frames in OUT.partial); without it such a run is refused");
+  cmd->add_option("--frame-fields", frame_fields,
+                  "Also write these per-particle fields in every frame: force (the contact force [N], gravity not "
+                  "included), contacts (touching particles and walls); comma-separated (default: none)");
 }
 
 void RunControl::after_parse(const CLI::App& cmd) {
@@ -37,8 +40,8 @@ void RunControl::check() const {
 }
 
 void reject_with_resume(const CLI::App& cmd) {
-  constexpr std::array<std::string_view, 5> kAllowed = {"--out", "--threads", "--checkpoint-every", "--resume",
-                                                        "--help"};
+  constexpr std::array<std::string_view, 6> kAllowed = {"--out",    "--threads", "--checkpoint-every",
+                                                        "--resume", "--help",    "--frame-fields"};
   for (const CLI::Option* opt : cmd.get_options()) {
     if (opt->count() == 0) continue;
     const std::string name = opt->get_name();
@@ -56,6 +59,7 @@ sim::DriverOptions driver_options(const std::string& out, const RunControl& c, d
   sim::DriverOptions d;
   d.out = out;
   d.frame_interval = frame_interval;
+  d.frame_fields = sim::parse_frame_fields(c.frame_fields, "--frame-fields");
   d.first_frame = first_frame;
   d.checkpoint_every = c.checkpoint_every;
   d.stop_at = c.stop_at;

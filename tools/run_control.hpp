@@ -17,6 +17,7 @@ struct RunControl {
   double checkpoint_every = 1.0;  ///< [s] of simulated time; 0 = only on a signal or --stop-at
   std::optional<double> stop_at;
   bool resume = false, overwrite = false;
+  std::string frame_fields;       ///< --frame-fields: force, contacts (sim::parse_frame_fields)
   bool checkpoint_given = false;  ///< --checkpoint-every was given (set by the verb's callback)
 
   void add_to(CLI::App* cmd);
@@ -42,7 +43,7 @@ int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<s
           const RunControl& c, sim::DriverResult& r);
 
 /// --resume takes the whole setup from the checkpoint: any option of `cmd` other than --out,
-/// --threads, --checkpoint-every and --resume itself is an error naming it.
+/// --threads, --checkpoint-every, --frame-fields and --resume itself is an error naming it.
 void reject_with_resume(const CLI::App& cmd);
 
 }  // namespace fl::tools

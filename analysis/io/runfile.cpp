@@ -245,6 +245,22 @@ void read_wall_dims(hid_t frame, const std::string& gpath, const std::string& fi
   open_dataset(w.get(), wpath, "wall", 1, info.wall_triangles, true, file, k);
 }
 
+/// The optional force [N,3] and contacts [N] (simulate --frame-fields).
+void read_extra_fields(const H5Id& d_force, const H5Id& d_contacts, const std::string& gpath, const std::string& file,
+                       const FrameInfo& info, analysis::Frame& f) {
+  const auto rows = static_cast<Eigen::Index>(info.n);
+  f.force.reset();
+  f.contacts.clear();
+  if (info.force) {
+    f.force.emplace(rows, 3);
+    read_dataset(d_force, H5T_NATIVE_DOUBLE, f.force->data(), gpath + "/force", file);
+  }
+  if (info.contacts) {
+    f.contacts.resize(static_cast<std::size_t>(info.n));
+    read_dataset(d_contacts, H5T_NATIVE_INT32, f.contacts.data(), gpath + "/contacts", file);
+  }
+}
+
 void read_walls(hid_t frame, const std::string& gpath, const std::string& file, const FrameInfo& info,
                 analysis::Frame& f) {
   f.walls.reset();
@@ -283,7 +299,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   if (read_attr_num(g.get(), gpath, "step", H5T_NATIVE_INT64, step, file)) info.step = step;
 
   hsize_t n = 0;
-  H5Id d_id, d_pos, d_vel, d_omega, d_diam, d_mass, d_mat;
+  H5Id d_id, d_pos, d_vel, d_omega, d_diam, d_mass, d_mat, d_force, d_contacts;
   open_dataset(g.get(), gpath, "id", 1, n, true, file, d_id);
   if (n == 0) throw InputError(file, 0, gpath + "/id", "frame has no particles (run files never hold empty frames)");
   open_dataset(g.get(), gpath, "position", 3, n, true, file, d_pos);
@@ -292,6 +308,8 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   open_dataset(g.get(), gpath, "mass", 1, n, true, file, d_mass);
   info.omega = open_dataset(g.get(), gpath, "angular_velocity", 3, n, false, file, d_omega);
   info.material = open_dataset(g.get(), gpath, "material", 1, n, false, file, d_mat);
+  info.force = open_dataset(g.get(), gpath, "force", 3, n, false, file, d_force);
+  info.contacts = open_dataset(g.get(), gpath, "contacts", 1, n, false, file, d_contacts);
   info.n = n;
   read_wall_dims(g.get(), gpath, file, info);
   if (out == nullptr) return info;
@@ -310,6 +328,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   } else {
     f.material.clear();
   }
+  read_extra_fields(d_force, d_contacts, gpath, file, info, f);
   read_walls(g.get(), gpath, file, info, f);
   f.time = info.time;
   f.step = info.step;
@@ -562,6 +581,14 @@ void RunFileWriter::append(const analysis::Frame& frame) {
       write_array(g.get(), gpath, "material", H5T_STD_I32LE, H5T_NATIVE_INT32, frame.material.data(), nn, 1, level,
                   m.file);
     }
+    if (frame.force) {
+      write_array(g.get(), gpath, "force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, frame.force->data(), nn, 3, level,
+                  m.file);
+    }
+    if (!frame.contacts.empty()) {
+      write_array(g.get(), gpath, "contacts", H5T_STD_I32LE, H5T_NATIVE_INT32, frame.contacts.data(), nn, 1, level,
+                  m.file);
+    }
     if (frame.walls) write_walls(g.get(), gpath, *frame.walls, level, m.file);
     g.reset();
     if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush after " + gpath);
@@ -573,6 +600,8 @@ void RunFileWriter::append(const analysis::Frame& frame) {
   }
   FrameInfo info{frame.time, frame.step, static_cast<hsize_t>(n), frame.angular_velocity.has_value(),
                  !frame.material.empty()};
+  info.force = frame.force.has_value();
+  info.contacts = !frame.contacts.empty();
   if (frame.walls) {
     info.wall_vertices = static_cast<hsize_t>(frame.walls->vertices.rows());
     info.wall_triangles = static_cast<hsize_t>(frame.walls->triangles.rows());

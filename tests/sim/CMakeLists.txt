@@ -14,8 +14,12 @@ flowlayer_add_gtest(NAME test_sim PREFIX "sim." DISCOVERY_TIMEOUT 30
     test_calibrate.cpp
     test_campaign_adaptive.cpp
     test_report_plots.cpp
+    test_wall_mesh.cpp
+    test_frame_fields.cpp
   LIBS flowlayer_sim flowlayer_campaign flowlayer_kpi flowlayer_setup flowlayer_io flowlayer_dem
+    ${HDF5_C_LIBRARIES}
   NO_PRETTY_VALUES
 )
-target_compile_definitions(test_sim PRIVATE FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+target_include_directories(test_sim PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(test_sim PRIVATE H5_USE_110_API FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -5,8 +5,10 @@ flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_P
     test_cli.cpp
     test_setup_file.cpp
     test_campaign_cli.cpp
-  LIBS flowlayer_sim)
-target_compile_definitions(test_tools PRIVATE
+    test_frame_fields_cli.cpp
+  LIBS flowlayer_sim flowlayer_io ${HDF5_C_LIBRARIES})
+target_include_directories(test_tools PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(test_tools PRIVATE H5_USE_110_API
   FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

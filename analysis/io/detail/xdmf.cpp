@@ -73,6 +73,8 @@ std::string particle_grid(const std::string& h5, const FrameRecord& f, std::size
   x += node("velocity", true, "Float", 8);
   if (f.omega) x += node("angular_velocity", true, "Float", 8);
   if (f.material) x += node("material", false, "Int", 4);
+  if (f.force) x += node("force", true, "Float", 8);
+  if (f.contacts) x += node("contacts", false, "Int", 4);
   return x + "      </Grid>\n";
 }
 

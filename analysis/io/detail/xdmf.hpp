@@ -18,6 +18,8 @@ struct FrameRecord {
   hsize_t n = 0;
   bool omega = false;
   bool material = false;
+  bool force = false;          ///< force [N,3] (simulate --frame-fields)
+  bool contacts = false;       ///< contacts [N]
   hsize_t wall_vertices = 0;   ///< rows of walls/vertices (0: the frame has no walls)
   hsize_t wall_triangles = 0;  ///< rows of walls/triangles
 };
