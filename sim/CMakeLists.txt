@@ -22,6 +22,8 @@ add_library(flowlayer_sim
   incline_run.cpp
   checkpoint.cpp
   snapshot.cpp
+  wall_mesh.cpp
+  frame_fields.cpp
   run_meta.cpp
   progress.cpp
   setup_runs.cpp

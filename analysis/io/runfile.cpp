@@ -3,6 +3,7 @@
 #include "analysis/io/detail/hdf5.hpp"
 #include "analysis/io/detail/provenance.hpp"
 #include "analysis/io/detail/text.hpp"
+#include "analysis/io/detail/xdmf.hpp"
 #include "analysis/io/error.hpp"
 
 #include <algorithm>
@@ -26,13 +27,7 @@ constexpr const char* kPartialId = "partial_id";
 constexpr int kVersion = 1;
 constexpr hsize_t kChunkRows = 32768;
 
-struct FrameInfo {
-  double time = 0.0;
-  std::int64_t step = -1;
-  hsize_t n = 0;
-  bool omega = false;
-  bool material = false;
-};
+using FrameInfo = detail::FrameRecord;
 
 std::string frame_name(long i) {
   char b[32];
@@ -149,6 +144,29 @@ constexpr ArraySpec kAngularVelocity{"angular_velocity", "rad/s", Type::F64, 3};
 constexpr ArraySpec kDiameter{"diameter", "m", Type::F64, 1};
 constexpr ArraySpec kMass{"mass", "kg", Type::F64, 1};
 constexpr ArraySpec kMaterial{"material", "1", Type::I32, 1};
+constexpr ArraySpec kForce{"force", "N", Type::F64, 3};
+constexpr ArraySpec kContacts{"contacts", "1", Type::I32, 1};
+constexpr ArraySpec kWallVertices{"vertices", "m", Type::F64, 3};
+constexpr ArraySpec kWallTriangles{"triangles", "1", Type::I32, 3};
+constexpr ArraySpec kWallIndex{"wall", "1", Type::I32, 1};
+
+/// GPATH/walls: vertices [V,3] f64, triangles [T,3] int32, wall [T] int32 (checked first).
+void write_walls(hid_t frame, const std::string& gpath, const analysis::WallMesh& w, int level,
+                 const std::string& file) {
+  const auto nv = static_cast<hsize_t>(w.vertices.rows()), nt = static_cast<hsize_t>(w.triangles.rows());
+  if (nv == 0 || nt == 0 || w.wall.size() != nt)
+    throw std::invalid_argument(file + ": " + gpath +
+                                "/walls: a wall mesh needs vertices, triangles and one wall "
+                                "index per triangle");
+  if (w.triangles.minCoeff() < 0 || static_cast<hsize_t>(w.triangles.maxCoeff()) >= nv)
+    throw std::invalid_argument(file + ": " + gpath + "/walls: a triangle names a vertex that does not exist");
+  const std::string wpath = gpath + "/walls";
+  H5Id g(H5Gcreate2(frame, "walls", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) write_fail(file, "cannot create group '" + wpath + "'");
+  write_array(g.get(), wpath, kWallVertices, w.vertices.data(), nv, level, file);
+  write_array(g.get(), wpath, kWallTriangles, w.triangles.data(), nt, level, file);
+  write_array(g.get(), wpath, kWallIndex, w.wall.data(), nt, level, file);
+}
 
 // ---------------------------------------------------------------- reading helpers
 
@@ -258,6 +276,57 @@ void read_dataset(const H5Id& d, hid_t mtype, void* buf, const std::string& fiel
   }
 }
 
+/// The optional walls/ subgroup of a frame: its vertex and triangle counts (checked shapes).
+void read_wall_dims(hid_t frame, const std::string& gpath, const std::string& file, FrameInfo& info) {
+  const htri_t ex = H5Lexists(frame, "walls", H5P_DEFAULT);
+  if (ex <= 0) return;
+  const std::string wpath = gpath + "/walls";
+  H5Id w(H5Gopen2(frame, "walls", H5P_DEFAULT), H5Gclose);
+  if (!w.valid()) throw InputError(file, 0, wpath, "is not a readable group: " + detail::hdf5_error_text());
+  H5Id v, t, k;
+  open_dataset(w.get(), wpath, "vertices", 3, info.wall_vertices, true, file, v);
+  open_dataset(w.get(), wpath, "triangles", 3, info.wall_triangles, true, file, t);
+  open_dataset(w.get(), wpath, "wall", 1, info.wall_triangles, true, file, k);
+}
+
+/// The optional force [N,3] and contacts [N] (simulate --frame-fields).
+void read_extra_fields(const H5Id& d_force, const H5Id& d_contacts, const std::string& gpath, const std::string& file,
+                       const FrameInfo& info, analysis::Frame& f) {
+  const auto rows = static_cast<Eigen::Index>(info.n);
+  f.force.reset();
+  f.contacts.clear();
+  if (info.force) {
+    f.force.emplace(rows, 3);
+    read_dataset(d_force, H5T_NATIVE_DOUBLE, f.force->data(), gpath + "/force", file);
+  }
+  if (info.contacts) {
+    f.contacts.resize(static_cast<std::size_t>(info.n));
+    read_dataset(d_contacts, H5T_NATIVE_INT32, f.contacts.data(), gpath + "/contacts", file);
+  }
+}
+
+void read_walls(hid_t frame, const std::string& gpath, const std::string& file, const FrameInfo& info,
+                analysis::Frame& f) {
+  f.walls.reset();
+  if (info.wall_triangles == 0) return;
+  const std::string wpath = gpath + "/walls";
+  H5Id w(H5Gopen2(frame, "walls", H5P_DEFAULT), H5Gclose);
+  hsize_t nv = info.wall_vertices, nt = info.wall_triangles;
+  H5Id v, t, k;
+  open_dataset(w.get(), wpath, "vertices", 3, nv, true, file, v);
+  open_dataset(w.get(), wpath, "triangles", 3, nt, true, file, t);
+  open_dataset(w.get(), wpath, "wall", 1, nt, true, file, k);
+  analysis::WallMesh& m = f.walls.emplace();
+  m.vertices.resize(static_cast<Eigen::Index>(nv), 3);
+  m.triangles.resize(static_cast<Eigen::Index>(nt), 3);
+  m.wall.resize(nt);
+  read_dataset(v, H5T_NATIVE_DOUBLE, m.vertices.data(), wpath + "/vertices", file);
+  read_dataset(t, H5T_NATIVE_INT32, m.triangles.data(), wpath + "/triangles", file);
+  read_dataset(k, H5T_NATIVE_INT32, m.wall.data(), wpath + "/wall", file);
+  if (m.triangles.minCoeff() < 0 || static_cast<hsize_t>(m.triangles.maxCoeff()) >= nv)
+    throw InputError(file, 0, wpath + "/triangles", "names a vertex that does not exist");
+}
+
 /// Check frame `index` of /frames and, when `out` is given, read it. Returns its description.
 FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis::Frame* out) {
   const std::string name = frame_name(index);
@@ -274,7 +343,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   if (read_attr_num(g.get(), gpath, "step", H5T_NATIVE_INT64, step, file)) info.step = step;
 
   hsize_t n = 0;
-  H5Id d_id, d_pos, d_vel, d_omega, d_diam, d_mass, d_mat;
+  H5Id d_id, d_pos, d_vel, d_omega, d_diam, d_mass, d_mat, d_force, d_contacts;
   open_dataset(g.get(), gpath, "id", 1, n, true, file, d_id);
   if (n == 0) throw InputError(file, 0, gpath + "/id", "frame has no particles (run files never hold empty frames)");
   open_dataset(g.get(), gpath, "position", 3, n, true, file, d_pos);
@@ -283,7 +352,10 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   open_dataset(g.get(), gpath, "mass", 1, n, true, file, d_mass);
   info.omega = open_dataset(g.get(), gpath, "angular_velocity", 3, n, false, file, d_omega);
   info.material = open_dataset(g.get(), gpath, "material", 1, n, false, file, d_mat);
+  info.force = open_dataset(g.get(), gpath, "force", 3, n, false, file, d_force);
+  info.contacts = open_dataset(g.get(), gpath, "contacts", 1, n, false, file, d_contacts);
   info.n = n;
+  read_wall_dims(g.get(), gpath, file, info);
   if (out == nullptr) return info;
 
   analysis::Frame& f = *out;
@@ -300,6 +372,8 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   } else {
     f.material.clear();
   }
+  read_extra_fields(d_force, d_contacts, gpath, file, info, f);
+  read_walls(g.get(), gpath, file, info, f);
   f.time = info.time;
   f.time_in_steps = false;
   f.step = info.step;
@@ -381,72 +455,6 @@ analysis::SetupMeta read_setup(hid_t file_id, const std::string& file) {
     s.setup_text = read_string_value(d.get(), false, "/setup/setup_toml", file);
   }
   return s;
-}
-
-// ---------------------------------------------------------------- XDMF sidecar
-
-std::string xml_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        r += "&amp;";
-        break;
-      case '<':
-        r += "&lt;";
-        break;
-      case '>':
-        r += "&gt;";
-        break;
-      case '"':
-        r += "&quot;";
-        break;
-      default:
-        r += c;
-    }
-  }
-  return r;
-}
-
-void write_xdmf(const fs::path& target, const std::string& h5_name, const std::vector<FrameInfo>& frames) {
-  std::string x;
-  x += "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
-  x += "    <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  const std::string h5 = xml_escape(h5_name);
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const FrameInfo& f = frames[i];
-    const std::string name = frame_name(static_cast<long>(i));
-    const std::string n = std::to_string(f.n);
-    const auto item = [&](const char* ds, const char* dims, const char* type, int precision) {
-      return std::string("          <DataItem Dimensions=\"") + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
-             std::to_string(precision) + "\" Format=\"HDF\">" + h5 + ":/frames/" + name + "/" + ds + "</DataItem>\n";
-    };
-    const std::string n3 = n + " 3";
-    const auto attribute = [&](const char* ds, bool vector, const char* type, int precision) {
-      return std::string("        <Attribute Name=\"") + ds + "\" AttributeType=\"" + (vector ? "Vector" : "Scalar") +
-             "\" Center=\"Node\">\n" + item(ds, vector ? n3.c_str() : n.c_str(), type, precision) +
-             "        </Attribute>\n";
-    };
-    x += "      <Grid Name=\"" + name + "\" GridType=\"Uniform\">\n";
-    x += "        <Time Value=\"";
-    detail::append_number(x, f.time);
-    x += "\"/>\n";
-    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"" + n + "\"/>\n";
-    x += "        <Geometry GeometryType=\"XYZ\">\n" + item("position", n3.c_str(), "Float", 8) +
-         "        </Geometry>\n";
-    x += attribute("id", false, "Int", 8);
-    x += attribute("diameter", false, "Float", 8);
-    x += attribute("mass", false, "Float", 8);
-    x += attribute("velocity", true, "Float", 8);
-    if (f.omega) x += attribute("angular_velocity", true, "Float", 8);
-    if (f.material) x += attribute("material", false, "Int", 4);
-    x += "      </Grid>\n";
-  }
-  x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  std::ofstream out(target, std::ios::binary | std::ios::trunc);
-  out << x;
-  out.close();
-  if (!out) throw std::runtime_error(target.string() + ": cannot write the XDMF sidecar");
 }
 
 // ---------------------------------------------------------------- reader
@@ -613,6 +621,9 @@ void RunFileWriter::append(const analysis::Frame& frame) {
     put(kDiameter, frame.diameter.data());
     put(kMass, frame.mass.data());
     if (!frame.material.empty()) put(kMaterial, frame.material.data());
+    if (frame.force) put(kForce, frame.force->data());
+    if (!frame.contacts.empty()) put(kContacts, frame.contacts.data());
+    if (frame.walls) write_walls(g.get(), gpath, *frame.walls, level, m.file);
     g.reset();
     if (H5Fflush(m.file_id.get(), H5F_SCOPE_LOCAL) < 0) write_fail(m.file, "cannot flush after " + gpath);
   } catch (...) {
@@ -621,8 +632,15 @@ void RunFileWriter::append(const analysis::Frame& frame) {
     H5Eclear2(H5E_DEFAULT);
     throw;
   }
-  m.records.push_back(FrameInfo{frame.time, frame.step, static_cast<hsize_t>(n), frame.angular_velocity.has_value(),
-                                !frame.material.empty()});
+  FrameInfo info{frame.time, frame.step, static_cast<hsize_t>(n), frame.angular_velocity.has_value(),
+                 !frame.material.empty()};
+  info.force = frame.force.has_value();
+  info.contacts = !frame.contacts.empty();
+  if (frame.walls) {
+    info.wall_vertices = static_cast<hsize_t>(frame.walls->vertices.rows());
+    info.wall_triangles = static_cast<hsize_t>(frame.walls->triangles.rows());
+  }
+  m.records.push_back(info);
 }
 
 void RunFileWriter::close() {
@@ -636,7 +654,7 @@ void RunFileWriter::close() {
   if (!m.file_id.reset()) write_fail(m.file, "cannot close");
   const fs::path xdmf = xdmf_sidecar_path(m.path);
   const fs::path xdmf_partial = with_suffix(xdmf, ".partial");
-  write_xdmf(xdmf_partial, m.path.filename().string(), m.records);
+  detail::write_xdmf(xdmf_partial, m.path.filename().string(), m.records);
   std::error_code ec;
   fs::rename(m.partial, m.path, ec);
   if (ec) throw std::runtime_error(m.file + ": cannot rename onto " + m.path.string() + ": " + ec.message());
