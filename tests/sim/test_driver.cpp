@@ -343,8 +343,14 @@ TEST(DriverCheckpoint, IntegersOutOfTheirRangeAreRefusedNotWrapped) {
   c.run_id = "abc";
   c.system = ledge.system().checkpoint();
   c.system.particles.add(1, dem::Vec3(0.01, 0.01, 0.01), dem::Vec3::Zero(), 1e-3, 1000.0, 0);
+  dem::FactoryState factory;  // unsigned 64-bit counts: the whole int64 range is theirs
+  factory.rng = "1 2 3";
+  factory.class_mass = {0.5, 0.5};
+  factory.class_count = {3, 4};
+  c.factory = factory;
   save_checkpoint(path, c);
   ASSERT_NO_THROW((void)load_checkpoint(path, "checkpoint"));
+  EXPECT_EQ(load_checkpoint(path, "checkpoint").factory->class_count, (std::vector<std::uint64_t>{3, 4}));
   const io::StateFile good = io::read_state_file(path, "flowlayer-state");
   const auto refused = [&](const std::string& field, const std::string& value, const auto& damage) {
     io::StateFile bad = good;
@@ -363,6 +369,7 @@ TEST(DriverCheckpoint, IntegersOutOfTheirRangeAreRefusedNotWrapped) {
   refused("/material[0]", "-1", [](io::StateFile& f) { f.i64_arrays["material"].data[0] = -1; });
   refused("/@step", "-5", [](io::StateFile& f) { f.i64["step"] = -5; });
   refused("/@neighbour_builds", "-1", [](io::StateFile& f) { f.i64["neighbour_builds"] = -1; });
+  refused("/factory_class_count[1]", "-4", [](io::StateFile& f) { f.i64_arrays["factory_class_count"].data[1] = -4; });
   fs::remove(path);
 }
 
