@@ -90,7 +90,9 @@ def test_quiver_matches_the_cli(cli_run, workdir):
 
 
 def test_the_hand_written_dump_through_the_reader_options():
-    got = flowlayer.layer(str(DUMP), intervals="0.1-1.0", dt=1e-5)
+    with pytest.raises(flowlayer.InputError, match="--drum-radius"):
+        flowlayer.layer(str(DUMP), intervals="0.1-1.0", dt=1e-5)  # another code's file: no setup
+    got = flowlayer.layer(str(DUMP), intervals="0.1-1.0", dt=1e-5, setup="generic")
     np.testing.assert_allclose(got["time"], [0.01, 0.02], rtol=1e-12)
     np.testing.assert_allclose(got["v_mean"], [0.5, 0.25], rtol=1e-12)
 
@@ -112,7 +114,7 @@ def test_regime_matches_the_cli_and_eq_15(workdir):
 
 def test_kpi_drum_matches_the_cli(cli_run, workdir):
     out = workdir / "kpi.csv"
-    cli("kpi", "drum", cli_run, "--image-px", "200", "--out", out)
+    cli("kpi", "drum", cli_run, "--image-px", "200", "--from", "0", "--out", out)  # every frame, as the module
     ref = read_csv(out)
     (got,) = flowlayer.kpi_drum(cli_run, image_px=200)
     assert got["coi"] == pytest.approx(ref["coi"][0], rel=2e-8)

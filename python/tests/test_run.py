@@ -83,27 +83,24 @@ def test_bad_overrides_raise_naming_the_key(workdir):
 
 
 def test_the_run_releases_the_gil(workdir):
-    # A Python thread counts while the main thread sleeps 0.1 s (the GIL free) and while it runs a
-    # setup for longer than that (about 0.8 s here): it counts more during the run. With the GIL
-    # held by a call it counts only in the switch intervals around it (a quarter of the 0.1 s
-    # count measured for a 0.5 s call that holds the GIL).
-    count, done = [0], threading.Event()
+    # The run goes on in another thread while this one keeps running Python: with the GIL free
+    # during the run this thread runs all along (many iterations, no gap as long as the run);
+    # with the GIL held by the call it could not run at all until the call returned.
+    ticks, running = [], threading.Event()
 
-    def counter():
-        while not done.is_set():
-            count[0] += 1
-
-    t = threading.Thread(target=counter)
-    t.start()
-    try:
-        base = count[0]
-        time.sleep(0.1)
-        asleep = count[0] - base
-        before = count[0]
+    def run():
+        running.set()
         flowlayer.run_setup("drum", workdir / "gil.h5", setup_file=TINY_DRUM, overrides=RUN_OVERRIDES, threads=1,
                             stop_at=0.1)
-        during = count[0] - before
-    finally:
-        done.set()
-        t.join()
-    assert asleep > 0 and during > asleep
+
+    t = threading.Thread(target=run)
+    t.start()
+    running.wait()
+    start = time.monotonic()
+    while t.is_alive():
+        ticks.append(time.monotonic())
+        time.sleep(0.001)
+    t.join()
+    took = time.monotonic() - start
+    gaps = [b - a for a, b in zip([start] + ticks, ticks)]
+    assert len(ticks) >= 3 and max(gaps) < 0.5 * took, (len(ticks), max(gaps), took)
