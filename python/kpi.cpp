@@ -51,7 +51,8 @@ py::dict drum_dict(const std::string& run, const kpi::DrumKpiResult& r, std::opt
 
 /// The CLI's `kpi drum` options: the image, the frames, the reader and a drum for files without one.
 kpi::DrumRunKpiOptions drum_options(int image_px, double crop, long frames, int segments, std::optional<double> from,
-                                    std::optional<double> to, int windows, const py::kwargs& kw) {
+                                    std::optional<double> to, int windows, std::optional<bool> skip_start_up,
+                                    const py::kwargs& kw) {
   const tools::Common c = common_options(kw, "kpi_drum", {.reader = true});
   kpi::DrumRunKpiOptions o;
   o.read = tools::read_options(c);
@@ -70,6 +71,7 @@ kpi::DrumRunKpiOptions drum_options(int image_px, double crop, long frames, int 
   o.from = from;
   o.to = to;
   o.windows = windows;
+  o.skip_start_up = skip_start_up.value_or(!from.has_value());  // as `kpi drum`: unless a window starts it
   return o;
 }
 
@@ -87,9 +89,10 @@ std::optional<fa::SetupMeta> drum_override(std::optional<double> radius, std::op
 
 py::list kpi_drum(const py::handle& source, int image_px, double crop, long frames, int segments,
                   std::optional<double> from, std::optional<double> to, int windows, std::optional<double> drum_radius,
-                  std::optional<std::pair<double, double>> drum_center, const py::kwargs& kw) {
+                  std::optional<std::pair<double, double>> drum_center, std::optional<bool> skip_start_up,
+                  const py::kwargs& kw) {
   const Source src = source_of(source, "kpi_drum");
-  kpi::DrumRunKpiOptions o = drum_options(image_px, crop, frames, segments, from, to, windows, kw);
+  kpi::DrumRunKpiOptions o = drum_options(image_px, crop, frames, segments, from, to, windows, skip_start_up, kw);
   const auto drum = drum_override(drum_radius, drum_center);
   py::list out;
   if (src.from_files()) {
@@ -191,7 +194,7 @@ void bind_kpi(py::module_& m) {
   m.def("kpi_drum", &kpi_drum, py::arg("source"), py::kw_only(), py::arg("image_px") = 800, py::arg("crop") = 0.10,
         py::arg("frames") = 0, py::arg("segments") = 4, py::arg("time_from") = py::none(),
         py::arg("time_to") = py::none(), py::arg("windows") = 1, py::arg("drum_radius") = py::none(),
-        py::arg("drum_center") = py::none(),
+        py::arg("drum_center") = py::none(), py::arg("skip_start_up") = py::none(),
         "Drum CoI, dAoR and free surface (the CLI's `kpi drum`): a list of dicts, one per repetition (file or "
         "window; Frames: one); reader options format, density, dt, length_scale");
   m.def("kpi_ledge", &kpi_ledge, py::arg("run_file"), py::kw_only(), py::arg("window_lo") = 0.1,

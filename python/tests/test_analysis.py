@@ -116,7 +116,9 @@ def test_kpi_drum_matches_the_cli(cli_run, workdir):
     out = workdir / "kpi.csv"
     cli("kpi", "drum", cli_run, "--image-px", "200", "--from", "0", "--out", out)  # every frame, as the module
     ref = read_csv(out)
-    (got,) = flowlayer.kpi_drum(cli_run, image_px=200)
+    with pytest.raises(flowlayer.InputError, match="start-up"):  # as the CLI without --from: all start-up
+        flowlayer.kpi_drum(cli_run, image_px=200)
+    (got,) = flowlayer.kpi_drum(cli_run, image_px=200, time_from=0)
     assert got["coi"] == pytest.approx(ref["coi"][0], rel=2e-8)
     assert got["line_angle_deg"] == pytest.approx(ref["line_angle_deg"][0], rel=2e-8)
     assert got["frames_used"] == ref["frames_used"][0] and got["rpm"] == ref["rpm"][0] == 30
