@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -41,10 +42,13 @@ std::int64_t in_range(std::int64_t v, const std::string& file, const std::string
 }
 template <class T>
 std::vector<T> narrowed(const std::vector<std::int64_t>& v, const std::string& file, const std::string& field) {
+  // T's largest value, or int64's where T's is larger (std::uint64_t: not -1)
+  constexpr auto kHi = static_cast<std::int64_t>(
+      std::min<std::uint64_t>(static_cast<std::uint64_t>(std::numeric_limits<T>::max()),
+                              static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())));
   std::vector<T> out(v.size());
   for (std::size_t k = 0; k < v.size(); ++k)
-    out[k] = static_cast<T>(in_range(v[k], file, fmt::format("{}[{}]", field, k), 0,
-                                     static_cast<std::int64_t>(std::numeric_limits<T>::max())));
+    out[k] = static_cast<T>(in_range(v[k], file, fmt::format("{}[{}]", field, k), 0, kHi));
   return out;
 }
 dem::ContactState get_contact(const std::vector<double>& d, std::size_t row) {
