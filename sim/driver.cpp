@@ -1,5 +1,6 @@
 #include "sim/driver.hpp"
 
+#include "analysis/io/crash_point.hpp"
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
 #include "sim/progress.hpp"
@@ -80,17 +81,21 @@ class Loop {
     if (o_.out.has_parent_path()) fs::create_directories(o_.out.parent_path());
     io::RunFileOptions identity;
     identity.run_id = run_id_;
+    remove_checkpoint_temp();
     writer_.emplace(o_.out, o_.meta, identity);
     next_frame_ = o_.first_frame;
     next_checkpoint_ = o_.checkpoint_every > 0.0 ? sys_.time() + o_.checkpoint_every : HUGE_VAL;
     // A run from a bed: its first frame is the bed.
     if (sys_.particles().size() > 0 && due(next_frame_)) write_frame(false);
+    // The run is resumable from its first step on: whatever kills it, --resume finds a checkpoint.
+    save_checkpoint(checkpoint_path(o_.out), checkpoint("checkpoint"));
   }
 
   void open_resumed(const Checkpoint& c, bool every_given) {
     io::RunFileOptions bound;
     bound.run_id = run_id_;
     bound.expect_setup_text = c.setup_toml;
+    remove_checkpoint_temp();
     writer_.emplace(io::RunFileWriter::resume(o_.out, c.frames_written, bound));
     next_frame_ = c.next_frame;
     if (o_.checkpoint_every <= 0.0) {
@@ -197,9 +202,17 @@ class Loop {
                                    "(t = {:.4g} s)",
                                    o_.first_frame, sys_.time()));
     sys_.check_stable();
-    writer_->close();
+    // Once the complete file is in place its checkpoint is stale: removed before the frame files.
+    writer_->close([this] {
+      fs::remove(checkpoint_path(o_.out));
+      io::crash_point("checkpoint of the complete run removed");
+    });
+  }
+
+  /// A checkpoint being written when the run was killed.
+  void remove_checkpoint_temp() const {
     std::error_code ec;
-    fs::remove(checkpoint_path(o_.out), ec);  // the run is complete: its checkpoint is stale
+    fs::remove(checkpoint_path(o_.out).string() + ".partial", ec);
   }
 
   [[nodiscard]] Checkpoint checkpoint(const char* kind) const {

@@ -94,6 +94,7 @@ void print_incline_summary(sim::InclineRun& run, const dem::System& sys, const s
 }
 
 int run_incline(const InclineOptions& o) {
+  if (resume_finds_complete_run(o.out, o.control)) return 0;
   const std::optional<sim::Checkpoint> resume = load_resume(o.out, o.control);
   dem::InclineParams p =
       resume ? sim::incline_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")

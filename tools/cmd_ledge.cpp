@@ -63,6 +63,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
 }
 
 int run_ledge(const LedgeOptions& o) {
+  if (resume_finds_complete_run(o.out, o.control)) return 0;
   const std::optional<sim::Checkpoint> resume = load_resume(o.out, o.control);
   dem::LedgeParams p =
       resume ? sim::ledge_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")

@@ -147,6 +147,7 @@ void print_summary(const SimulateOptions& o, const sim::DrumRun& run, dem::Syste
 
 int run_drum(const SimulateOptions& options) {
   SimulateOptions o = options;
+  if (resume_finds_complete_run(o.out, o.control)) return 0;
   const std::string ckpt_file = sim::checkpoint_path(o.out).string();
   std::optional<sim::Checkpoint> resume, bed;
   if (o.control.resume) {

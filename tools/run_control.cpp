@@ -1,15 +1,19 @@
 #include "tools/run_control.hpp"
 
 #include "analysis/io/error.hpp"
+#include "analysis/io/runfile.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string_view>
 
 namespace fl::tools {
+
+namespace fs = std::filesystem;
 
 void RunControl::add_to(CLI::App* cmd) {
   cmd->add_option("--checkpoint-every", checkpoint_every,
@@ -85,6 +89,13 @@ int drive(sim::SetupRun& run, const sim::DriverOptions& d, const std::optional<s
              run.system().time(), d.out.string(), d.out.string(), sim::checkpoint_path(d.out).string(), d.verb,
              d.out.string());
   return r.exit_code();
+}
+
+bool resume_finds_complete_run(const std::string& out, const RunControl& c) {
+  if (!c.resume || fs::exists(sim::checkpoint_path(out)) || !fs::is_regular_file(out)) return false;
+  io::remove_partial_files(out);
+  fmt::print("  nothing to resume: {} is complete (no checkpoint {})\n", out, sim::checkpoint_path(out).string());
+  return true;
 }
 
 std::optional<sim::Checkpoint> load_resume(const std::string& out, const RunControl& c) {

@@ -33,6 +33,11 @@ struct RunControl {
 sim::DriverOptions driver_options(const std::string& out, const RunControl& c, double frame_interval,
                                   double first_frame, const char* verb);
 
+/// --resume of a run that is complete (OUT exists and OUT.ckpt does not: the run ended, or was
+/// killed after its complete file was in place): says so on stdout, removes what is left of its
+/// partial files and returns true.
+bool resume_finds_complete_run(const std::string& out, const RunControl& c);
+
 /// The checkpoint --resume continues (OUT.ckpt), or nullopt for a new run.
 std::optional<sim::Checkpoint> load_resume(const std::string& out, const RunControl& c);
 

@@ -8,6 +8,10 @@ add_library(flowlayer_io
   detail/text.cpp
   detail/csv.cpp
   detail/hdf5.cpp
+  detail/durable.cpp
+  detail/run_layout.cpp
+  detail/partial_run.cpp
+  crash_point.cpp
 )
 target_include_directories(flowlayer_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(flowlayer_io PRIVATE ${HDF5_DEFINITIONS} H5_USE_110_API)

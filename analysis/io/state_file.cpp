@@ -1,5 +1,6 @@
 #include "analysis/io/state_file.hpp"
 
+#include "analysis/io/detail/durable.hpp"
 #include "analysis/io/detail/hdf5.hpp"
 #include "analysis/io/error.hpp"
 
@@ -167,36 +168,29 @@ herr_t guarded_link(hid_t loc, const char* name, const H5L_info_t* info, void* d
 }  // namespace
 
 void write_state_file(const fs::path& path, const StateFile& s) {
-  detail::silence_hdf5();
   const std::string file = path.string();
   fs::path partial = path;
   partial += ".partial";
-  {
-    H5Id f(H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!f.valid()) write_fail(partial.string(), "cannot create file");
+  const std::vector<unsigned char> image = detail::hdf5_image(file, [&](hid_t f) {
     H5Id st = string_type();
     const char* fmt = s.format.c_str();
-    put_attr(f.get(), "format", st.get(), st.get(), static_cast<const void*>(&fmt), file);
-    put_attr(f.get(), "version", H5T_STD_I64LE, H5T_NATIVE_INT64, &s.version, file);
-    for (const auto& [k, v] : s.f64) put_attr(f.get(), k, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, file);
-    for (const auto& [k, v] : s.i64) put_attr(f.get(), k, H5T_STD_I64LE, H5T_NATIVE_INT64, &v, file);
+    put_attr(f, "format", st.get(), st.get(), static_cast<const void*>(&fmt), file);
+    put_attr(f, "version", H5T_STD_I64LE, H5T_NATIVE_INT64, &s.version, file);
+    for (const auto& [k, v] : s.f64) put_attr(f, k, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, file);
+    for (const auto& [k, v] : s.i64) put_attr(f, k, H5T_STD_I64LE, H5T_NATIVE_INT64, &v, file);
     for (const auto& [k, v] : s.text) {
       H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-      H5Id d(H5Dcreate2(f.get(), k.c_str(), st.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      H5Id d(H5Dcreate2(f, k.c_str(), st.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
       const char* p = v.c_str();
       if (!d.valid() || H5Dwrite(d.get(), st.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
         write_fail(file, "cannot write dataset '" + k + "'");
     }
     for (const auto& [k, a] : s.f64_arrays)
-      put_array(f.get(), k, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, a.data.data(), a.data.size(), a.cols, file);
+      put_array(f, k, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, a.data.data(), a.data.size(), a.cols, file);
     for (const auto& [k, a] : s.i64_arrays)
-      put_array(f.get(), k, H5T_STD_I64LE, H5T_NATIVE_INT64, a.data.data(), a.data.size(), a.cols, file);
-    if (H5Fflush(f.get(), H5F_SCOPE_GLOBAL) < 0) write_fail(file, "cannot flush");
-    if (!f.reset()) write_fail(file, "cannot close");
-  }
-  std::error_code ec;
-  fs::rename(partial, path, ec);
-  if (ec) throw std::runtime_error(file + ": cannot move " + partial.string() + " into place: " + ec.message());
+      put_array(f, k, H5T_STD_I64LE, H5T_NATIVE_INT64, a.data.data(), a.data.size(), a.cols, file);
+  });
+  detail::write_file_durably(path, partial, image);
 }
 
 StateFile read_state_file(const fs::path& path, const std::string& format) {

@@ -1,9 +1,9 @@
 // flowlayer — state files: a flat HDF5 file of named scalars, strings and numeric arrays,
 // used for checkpoints and reusable particle beds (tools/checkpoint.*). Everything sits at
 // the file's root: scalars as attributes, strings and arrays as datasets ([n] or [n, cols]).
-// The file is written to "PATH.partial" and renamed onto PATH, so an existing state file is
-// never replaced by a partial one. Reading checks the root attribute `format` and names the
-// file and field of every problem (fl::InputError).
+// The file is built in memory, written to "PATH.partial", synced and renamed onto PATH, so an
+// existing state file is never replaced by a partial one, even by kill -9 or a full disk. Reading checks the root
+// attribute `format` and names the file and field of every problem (fl::InputError).
 #pragma once
 
 #include <cstdint>
@@ -44,7 +44,9 @@ struct StateFile {
   [[nodiscard]] bool has(const std::string& name) const;
 };
 
-/// Write atomically (PATH.partial, then rename). Throws std::runtime_error naming the file.
+/// Write atomically and durably: the file is built in memory, written to PATH.partial, synced and
+/// renamed onto PATH. Throws std::runtime_error naming the file (a full disk, say); PATH is then
+/// the old file and PATH.partial is gone.
 void write_state_file(const std::filesystem::path& path, const StateFile& s);
 /// Read a whole state file; its @format must equal `format`. Throws fl::InputError.
 StateFile read_state_file(const std::filesystem::path& path, const std::string& format);

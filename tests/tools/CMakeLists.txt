@@ -5,12 +5,22 @@ flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_P
     test_cli.cpp
     test_setup_file.cpp
     test_campaign_cli.cpp
+    test_crash_resume.cpp
   LIBS flowlayer_sim)
 target_compile_definitions(test_tools PRIVATE
   FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FLOWLAYER_EXE="$<TARGET_FILE:flowlayer>"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
+
+# kill -9 at hundreds of points (every crash point of the writers, twice, and 300 random times;
+# minutes), opt-in; the fast set CrashResume.* runs with the others (doc/reliability.md).
+if(FLOWLAYER_LONG_TESTS)
+  add_test(NAME tools.crash_resume_hundreds
+    COMMAND test_tools --gtest_also_run_disabled_tests --gtest_filter=CrashResume.DISABLED_*)
+  set_tests_properties(tools.crash_resume_hundreds PROPERTIES LABELS long TIMEOUT 3600
+    ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endif()
 
 # The README's main job, short: every output present and well formed (needs gnuplot).
 add_test(NAME tools.main_job_smoke

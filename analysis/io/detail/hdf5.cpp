@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <system_error>
 
 namespace fl::io::detail {
@@ -41,6 +42,26 @@ std::string hdf5_error_text() {
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &s);
   H5Eclear2(H5E_DEFAULT);
   return s.empty() ? std::string("HDF5 call failed") : "HDF5: " + s;
+}
+
+std::vector<unsigned char> hdf5_image(const std::string& name, const std::function<void(hid_t)>& fill,
+                                      std::size_t growth) {
+  silence_hdf5();
+  H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), growth, 0) < 0)
+    throw std::runtime_error(name + ": cannot set up an in-memory HDF5 file: " + hdf5_error_text());
+  H5Id file(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+  if (!file.valid()) throw std::runtime_error(name + ": cannot create an in-memory HDF5 file: " + hdf5_error_text());
+  fill(file.get());
+  if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0)
+    throw std::runtime_error(name + ": cannot flush: " + hdf5_error_text());
+  const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
+  if (size <= 0) throw std::runtime_error(name + ": cannot take the file's image: " + hdf5_error_text());
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file.get(), bytes.data(), bytes.size()) != size)
+    throw std::runtime_error(name + ": cannot take the file's image: " + hdf5_error_text());
+  if (!file.reset()) throw std::runtime_error(name + ": cannot close: " + hdf5_error_text());
+  return bytes;
 }
 
 void check_single_value(hid_t space, const std::string& file, const std::string& field) {

@@ -3,8 +3,10 @@
 
 #include <hdf5.h>
 
+#include <functional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace fl::io::detail {
 
@@ -21,6 +23,13 @@ std::string hdf5_error_text();
 void check_single_value(hid_t space, const std::string& file, const std::string& field);
 hsize_t checked_elements(hid_t space, const std::string& file, const std::string& field);
 void check_stored(hid_t dataset, const std::string& file, const std::string& field);
+
+/// The bytes of a new HDF5 file built in memory (the core driver, nothing written to disk):
+/// `fill` writes its content into the open file. `name` names it in messages. Written to disk
+/// with write_file_durably(), a file so made is never seen half written. std::runtime_error.
+/// `growth`: the bytes the in-memory file grows by at a time.
+std::vector<unsigned char> hdf5_image(const std::string& name, const std::function<void(hid_t)>& fill,
+                                      std::size_t growth = std::size_t{1} << 20);
 
 /// Owns one HDF5 identifier and closes it with the matching H5?close.
 class H5Id {
