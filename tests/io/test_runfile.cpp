@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <regex>
@@ -374,6 +375,95 @@ TEST_F(RunFileT, ResumeRefusesThePartialFileOfAnotherRunBeforeDeletingAnything) 
     w.append(make_frame(5, 0.1, 1, false, false, 32));
   }
   EXPECT_THROW((void)RunFileWriter::resume(tmp("anon.h5"), 1, a), InputError);
+}
+
+// An unfinished run is a header plus one file per frame: a frame file half written (a kill -9
+// inside its write leaves it under its temporary name) or damaged after the checkpoint is removed
+// by resume(), never fatal; with keep_frames = -1 a damaged last frame is dropped. A kept frame
+// that is damaged is an error naming its file.
+TEST_F(RunFileT, ResumeDropsHalfWrittenAndDamagedFramesAfterTheCheckpoint) {
+  const auto path = tmp("run.h5");
+  RunFileOptions id;
+  id.run_id = "cafe";
+  const Frame f0 = make_frame(5, 0.1, 1, true, true, 40), f1 = make_frame(5, 0.2, 2, true, true, 41),
+              f2 = make_frame(6, 0.3, 3, true, true, 42);
+  {
+    RunFileWriter w(path, drum_setup(), id);
+    w.append(f0);
+    w.append(f1);
+    w.append(f2);
+  }  // killed
+  const std::filesystem::path dir = tmp("run.h5.partial.d");
+  ASSERT_TRUE(std::filesystem::is_regular_file(dir / "000002.h5"));
+  const std::string whole = read_text(dir / "000002.h5");
+  std::ofstream(dir / "000003.h5.partial", std::ios::binary) << whole.substr(0, whole.size() / 2);
+  std::ofstream(dir / "000002.h5", std::ios::binary | std::ios::trunc) << whole.substr(0, whole.size() / 2);
+  EXPECT_EQ(open_frames(tmp("run.h5.partial"))->frame_count(), 3) << "three frame files, the last one damaged";
+  {
+    RunFileWriter w = RunFileWriter::resume(path, -1, id);
+    EXPECT_EQ(w.frames_written(), 2) << "the damaged last frame is dropped";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "000002.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "000003.h5.partial"));
+  std::ofstream(dir / "000001.h5", std::ios::binary | std::ios::trunc) << "not HDF5";
+  try {
+    (void)RunFileWriter::resume(path, 2, id);
+    FAIL() << "a damaged frame the checkpoint needs is an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("000001.h5"), std::string::npos) << e.what();
+  }
+  {
+    RunFileWriter w = RunFileWriter::resume(path, 1, id);  // a checkpoint after frame 0
+    w.append(f2);
+    w.close();
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 2u);
+  expect_frames_bit_equal(f0, frames[0]);
+  expect_frames_bit_equal(f2, frames[1]);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  EXPECT_FALSE(std::filesystem::exists(tmp("run.h5.partial")));
+}
+
+// An unfinished run of earlier versions is one HDF5 file, RUN.partial, with its frames inside:
+// resume() splits it into frame files, its identity kept, and drops an incomplete last frame.
+TEST_F(RunFileT, ResumeTakesOverTheSingleFilePartialOfEarlierVersions) {
+  const auto path = tmp("run.h5");
+  const Frame f0 = make_frame(4, 0.1, 1, false, true, 50), f1 = make_frame(4, 0.2, 2, false, true, 51);
+  {
+    RunFileWriter w(tmp("old.h5"), drum_setup());
+    w.append(f0);
+    w.append(f1);
+    w.append(make_frame(4, 0.3, 3, false, true, 52));
+    w.close();
+  }
+  std::filesystem::rename(tmp("old.h5"), tmp("run.h5.partial"));
+  {  // the identity an earlier version stored, and a last frame cut short
+    const hid_t f = H5Fopen(tmp("run.h5.partial").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "partial_id", t, space, H5P_DEFAULT, H5P_DEFAULT);
+    const char* v = "beef";
+    H5Awrite(a, t, &v);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Tclose(t);
+    H5Ldelete(f, "/frames/000002/mass", H5P_DEFAULT);
+    H5Fclose(f);
+  }
+  RunFileOptions id;
+  id.run_id = "beef";
+  {
+    RunFileWriter w = RunFileWriter::resume(path, -1, id);
+    EXPECT_EQ(w.frames_written(), 2);
+    w.close();
+  }
+  const auto frames = read_all(path);
+  ASSERT_EQ(frames.size(), 2u);
+  expect_frames_bit_equal(f0, frames[0]);
+  expect_frames_bit_equal(f1, frames[1]);
 }
 
 TEST_F(RunFileT, AppendRejectsEmptyAndInvalidFrames) {
