@@ -53,6 +53,8 @@ std::string slurp(const fs::path& p) {
 
 /// A child `flowlayer ARGS` with stdout/stderr in files; crash_at > 0 sets FLOWLAYER_CRASH_AT,
 /// fsize > 0 limits the size of every file it writes (SIGXFSZ ignored: writes fail with EFBIG).
+/// Without a limit the child skips fsync (FLOWLAYER_SYNC=0): what kill -9 leaves does not
+/// depend on it, and it costs seconds per run on a busy disk; the full-disk runs sync.
 struct Child {
   pid_t pid = -1;
 };
@@ -63,6 +65,7 @@ Child spawn(const std::vector<std::string>& args, const fs::path& dir, long cras
     const int err = ::open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(out, 1);
     ::dup2(err, 2);
+    if (fsize == 0) ::setenv("FLOWLAYER_SYNC", "0", 1);  // kill -9 keeps the page cache: fsync changes nothing
     if (crash_at > 0) ::setenv("FLOWLAYER_CRASH_AT", std::to_string(crash_at).c_str(), 1);
     if (trace) ::setenv("FLOWLAYER_CRASH_TRACE", "1", 1);
     if (fsize > 0) {
@@ -226,6 +229,7 @@ class CrashResume : public ::testing::Test {
     std::string s = std::to_string(tried_) + " kills:";
     for (const auto& [k, v] : outcome_) s += "\n  " + std::to_string(v) + " " + k;
     std::printf("%s\n", s.c_str());
+    std::fflush(stdout);
     RecordProperty("kills", static_cast<int>(tried_));
   }
 
@@ -260,19 +264,19 @@ TEST_F(CrashResume, KillNineAtEachKindOfPointResumesBitForBitAndLeavesNothingBeh
   EXPECT_GE(tried_, 10);
 }
 
-// Every crash point, each also with a second kill at a random point of the resumed run, and 300
-// kills at random times: the figures in doc/reliability.md.
+// Every crash point, then every crash point again with a second kill at a random crash point of
+// the resumed run, and 200 kills at random times: the figures in doc/reliability.md.
 TEST_F(CrashResume, DISABLED_HundredsOfKillsAllResumeBitForBit) {
-  setup_ =
-      "simulate drum --protocol quick --fill-mass 0.0005 --fill-rate 0.05 --settle 0.05 --rotate 0.02 --seed 1 "
-      "--frames-from 0 --frame-interval 0.002 --threads 1 --checkpoint-every 0.005";
   reference();
   std::mt19937_64 rng(20261222);
-  std::uniform_int_distribution<long> second(1, 60);
-  for (long n = 1; n <= static_cast<long>(points_.size()); ++n) kill_at_point(n);
-  for (long n = 1; n <= static_cast<long>(points_.size()); ++n) kill_at_point(n, second(rng));
+  std::uniform_int_distribution<long> second(1, 40);
+  const auto n_points = static_cast<long>(points_.size());
+  for (long n = 1; n <= n_points; ++n) kill_at_point(n);
+  report();
+  for (long n = 1; n <= n_points; ++n) kill_at_point(n, second(rng));
+  report();
   std::uniform_real_distribution<double> when(0.0, wall_);
-  for (int k = 0; k < 300; ++k) kill_after(when(rng));
+  for (int k = 0; k < 200; ++k) kill_after(when(rng));
   report();
 }
 

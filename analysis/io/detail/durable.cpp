@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
@@ -20,7 +21,20 @@ namespace {
   throw std::runtime_error(file.string() + ": " + what + ": " + std::strerror(err));
 }
 
+/// FLOWLAYER_SYNC=0 skips fsync (tests, scratch runs): what kill -9 leaves is the same, a power
+/// cut may then lose what was written last.
+bool syncing() {
+  static const bool on = [] {
+    const char* v = std::getenv("FLOWLAYER_SYNC");
+    return v == nullptr || std::string(v) != "0";
+  }();
+  return on;
+}
+
+int sync_fd(int fd) { return syncing() ? ::fsync(fd) : 0; }
+
 void sync_dir(const fs::path& file) {
+  if (!syncing()) return;
   const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) fail(dir, "cannot open the directory to sync it", errno);
@@ -61,7 +75,7 @@ void write_file_durably(const fs::path& target, const fs::path& temp, const std:
   std::string what = "cannot write " + temp.string();
   if (err == 0) {
     crash_point("file written, not synced");
-    if (::fsync(fd) != 0) {
+    if (sync_fd(fd) != 0) {
       err = errno;
       what = "cannot sync " + temp.string();
     }
@@ -84,6 +98,7 @@ void write_file_durably(const fs::path& target, const fs::path& temp, const std:
 }
 
 void sync_file(const fs::path& path) {
+  if (!syncing()) return;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) fail(path, "cannot open to sync", errno);
   const int rc = ::fsync(fd);

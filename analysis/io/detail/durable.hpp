@@ -1,5 +1,7 @@
 // flowlayer — durable file replacement (POSIX): a file appears under its name complete or not
-// at all, after a crash (kill -9) or a power cut alike. Not a public API.
+// at all, after a crash (kill -9) or a power cut alike. The environment variable FLOWLAYER_SYNC=0
+// skips the fsync calls (tests, scratch runs): kill -9 still finds every file whole or absent, a
+// power cut may lose the files written last. Not a public API.
 #pragma once
 
 #include <filesystem>
