@@ -320,6 +320,10 @@ void restore_checkpoint(SetupRun& run, const Checkpoint& c, const fs::path& out)
 
 DriverResult run_resumed(SetupRun& run, const Checkpoint& ckpt, DriverOptions options, bool checkpoint_every_given) {
   options.frame_interval = ckpt.frame_interval;
+  // The run keeps the setup it started with: the checkpoints of the resumed run carry it, not the
+  // resumed process's (--threads may differ), so a run resumed twice still matches its frames.
+  options.setup_toml = ckpt.setup_toml;
+  options.meta.setup_text = ckpt.setup_toml;
   if (!checkpoint_every_given) options.checkpoint_every = ckpt.checkpoint_every;
   Loop loop(run, options, ckpt.run_id);
   loop.open_resumed(ckpt, checkpoint_every_given);

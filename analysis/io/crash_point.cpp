@@ -3,7 +3,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <stdexcept>
 #include <string>
 
 namespace fl::io {
@@ -22,16 +21,20 @@ CrashHook read_hook() {
   if (const char* a = std::getenv("FLOWLAYER_CRASH_AT")) {
     char* end = nullptr;
     h.at = std::strtol(a, &end, 10);
-    if (end == a || *end != '\0' || h.at < 1)
-      throw std::invalid_argument(std::string("FLOWLAYER_CRASH_AT must be a whole number >= 1, not '") + a + "'");
+    if (end == a || *end != '\0' || h.at < 1) {
+      std::fprintf(stderr, "flowlayer: error: FLOWLAYER_CRASH_AT must be a whole number >= 1, not '%s'\n", a);
+      std::_Exit(2);
+    }
   }
   return h;
 }
 
+// Read when the program starts, so that a bad value ends it before anything is written.
+CrashHook hook = read_hook();
+
 }  // namespace
 
 void crash_point(const char* where) {
-  static CrashHook hook = read_hook();
   if (hook.at == 0 && !hook.trace) return;
   ++hook.calls;
   if (hook.trace) std::fprintf(stderr, "crash point %ld: %s\n", hook.calls, where);

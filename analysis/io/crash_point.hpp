@@ -5,7 +5,7 @@
 // kills itself with SIGKILL at the N-th call, exactly as `kill -9` would; with
 // FLOWLAYER_CRASH_TRACE=1 every call is printed to stderr ("crash point N: WHERE"). Without
 // either variable a call costs one branch. A value of FLOWLAYER_CRASH_AT that is not a whole
-// number >= 1 is refused (std::invalid_argument naming it) at the first call.
+// number >= 1 ends the process when it starts, with a message naming it and exit status 2.
 #pragma once
 
 namespace fl::io {

@@ -91,7 +91,7 @@ std::string xdmf_text(const std::string& h5_name, const std::vector<FrameInfo>& 
 class RunFileReader final : public FrameReader {
  public:
   RunFileReader(const fs::path& path, const ReadOptions& options) : path_(path), file_(path.string()) {
-    detail::OpenedRun r = detail::open_run(path, false);
+    detail::OpenedRun r = detail::open_run(path);
     file_id_ = std::move(r.file);
     frames_ = std::move(r.frames);
     count_ = r.count;
@@ -247,7 +247,7 @@ RunFileWriter RunFileWriter::resume(const fs::path& path, long keep_frames, cons
   }
   bool single_file = false;
   {
-    const detail::OpenedRun r = detail::open_run(p.header, false);
+    const detail::OpenedRun r = detail::open_run(p.header);
     check_identity(r, file, options);
     detail::read_attr_string(r.file.get(), "", detail::kPartialId, m->run_id, file);
     single_file = r.frame_dir.empty();

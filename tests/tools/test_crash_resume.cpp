@@ -246,7 +246,8 @@ class CrashResume : public ::testing::Test {
 }  // namespace
 
 // One kill at the middle and at the last crash point of each kind (the first ones all lie in
-// the header, before the first checkpoint), and two at random times.
+// the header, before the first checkpoint), one more with a second kill of the resumed run, and
+// two at random times.
 TEST_F(CrashResume, KillNineAtEachKindOfPointResumesBitForBitAndLeavesNothingBehind) {
   reference();
   std::map<std::string, std::vector<long>> kinds;
@@ -257,6 +258,10 @@ TEST_F(CrashResume, KillNineAtEachKindOfPointResumesBitForBitAndLeavesNothingBeh
     if (at.size() > 1) chosen.push_back(at.back());
   }
   for (const long n : chosen) kill_at_point(n);
+  // Killed again while resuming, after the resumed run's own checkpoints (whose setup must still
+  // be the run's: the resume gives no --threads).
+  kill_at_point(kinds.at("renamed, directory not synced").front() + 4, 40);
+  EXPECT_EQ(outcome_["killed again while resuming, resumed again"], 1);
   std::mt19937_64 rng(20261222);
   std::uniform_real_distribution<double> when(0.0, wall_);
   for (int k = 0; k < 2; ++k) kill_after(when(rng));

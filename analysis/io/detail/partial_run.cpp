@@ -143,7 +143,7 @@ void split_run_file(const fs::path& source, const PartialRun& p) {
   analysis::SetupMeta setup;
   std::string run_id;
   {
-    const OpenedRun r = open_run(source, false);
+    const OpenedRun r = open_run(source);
     const std::string file = source.string();
     read_attr_string(r.file.get(), "", kPartialId, run_id, file);
     setup = read_setup(r.file.get(), file);

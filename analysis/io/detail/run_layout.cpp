@@ -309,7 +309,7 @@ FrameInfo read_frame(hid_t frames, long index, const std::string& file, analysis
   return info;
 }
 
-OpenedRun open_run(const fs::path& path, bool writable) {
+OpenedRun open_run(const fs::path& path) {
   silence_hdf5();
   const std::string file = path.string();
   std::error_code ec;
@@ -324,7 +324,7 @@ OpenedRun open_run(const fs::path& path, bool writable) {
     throw InputError(file, 0, "", "is not an HDF5 file (or its header is truncated or corrupt)");
   }
   OpenedRun r;
-  r.file = H5Id(H5Fopen(file.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  r.file = H5Id(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!r.file.valid()) {
     throw InputError(file, 0, "", "cannot open HDF5 file (truncated or corrupt?): " + hdf5_error_text());
   }

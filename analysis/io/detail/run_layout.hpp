@@ -58,10 +58,9 @@ struct OpenedRun {
   /// An unfinished run's header: the directory of its frame files (root attribute frame_files).
   std::filesystem::path frame_dir;
 };
-/// Open a run file: an HDF5 file whose @format is "flowlayer-run" of a version this build
-/// reads; /frames opened and its frames counted, or for an unfinished run's header (root
-/// attribute frame_files) only frame_dir set (its frames: detail/partial_run.hpp).
-/// fl::InputError naming the file otherwise.
-OpenedRun open_run(const std::filesystem::path& path, bool writable);
+/// Open a run file (read-only: run files are never changed in place): an HDF5 file whose @format is "flowlayer-run" of
+/// a version this build reads; /frames opened and its frames counted, or for an unfinished run's header (root attribute
+/// frame_files) only frame_dir set (its frames: detail/partial_run.hpp). fl::InputError naming the file otherwise.
+OpenedRun open_run(const std::filesystem::path& path);
 
 }  // namespace fl::io::detail
