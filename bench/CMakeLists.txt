@@ -9,6 +9,8 @@ target_link_libraries(bench_layer PRIVATE flowlayer_analysis benchmark::benchmar
 #  bench_dem:       Google Benchmark kernels (contact law per pair, neighbour build, one full step).
 add_executable(bench_drum_side drum_side.cpp)
 target_link_libraries(bench_drum_side PRIVATE flowlayer_dem flowlayer_io flowlayer_warnings)
+add_executable(bench_runfile_write runfile_write.cpp)
+target_link_libraries(bench_runfile_write PRIVATE flowlayer_io flowlayer_warnings)
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE flowlayer_dem benchmark::benchmark flowlayer_warnings)
 
