@@ -301,8 +301,9 @@ TEST_F(CrashResume, AFullDiskEndsTheRunCleanlyAndTheRunResumesBitForBitAfterward
     EXPECT_FALSE(fs::exists(o.string() + ".ckpt.partial"));
     EXPECT_FALSE(fs::exists(o.string() + ".partial.d/complete.h5"));
     EXPECT_FALSE(fs::exists(o));
-    if (!fs::exists(o.string() + ".ckpt")) {  // the header or the first checkpoint did not fit
+    if (!fs::exists(o.string() + ".ckpt")) {  // the header did not fit: the run never started
       EXPECT_EQ(limit, 2048u);
+      EXPECT_EQ(debris(o), "");
       continue;
     }
     ASSERT_EQ(run(resume_args(o), rdir), 0) << slurp(rdir / "stderr.txt");

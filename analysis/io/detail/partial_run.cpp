@@ -68,7 +68,13 @@ void start_partial(const PartialRun& p, const analysis::SetupMeta& setup, const 
   fs::remove(p.header);
   fs::remove_all(p.dir);
   fs::create_directories(p.dir);
-  write_header(p, setup, run_id);
+  try {
+    write_header(p, setup, run_id);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(p.dir, ec);  // a run that could not start leaves nothing
+    throw;
+  }
 }
 
 FrameInfo write_frame_file(const PartialRun& p, long index, const analysis::Frame& frame, int level,
@@ -128,6 +134,7 @@ std::vector<FrameInfo> keep_frame_files(const PartialRun& p, long keep, const st
     }
   }
   std::vector<fs::path> stale;
+  fs::create_directories(p.dir);  // a header whose (empty) directory was removed by hand
   for (const auto& e : fs::directory_iterator(p.dir)) {
     const long i = frame_index(e.path().filename().string());
     if (i < 0 || i >= static_cast<long>(kept.size())) stale.push_back(e.path());
