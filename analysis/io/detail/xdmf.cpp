@@ -3,8 +3,6 @@
 #include "analysis/io/detail/text.hpp"
 
 #include <cstdio>
-#include <fstream>
-#include <stdexcept>
 
 namespace fl::io::detail {
 
@@ -109,14 +107,6 @@ std::string xdmf_text(const std::string& h5_name, const std::vector<FrameRecord>
     x += "    </Grid>\n";
   }
   return x + "  </Domain>\n</Xdmf>\n";
-}
-
-void write_xdmf(const std::filesystem::path& target, const std::string& h5_name,
-                const std::vector<FrameRecord>& frames) {
-  std::ofstream out(target, std::ios::binary | std::ios::trunc);
-  out << xdmf_text(h5_name, frames);
-  out.close();
-  if (!out) throw std::runtime_error(target.string() + ": cannot write the XDMF sidecar");
 }
 
 }  // namespace fl::io::detail

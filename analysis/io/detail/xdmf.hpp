@@ -1,11 +1,11 @@
 // flowlayer io — the XDMF sidecar of a run file: what each frame holds (its record) and the
-// XML text that points ParaView at the run file's datasets (doc/runfile.md, "ParaView").
+// XML text that points ParaView at the run file's datasets (doc/runfile.md, "ParaView"); the
+// writer writes it durably (detail/durable.hpp).
 #pragma once
 
 #include <hdf5.h>
 
 #include <cstdint>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -29,9 +29,5 @@ struct FrameRecord {
 /// collection `frames` (a polyvertex grid of the particles per frame) and, when any frame has
 /// walls, a second one `walls` (a triangle grid per frame with the cell array `wall`).
 std::string xdmf_text(const std::string& h5_name, const std::vector<FrameRecord>& frames);
-
-/// Write xdmf_text to `target` (std::runtime_error when it cannot).
-void write_xdmf(const std::filesystem::path& target, const std::string& h5_name,
-                const std::vector<FrameRecord>& frames);
 
 }  // namespace fl::io::detail
