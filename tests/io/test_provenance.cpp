@@ -222,5 +222,83 @@ TEST_F(Provenances, EveryDatasetOfARunFileHasItsSiUnits) {
   EXPECT_EQ(units, want);
 }
 
+/// A frame with every optional field: force, contacts and a wall mesh of one triangle.
+Frame frame_with_walls(double time) {
+  Frame f = frame(time, true);
+  f.force.emplace(2, 3);
+  *f.force << 1.0, 2.0, 3.0, -1.0, -2.0, -3.0;
+  f.contacts = {1, 2};
+  analysis::WallMesh& w = f.walls.emplace();
+  w.vertices.resize(3, 3);
+  w.vertices << 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  w.triangles.resize(1, 3);
+  w.triangles << 0, 1, 2;
+  w.wall = {0};
+  return f;
+}
+
+// The frame files of an unfinished run and the complete file merged from them: the same units on
+// every dataset, walls, force and contacts included; the header holds the provenance meanwhile.
+TEST_F(Provenances, EveryDatasetOfAFrameFileAndOfTheMergedFileHasItsSiUnits) {
+  const auto path = tmp("walls.h5");
+  RunFileOptions o;
+  o.provenance = sample_provenance("x");
+  RunFileWriter w(path, setup(), o);
+  w.append(frame_with_walls(0.0));
+  const std::map<std::string, std::string> frame_units = {{"/frames/000000/id", "1"},
+                                                          {"/frames/000000/position", "m"},
+                                                          {"/frames/000000/velocity", "m/s"},
+                                                          {"/frames/000000/angular_velocity", "rad/s"},
+                                                          {"/frames/000000/diameter", "m"},
+                                                          {"/frames/000000/mass", "kg"},
+                                                          {"/frames/000000/material", "1"},
+                                                          {"/frames/000000/force", "N"},
+                                                          {"/frames/000000/contacts", "1"},
+                                                          {"/frames/000000/walls/vertices", "m"},
+                                                          {"/frames/000000/walls/triangles", "1"},
+                                                          {"/frames/000000/walls/wall", "1"}};
+  EXPECT_EQ(dataset_units(path.string() + ".partial.d/000000.h5"), frame_units);
+  EXPECT_EQ(dataset_units(path.string() + ".partial"),
+            (std::map<std::string, std::string>{{"/setup/setup_toml", "1"}}));
+  ASSERT_TRUE(read_provenance(path.string() + ".partial").run.has_value());
+  w.close();
+  std::map<std::string, std::string> want = frame_units;
+  want["/setup/setup_toml"] = "1";
+  EXPECT_EQ(dataset_units(path), want);
+  const FileProvenance p = read_provenance(path);
+  ASSERT_TRUE(p.run.has_value());
+  expect_same(*p.run, sample_provenance("x"));
+  Frame back;
+  ASSERT_TRUE(open_frames(path)->next(back));
+  ASSERT_TRUE(back.force.has_value() && back.walls.has_value());
+  EXPECT_EQ((*back.force)(1, 2), -3.0);
+  EXPECT_EQ(back.contacts, (std::vector<std::int32_t>{1, 2}));
+  EXPECT_EQ(back.walls->vertices(2, 1), 1.0);
+  EXPECT_EQ(back.walls->wall, (std::vector<std::int32_t>{0}));
+  EXPECT_FALSE(back.time_in_steps);
+}
+
+// Resuming a complete file splits it into frame files: its provenance goes into the new header
+// and, with the resume's own entry, into the file completed again.
+TEST_F(Provenances, AResumedCompleteFileKeepsItsProvenanceAndAddsTheResumes) {
+  const auto path = tmp("done.h5");
+  RunFileOptions o;
+  o.provenance = sample_provenance("first");
+  RunFileWriter w(path, setup(), o);
+  w.append(frame(0.0, false));
+  w.close();
+  RunFileOptions ro;
+  ro.provenance = sample_provenance("again --resume");
+  RunFileWriter r = RunFileWriter::resume(path, -1, ro);
+  r.append(frame(0.1, false));
+  r.close();
+  const FileProvenance p = read_provenance(path);
+  ASSERT_TRUE(p.run.has_value());
+  EXPECT_EQ(p.run->command, "first");
+  ASSERT_EQ(p.resumes.size(), 1u);
+  EXPECT_EQ(p.resumes[0].command, "again --resume");
+  EXPECT_EQ(open_frames(path)->frame_count(), 2);
+}
+
 }  // namespace
 }  // namespace fl::io::test

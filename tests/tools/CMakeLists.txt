@@ -8,6 +8,7 @@ flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_P
     test_provenance_cli.cpp
     test_series_cli.cpp
     test_frame_fields_cli.cpp
+    test_crash_resume.cpp
   LIBS flowlayer_sim flowlayer_io ${HDF5_C_LIBRARIES})
 target_include_directories(test_tools PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_tools PRIVATE H5_USE_110_API
@@ -18,6 +19,15 @@ target_compile_definitions(test_tools PRIVATE H5_USE_110_API
   FLOWLAYER_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
   FLOWLAYER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_tools flowlayer)
+
+# kill -9 at hundreds of points (every crash point of the writers, twice, and 300 random times;
+# minutes), opt-in; the fast set CrashResume.* runs with the others (doc/reliability.md).
+if(FLOWLAYER_LONG_TESTS)
+  add_test(NAME tools.crash_resume_hundreds
+    COMMAND test_tools --gtest_also_run_disabled_tests --gtest_filter=CrashResume.DISABLED_*)
+  set_tests_properties(tools.crash_resume_hundreds PROPERTIES LABELS long TIMEOUT 3600
+    ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endif()
 
 # The README's main job, short: every output present and well formed (needs gnuplot).
 add_test(NAME tools.main_job_smoke
