@@ -20,15 +20,6 @@ namespace {
 using Out = std::back_insert_iterator<std::string>;
 using dem::Vec3;
 
-void check_walls(const ExportModel& m) {
-  for (const auto& w : m.walls)
-    if (w.shape() == dem::Wall::Shape::Rectangle)
-      throw InputError("", 0, "wall '" + w.name() + "'",
-                       "a bounded rectangle has no primitive in LAMMPS 20220106 (no mesh walls either): export this "
-                       "setup for LIGGGHTS",
-                       "rectangle");
-}
-
 void system_part(Out o, const ExportModel& m) {
   const auto& d = m.config.domain;
   const auto& p = d.periodic;
@@ -45,12 +36,13 @@ void system_part(Out o, const ExportModel& m) {
                  num(m.start_time));
 }
 
-/// The axis index of a unit axis vector (x, y, z), else an InputError naming the wall.
-int axis_index(const Vec3& a, const std::string& wall) {
+/// The axis index of a unit axis vector (x, y, z), else an InputError naming the wall and `field`.
+int axis_index(const Vec3& a, const std::string& wall, const std::string& field, const std::string& why) {
   const Vec3 n = a.normalized();
   for (int k = 0; k < 3; ++k)
     if (std::abs(std::abs(n[k]) - 1.0) < 1e-12) return k;
-  throw InputError("", 0, "wall '" + wall + "'", "LAMMPS cylinders run along x, y or z only", "axis");
+  throw InputError("", 0, "wall '" + wall + "'", why,
+                   fmt::format("{} ({} {} {})", field, num(a.x()), num(a.y()), num(a.z())));
 }
 
 /// Region keywords of a wall's motion: rotation as the angle integral, translation as the
@@ -80,14 +72,31 @@ std::string pair_args(const LammpsPair& p) {
   return s;
 }
 
+/// A rectangle as a block of zero thickness along its normal: LAMMPS' block takes the closest
+/// point on the box, which for a flat box is the rectangle's closest point (two-sided, edges and
+/// corners included), as flowlayer's. Its normal and in-plane axes must lie along x, y or z.
+std::string rectangle_block(const dem::Wall& w, const std::string& id) {
+  const std::string why = "LAMMPS blocks are axis-aligned: a rectangle's normal and axes must run along x, y or z";
+  const int kn = axis_index(w.normal(), w.name(), "normal", why), ku = axis_index(w.u_axis(), w.name(), "u", why);
+  if (kn == ku) throw InputError("", 0, "wall '" + w.name() + "'", why, "u");
+  std::array<double, 3> half{0.0, 0.0, 0.0};
+  half[static_cast<std::size_t>(ku)] = w.half_u();
+  half[static_cast<std::size_t>(3 - kn - ku)] = w.half_v();
+  const Vec3& c = w.point();
+  return fmt::format("region          {} block {} {} {} {} {} {} side out units box", id, num(c.x() - half[0]),
+                     num(c.x() + half[0]), num(c.y() - half[1]), num(c.y() + half[1]), num(c.z() - half[2]),
+                     num(c.z() + half[2]));
+}
+
 std::string wall_region(Out o, const ExportModel& m, const dem::Wall& w, const std::string& id) {
   const std::string motion = motion_keywords(o, w, id);
+  if (w.shape() == dem::Wall::Shape::Rectangle) return rectangle_block(w, id) + motion + "\n";
   if (w.shape() == dem::Wall::Shape::Plane) {
     const Vec3 n = w.normal().normalized();
     return fmt::format("region          {} plane {} {} {} {} {} {} side in units box{}\n", id, num(w.point().x()),
                        num(w.point().y()), num(w.point().z()), num(n.x()), num(n.y()), num(n.z()), motion);
   }
-  const int k = axis_index(w.axis(), w.name());
+  const int k = axis_index(w.axis(), w.name(), "axis", "LAMMPS cylinders run along x, y or z only");
   const int i = (k + 1) % 3, j = (k + 2) % 3, lo = std::min(i, j), hi = std::max(i, j);
   const double half = w.half_length() > 0.0 ? w.half_length() : m.config.domain.length().norm();
   return fmt::format("region          {} cylinder {} {} {} {} {} {} side in open 1 open 2 units box{}\n", id, "xyz"[k],
@@ -190,7 +199,6 @@ std::string lammps_pair_args(const ExportModel& m, int material_b) {
 }
 
 DeckFiles lammps_deck(const ExportModel& m, const std::string& setup_name) {
-  check_walls(m);
   std::string s;
   auto o = std::back_inserter(s);
   fmt::format_to(o, "{}\n", deck_banner(m, "LAMMPS (20220106)", setup_name));

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace {
 
@@ -95,15 +96,59 @@ TEST(ExportLammps, PairCoefficientsReproduceOurLaw) {
   EXPECT_NEAR(field_after(d, "timestep"), rayleigh_dt(), 1e-12 * rayleigh_dt());
 }
 
-TEST(ExportLammps, RectangularWallsAreRefusedByName) {
-  const fl::sim::Setup ledge = fl::sim::Setup::defaults(fl::sim::SetupKind::Ledge);
+/// The six numbers of `id`'s `region ... block` line (empty if none).
+std::vector<double> block_of(const std::string& d, const std::string& id) {
+  return numbers_after(line_with(d, "region          " + id + " block"), id + " block");
+}
+
+void expect_box(const std::vector<double>& got, const std::vector<double>& want, const std::string& what) {
+  ASSERT_EQ(got.size(), 6u) << what;
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(got[k], want[k], 1e-12) << what << " bound " << k;
+}
+
+TEST(ExportLammps, LedgeWallsAreFlatBlocksAtThePlates) {
+  // The default ledge: W = 0.0152 (walls span x in [-W, W]), L = 0.183, H = 0.25, lip 8 mm
+  // high at y = L, the hatch above it lifted along +z at 1 m/s from 2 s to 2.15 s.
+  const double W = 0.0152, L = 0.183, H = 0.25, h = 0.008;
+  const std::string d = deck(Engine::Lammps, make_export_model(fl::sim::Setup::defaults(fl::sim::SetupKind::Ledge)));
+  expect_box(block_of(d, "wall1"), {-W, W, 0.0, L, 0.0, 0.0}, "floor");
+  expect_box(block_of(d, "wall2"), {-W, W, 0.0, 0.0, 0.0, H}, "back plate");
+  expect_box(block_of(d, "wall3"), {-W, W, L, L, 0.0, h}, "ledge lip");
+  expect_box(block_of(d, "wall4"), {-W, W, L, L, h, H}, "hatch");
+  EXPECT_NE(line_with(d, "# wall4: 'hatch'"), "");
+  EXPECT_NE(
+      line_with(d, "region          wall4 block").find("side out units box move v_wall4_dx v_wall4_dy v_wall4_dz"),
+      std::string::npos);
+  EXPECT_EQ(line_with(d, "region          wall1 block").find("move"), std::string::npos);
+  EXPECT_NE(line_with(d, "variable        wall4_dz equal 1*("), "");
+  for (const char* id : {"wall1", "wall2", "wall3", "wall4"})
+    EXPECT_NE(line_with(d, std::string("fix             ") + id + "_f all wall/gran/region granular"), "") << id;
+}
+
+TEST(ExportLammps, InclinePlatesTiltAboutThePivot) {
+  // The default incline: segment 1 0.2 m, the top bin 0.1 m long and 0.068 m wide, segment 2
+  // 0.212 m and 0.074 m wide; the pivot at (0.412, 0, -0.02) on +y.
+  const std::string d = deck(Engine::Lammps, make_export_model(fl::sim::Setup::defaults(fl::sim::SetupKind::Incline)));
+  expect_box(block_of(d, "wall1"), {-0.1, 0.2, -0.034, 0.034, 0.0, 0.0}, "bottom 1");
+  expect_box(block_of(d, "wall2"), {0.2, 0.412, -0.037, 0.037, 0.0, 0.0}, "bottom 2");
+  expect_box(block_of(d, "wall3"), {-0.1, -0.1, -0.034, 0.034, 0.0, 0.2}, "back wall");
+  const auto r = numbers_after(line_with(d, "region          wall1 block"), "rotate v_wall1_theta");
+  ASSERT_EQ(r.size(), 6u);
+  const std::vector<double> want{0.412, 0.0, -0.02, 0.0, 1.0, 0.0};
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(r[k], want[k], 1e-12) << k;
+}
+
+TEST(ExportLammps, AnObliqueRectangleIsRefusedByName) {
+  ExportModel m = make_export_model(fl::sim::Setup::defaults(fl::sim::SetupKind::Ledge));
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  m.walls[1] = fl::dem::Wall::rectangle("slanted plate", {0, 0, 0}, {0, s, c}, {1, 0, 0}, 0.01, 0.01, 0);
   try {
-    (void)deck_files(Engine::Lammps, make_export_model(ledge), "ledge");
+    (void)deck(Engine::Lammps, m);
     FAIL() << "expected an InputError";
   } catch (const fl::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("floor (perspex)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("slanted plate"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("axis-aligned"), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW((void)deck_files(Engine::Liggghts, make_export_model(ledge), "ledge"));
 }
 
 TEST(ExportLaw, TsujiInverseClampsBelowAlphaZero) {
