@@ -20,6 +20,8 @@
 #include "analysis/frame.hpp"
 #include "analysis/io/reader.hpp"
 #include "dem/setups/drum.hpp"
+#include "dem/setups/incline.hpp"
+#include "dem/setups/ledge.hpp"
 #include "export_test_util.hpp"
 #include "sim/export/export.hpp"
 #include "sim/export/schedule_formula.hpp"
@@ -175,6 +177,127 @@ TEST_P(EngineTest, StackedSpheresFallIntoTheirContactsAsInFlowlayer) {
   EXPECT_LT(ours.position[0].z() - bed.system.particles.position[0].z(), -0.1 * delta);
   if (!HasFailure()) fs::remove_all(dir);
 }
+
+// 3. LAMMPS' plate walls (flat region blocks): one sphere, touching a plate without overlap
+//    and at rest, settles on it for kRest steps; the ledge's floor while the hatch's block
+//    lifts, and the incline's first bottom plate tilted by 10 degrees about the pivot (the
+//    block rotated by `rotate v_theta`). The sphere's height over the plate after the last step
+//    against flowlayer's run, in units of the equilibrium overlap delta under its weight (Hertz
+//    with the E* of the two materials, worked out here), and both codes in contact. Both
+//    reach the Hertz equilibrium: measured the same height to 3e-13 of delta (the flat block
+//    has none of the drum shell's 1.7 %); tolerance 1e-6. A factor 2 in E* moves it by 59 %
+//    of delta, a plate offset by its own thickness or an untilted plate by far more.
+constexpr int kRest = 400;
+
+struct RestCase {
+  fl::sim::Setup setup;
+  fl::sim::Checkpoint bed;
+  fl::dem::Vec3 plate_point, plate_normal;  ///< the plate at the bed's time
+  double r = 0.0, E_star = 0.0, g_normal = 0.0;
+};
+
+double e_star(const fl::dem::Material& a, const fl::dem::Material& b) {
+  return 1.0 /
+         ((1.0 - a.poisson * a.poisson) / a.youngs_modulus() + (1.0 - b.poisson * b.poisson) / b.youngs_modulus());
+}
+
+fl::sim::Checkpoint one_sphere(fl::sim::SetupKind kind, double time, double dt, const fl::dem::Vec3& x, double r,
+                               double density) {
+  fl::sim::Checkpoint c;
+  c.kind = "bed";
+  c.setup_kind = kind;
+  c.system.time = time;
+  c.system.dt = dt;
+  c.system.next_id = 1;
+  c.system.particles.add(0, x, fl::dem::Vec3::Zero(), r, density, 0);
+  return c;
+}
+
+/// The ledge's floor (perspex, z = 0) with the hatch lifting from 0.5 s; the sphere at y = 5 cm.
+RestCase ledge_case() {
+  RestCase c{fl::sim::Setup::defaults(fl::sim::SetupKind::Ledge), {}, {0, 0, 0}, {0, 0, 1}, 0.75e-3, 0, 9.81};
+  auto& p = c.setup.get<fl::dem::LedgeParams>();
+  p.hatch_time = 0.5;
+  const double t0 = 0.55, dt = fl::dem::build_ledge(p).system->dt();
+  p.max_time = t0 + kRest * dt;
+  c.E_star = e_star(p.particle, p.perspex);
+  c.bed = one_sphere(fl::sim::SetupKind::Ledge, t0, dt, {0.0, 0.05, c.r}, c.r, p.particle.density);
+  return c;
+}
+
+/// The incline's first bottom plate (steel, z = 0 untilted) at 10 degrees about the pivot
+/// (0.412, 0, -0.02) on +y; the sphere 0.1 m down segment 1.
+RestCase incline_case() {
+  RestCase c{fl::sim::Setup::defaults(fl::sim::SetupKind::Incline), {}, {}, {}, 0.75e-3, 0, 0};
+  auto& p = c.setup.get<fl::dem::InclineParams>();
+  p.tilt_angle_deg = 10.0;
+  p.tilt_rate_deg = 100.0;
+  const double t0 = p.tilt_end() + 0.01, dt = fl::dem::build_incline(p).system->dt(), th = 10.0 * M_PI / 180.0;
+  p.after_tilt = 0.01 + kRest * dt;
+  const fl::dem::Vec3 pv(0.412, 0.0, -0.02);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(th, fl::dem::Vec3::UnitY()).toRotationMatrix();
+  c.plate_point = pv + R * (fl::dem::Vec3::Zero() - pv);
+  c.plate_normal = R * fl::dem::Vec3::UnitZ();
+  c.g_normal = 9.81 * std::cos(th);
+  c.E_star = e_star(p.particle, p.steel);
+  c.bed = one_sphere(fl::sim::SetupKind::Incline, t0, dt, pv + R * (fl::dem::Vec3(0.1, 0.0, c.r) - pv), c.r,
+                     p.particle.density);
+  return c;
+}
+
+/// flowlayer's position of the sphere after kRest steps from the bed.
+fl::dem::Vec3 flowlayer_rest(const RestCase& c) {
+  auto run = [&](const auto& sim) {
+    sim.system->restore(c.bed.system, false);
+    sim.system->advance(kRest);
+    return sim.system->particles().position[0];
+  };
+  if (c.setup.kind() == fl::sim::SetupKind::Ledge)
+    return run(fl::dem::build_ledge(c.setup.get<fl::dem::LedgeParams>()));
+  return run(fl::dem::build_incline(c.setup.get<fl::dem::InclineParams>()));
+}
+
+class LammpsPlateTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    bin_ = engine_binary(Engine::Lammps);
+    if (bin_.empty()) GTEST_SKIP() << "not installed: " << engine_name(Engine::Lammps);
+  }
+  std::string bin_;
+};
+
+TEST_P(LammpsPlateTest, SphereSettlesOnThePlateAsInFlowlayer) {
+  const RestCase c = GetParam() == "ledge" ? ledge_case() : incline_case();
+  ExportModel m = make_export_model(c.setup, c.bed, GetParam());
+  m.frame_interval = kRest * c.bed.system.dt;
+  ASSERT_EQ(run_steps(m), kRest);
+  const fs::path dir = fresh_dir("plate_" + GetParam());
+  write_deck(dir, deck_files(Engine::Lammps, m, GetParam()));
+  ASSERT_EQ(run_engine(bin_, dir), 0) << slurp(dir / "log.txt");
+
+  fl::io::ReadOptions ro;
+  ro.timestep = c.bed.system.dt;
+  auto reader = fl::io::open_frames(dir / "dump.flowlayer", ro);
+  fl::analysis::Frame f, last;
+  while (reader->next(f)) last = f;
+  ASSERT_EQ(last.step, kRest);
+  ASSERT_EQ(last.size(), 1u);
+  const fl::dem::Vec3 x_lmp(last.position(0, 0), last.position(0, 1), last.position(0, 2));
+  const fl::dem::Vec3 x_fl = flowlayer_rest(c);
+  const double mass = c.bed.system.particles.mass[0];
+  const double delta = std::pow(3.0 * mass * c.g_normal / (4.0 * c.E_star * std::sqrt(c.r)), 2.0 / 3.0);
+  const double h_lmp = (x_lmp - c.plate_point).dot(c.plate_normal), h_fl = (x_fl - c.plate_point).dot(c.plate_normal);
+  EXPECT_LT(std::abs(h_lmp - h_fl), 1e-6 * delta)
+      << "height over the plate: " << h_lmp << " (lmp) vs " << h_fl << " (flowlayer), overlap scale " << delta;
+  for (double h : {h_lmp, h_fl}) {
+    EXPECT_LT(h, c.r - 0.3 * delta);
+    EXPECT_GT(h, c.r - 3.0 * delta);
+  }
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Plates, LammpsPlateTest, ::testing::Values("ledge", "incline"),
+                         [](const auto& p) { return p.param; });
 
 INSTANTIATE_TEST_SUITE_P(Engines, EngineTest, ::testing::Values(Engine::Liggghts, Engine::Lammps),
                          [](const auto& p) { return p.param == Engine::Liggghts ? "liggghts" : "lammps"; });
