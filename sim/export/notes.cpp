@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iterator>
 
 namespace fl::sim::exporting {
@@ -134,6 +135,37 @@ std::string liggghts_notes(const ExportModel& m, const std::string& setup_name) 
   return s;
 }
 
+namespace {
+
+/// The walls of a LAMMPS deck: which region each is and how it moves.
+void lammps_wall_notes(Out o, const ExportModel& m) {
+  const bool cylinder = std::any_of(m.walls.begin(), m.walls.end(),
+                                    [](const dem::Wall& w) { return w.shape() == dem::Wall::Shape::Cylinder; });
+  if (cylinder)
+    fmt::format_to(o,
+                   "- Wall stiffness: LAMMPS' contact with the cylinder region came out 1.7 % stiffer than the E* "
+                   "the deck gives it (a settled sphere on the drum shell sits at flowlayer's height when the "
+                   "wall's E is scaled by 0.983; doc/export.md); the deck does not correct it.\n");
+  fmt::format_to(o,
+                 "- Walls: one `fix wall/gran/region` per wall with its own pair coefficients; cylinders (open "
+                 "ends) and planes are exact primitives.\n");
+  std::string rectangles;
+  for (const auto& w : m.walls)
+    if (w.shape() == dem::Wall::Shape::Rectangle) rectangles += (rectangles.empty() ? "'" : ", '") + w.name() + "'";
+  if (!rectangles.empty())
+    fmt::format_to(o,
+                   "- Walls {}: each a `region block` of zero thickness, `side out`: LAMMPS' closest point on the "
+                   "flat box is flowlayer's closest point on the two-sided rectangle, edges and corners included.\n",
+                   rectangles);
+  fmt::format_to(o,
+                 "- Wall motion: a turning wall's region carries `rotate` with the integral of its omega schedule "
+                 "(the incline's plates tilt about the pivot so), a moving one `move` with the integral of its "
+                 "speed (the hatches lift so, and stay in the deck at their open position; no `unfix` and no "
+                 "second `run`, which would make `fix wall/gran` convert Tsuji's e to alpha twice).\n");
+}
+
+}  // namespace
+
 std::string lammps_notes(const ExportModel& m, const std::string& setup_name) {
   const dem::ContactLaw& law = m.config.law;
   std::string s;
@@ -170,13 +202,7 @@ std::string lammps_notes(const ExportModel& m, const std::string& setup_name) {
                    "touching, a surface energy); flowlayer's SJKR is a force k A inside the contact only.\n");
   if (!law.attractive_normal)
     fmt::format_to(o, "- flowlayer clamps F_n >= 0 (`attractive_normal = false`); the deck does not.\n");
-  fmt::format_to(o,
-                 "- Wall stiffness: LAMMPS' wall contact came out 1.7 % stiffer than the E* the deck gives it "
-                 "(a settled sphere on the drum shell sits at flowlayer's height when the wall's E is scaled by "
-                 "0.983; doc/export.md); the deck does not correct it.\n");
-  fmt::format_to(o,
-                 "- Walls: exact primitives (cylinder with open ends, planes) under `fix wall/gran/region`; "
-                 "rotation as the region's angle (the integral of the setup's omega schedule).\n");
+  lammps_wall_notes(o, m);
   if (!m.bed)
     fmt::format_to(o,
                    "- Fill: `fix pour` of the setup's mass as a particle count over the PSD's number fractions, "
