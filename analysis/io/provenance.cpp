@@ -17,13 +17,6 @@ namespace {
 
 constexpr const char* kResumePrefix = "resume_";
 
-H5Id utf8_string_type() {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return {t, H5Tclose};
-}
-
 // ---------------------------------------------------------------- writing
 
 struct Writer {
@@ -38,7 +31,7 @@ struct Writer {
                                "': " + detail::hdf5_error_text());
   }
   void put(const char* name, const std::string& v) const {
-    const H5Id t = utf8_string_type();
+    const H5Id t = detail::utf8_string_type();
     const char* p = v.c_str();
     raw(name, t.get(), t.get(), static_cast<const void*>(&p));
   }
@@ -90,7 +83,7 @@ struct Reader {
     const H5Id t(H5Aget_type(a.get()), H5Tclose);
     if (H5Tget_class(t.get()) != H5T_STRING || H5Tis_variable_str(t.get()) <= 0)
       throw InputError(file, 0, where + "@" + name, "must be a variable-length string");
-    const H5Id mt = utf8_string_type();
+    const H5Id mt = detail::utf8_string_type();
     char* p = nullptr;
     if (H5Aread(a.get(), mt.get(), &p) < 0)
       throw InputError(file, 0, where + "@" + name, "cannot be read: " + detail::hdf5_error_text());

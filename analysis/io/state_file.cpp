@@ -16,13 +16,6 @@ using detail::H5Id;
 
 namespace {
 
-H5Id string_type() {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return {t, H5Tclose};
-}
-
 [[noreturn]] void write_fail(const std::string& file, const std::string& what) {
   throw std::runtime_error(file + ": " + what + ": " + detail::hdf5_error_text());
 }
@@ -82,7 +75,7 @@ herr_t read_attr(hid_t loc, const char* name, const H5A_info_t* /*info*/, void* 
     if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) throw InputError(r->file, 0, field, "cannot be read");
     r->out->f64[name] = v;
   } else if (c == H5T_STRING && H5Tis_variable_str(t.get()) > 0) {
-    H5Id mt = string_type();
+    H5Id mt = detail::utf8_string_type();
     char* p = nullptr;
     if (H5Aread(a.get(), mt.get(), &p) < 0) throw InputError(r->file, 0, field, "cannot be read");
     const std::string s = p != nullptr ? p : "";
@@ -110,7 +103,7 @@ herr_t read_link(hid_t loc, const char* name, const H5L_info_t* /*info*/, void* 
   if (c == H5T_STRING) {
     if (H5Tis_variable_str(t.get()) <= 0) throw InputError(r->file, 0, field, "must be a variable-length string");
     detail::check_single_value(space.get(), r->file, field);
-    H5Id mt = string_type();
+    H5Id mt = detail::utf8_string_type();
     char* p = nullptr;
     if (H5Dread(d.get(), mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
       throw InputError(r->file, 0, field, "cannot be read (truncated file?): " + detail::hdf5_error_text());
@@ -174,7 +167,7 @@ void write_state_file(const fs::path& path, const StateFile& s) {
   fs::path partial = path;
   partial += ".partial";
   const std::vector<unsigned char> image = detail::hdf5_image(file, [&](hid_t f) {
-    H5Id st = string_type();
+    H5Id st = detail::utf8_string_type();
     const char* fmt = s.format.c_str();
     put_attr(f, "format", st.get(), st.get(), static_cast<const void*>(&fmt), file);
     put_attr(f, "version", H5T_STD_I64LE, H5T_NATIVE_INT64, &s.version, file);

@@ -108,4 +108,11 @@ void check_stored(hid_t dataset, const std::string& file, const std::string& fie
   }
 }
 
+H5Id utf8_string_type() {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return {t, H5Tclose};
+}
+
 }  // namespace fl::io::detail

@@ -64,4 +64,7 @@ class H5Id {
   Closer closer_ = nullptr;
 };
 
+/// The file and memory type of every string flowlayer writes: variable length, UTF-8.
+H5Id utf8_string_type();
+
 }  // namespace fl::io::detail

@@ -34,13 +34,6 @@ void write_fail(const std::string& file, const std::string& what) {
 
 namespace {
 
-H5Id vlen_string_type() {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return {t, H5Tclose};
-}
-
 // ---------------------------------------------------------------- writing helpers
 
 void write_attr_raw(hid_t loc, const std::string& where, const char* name, hid_t ftype, hid_t mtype, const void* v,
@@ -64,7 +57,7 @@ void write_attr(hid_t loc, const std::string& where, const char* name, int v, co
   write_attr_raw(loc, where, name, H5T_STD_I32LE, H5T_NATIVE_INT32, &w, file);
 }
 void write_attr(hid_t loc, const std::string& where, const char* name, const std::string& v, const std::string& file) {
-  H5Id t = vlen_string_type();
+  H5Id t = utf8_string_type();
   const char* p = v.c_str();
   write_attr_raw(loc, where, name, t.get(), t.get(), static_cast<const void*>(&p), file);
 }
@@ -74,7 +67,7 @@ namespace {
 /// A scalar string dataset; `units` its units attribute (every dataset of a run file has one).
 void write_string_dataset(hid_t loc, const std::string& where, const char* name, const std::string& v,
                           const char* units, const std::string& file) {
-  H5Id t = vlen_string_type();
+  H5Id t = utf8_string_type();
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
   H5Id d(H5Dcreate2(loc, name, t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
   const char* p = v.c_str();
@@ -263,7 +256,7 @@ std::string read_string_value(hid_t obj, bool is_attr, const std::string& field,
     check_stored(obj, file, field);
   }
   if (H5Tis_variable_str(t.get()) > 0) {
-    H5Id mt = vlen_string_type();
+    H5Id mt = utf8_string_type();
     char* p = nullptr;
     const herr_t rc = is_attr ? H5Aread(obj, mt.get(), &p) : H5Dread(obj, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
     if (rc < 0) throw InputError(file, 0, field, "cannot be read: " + hdf5_error_text());
