@@ -96,6 +96,7 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
   rec.provenance.date_utc = utc_now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
   const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  bool logged = false;  // one line per execution, also when the KPIs fail after the run
   try {
     const Setup setup = one_thread(read_setup(task.setup_toml, (run_dir / "setup.toml").string()));
     check_kpis(setup.kind(), task.kpis, (run_dir / "task.json").string());
@@ -122,6 +123,7 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
       r = run_fresh(*run, d);
     }
     log_execution(run_dir, wall(), resumed_from);
+    logged = true;
     rec.provenance = r.provenance;
     if (r.end != DriverResult::End::Complete) return {ExecResult::End::Interrupted, r.exit_code()};
     rec.kpis = run_kpis(d.out, d.verb, task.kpis);
@@ -129,7 +131,7 @@ ExecResult execute(const fs::path& run_dir, const std::string& command) {
     rec.status = "done";
     if (!task.keep_run_file) remove_run_file(d.out);
   } catch (const std::exception& e) {
-    log_execution(run_dir, wall(), 0.0);
+    if (!logged) log_execution(run_dir, wall(), 0.0);
     rec.status = "failed";
     rec.error = e.what();
   }

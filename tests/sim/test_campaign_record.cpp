@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -108,4 +109,31 @@ TEST_F(RecordProvenance, ARecordWithoutTheNewerProvenanceFieldsStillReads) {
   } catch (const fl::InputError& e) {
     EXPECT_EQ(e.field(), "dt");
   }
+}
+
+TEST_F(RecordProvenance, ARunWhoseKpiFailsAfterTheRunIsOneExecutionOfItsWallTime) {
+  const fs::path run_dir = dir_ / "r1";
+  Task t = tiny_task();
+  t.kpis = {"coi"};
+  t.frame_interval = 0.02;
+  // A feed too slow to insert one particle: the run completes with an empty drum, which has no CoI.
+  const fl::sim::Setup s = fl::sim::read_setup("[protocol]\nfill_mass = 0.002\nfill_rate = 0.000001\n", "tiny",
+                                               fl::sim::read_setup(t.setup_toml, "t"));
+  t.setup_toml = fl::sim::to_toml(s);
+  write_task(run_dir, t);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto end = execute(run_dir, "flowlayer campaign exec D r1").end;
+  ASSERT_EQ(end, ExecResult::End::Failed);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Record r = read_record(run_dir).value();
+  ASSERT_EQ(r.status, "failed");
+  EXPECT_NE(r.error.find("free surface"), std::string::npos) << r.error;
+  EXPECT_EQ(r.executions, 1);
+  EXPECT_GT(r.wall_s, 0.0);
+  EXPECT_LE(r.wall_s, elapsed);
+  std::ifstream log(run_dir / "executions.log");
+  std::string line;
+  int lines = 0;
+  while (std::getline(log, line)) ++lines;
+  EXPECT_EQ(lines, 1);
 }
