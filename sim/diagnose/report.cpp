@@ -82,6 +82,31 @@ std::string ranking_table(const Diagnosis& d) {
   return s;
 }
 
+json failed_json(const Diagnosis& d) {
+  json out = json::array();
+  for (const FailedModel& f : d.failed)
+    out.push_back({{"cause", f.cause},
+                   {"value", f.value},
+                   {"failed", f.failed},
+                   {"runs", f.runs},
+                   {"error", f.error},
+                   {"extension", f.extension}});
+  return out;
+}
+
+/// The models whose runs failed: what the cause does there is itself a finding (no heap forms).
+std::string failed_table(const Diagnosis& d) {
+  if (d.failed.empty()) return "";
+  std::string s =
+      "\n## Models without KPIs\n\nRuns that ended without their KPIs; a value none of whose runs "
+      "gave KPIs is left out of its cause's response.\n\n| cause | value | model | failed runs | error |\n"
+      "| --- | --- | --- | --- | --- |\n";
+  for (const FailedModel& f : d.failed)
+    s += fmt::format("| {} | {} | {} | {} of {} | {} |\n", f.cause, value_text(d, f.cause, f.value),
+                     f.extension ? "extended" : "sensitivity", f.failed, f.runs, f.error);
+  return s;
+}
+
 std::string gain_line(const char* what, const Gain& g) {
   if (g.n == 0) return fmt::format("- {}: no observable in this set.\n", what);
   return fmt::format("- {} ({} observables): chi² {:.3g} → {:.3g}, gain {:.1f} % — {}.\n", what, g.n, g.chi2_before,
@@ -126,7 +151,8 @@ json report_json(const Diagnosis& d) {
             {"not_compared", d.unscaled},
             {"fit_observables", d.fit_names},
             {"held_out_observables", d.held_out_names},
-            {"causes", causes}};
+            {"causes", causes},
+            {"failed_models", failed_json(d)}};
   if (d.extended_value) {
     const Attribution& top = d.ranking.front();
     json path = json::array();
@@ -156,6 +182,9 @@ std::string report_markdown(const Diagnosis& d) {
   s += "\n## Causes, ranked\n\nScore: the fraction of the residuals' chi² that the cause removes at its best "
        "parameter value (predicted from its sensitivity runs).\n\n";
   s += ranking_table(d);
+  s += failed_table(d);
+  if (!d.extended_value && !d.fit_path.empty())
+    return s + "\nThe extended model gave no KPIs (above): no gain can be stated.\n";
   if (!d.extended_value) return s + "\nNo cause explains any part of the residuals: no extension was run.\n";
   const Attribution& top = d.ranking.front();
   s += fmt::format("\n## Extended model\n\n`{}`: {} = {} (base {}), fitted on {}; held out: {}.\n\n", top.cause,

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace fl::sim::diagnose {
@@ -73,6 +74,10 @@ void run_all(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
   if (r.interrupted || r.pending > 0)
     throw std::runtime_error(
         fmt::format("diagnose: stopped with {} runs pending; run the same command again to resume", r.pending));
+}
+
+/// The base model's runs must all have KPIs: every residual is taken against them.
+void require_done(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
   for (const campaign::Task& t : tasks) {
     const auto rec = campaign::read_record(o.dir / "runs" / t.id);
     if (!rec || rec->status != "done")
@@ -81,12 +86,24 @@ void run_all(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
   }
 }
 
+/// The failed runs of one model: nullopt when every run has its KPIs.
+std::optional<FailedModel> failures(const StudyOptions& o, const std::vector<campaign::Task>& tasks,
+                                    const std::string& cause, double value) {
+  FailedModel f{cause, value, 0, tasks.size(), "", false};
+  for (const campaign::Task& t : tasks) {
+    const auto rec = campaign::read_record(o.dir / "runs" / t.id);
+    if (rec && rec->status == "done") continue;
+    if (f.failed++ == 0) f.error = rec ? rec->error : "no record";
+  }
+  return f.failed > 0 ? std::optional<FailedModel>(f) : std::nullopt;
+}
+
 /// The estimates of a variant's runs, observables named "NAME@CONDITION".
 Estimates collect(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
   std::map<std::string, std::vector<std::map<std::string, double>>> by_condition;
   for (const campaign::Task& t : tasks) {
     const auto rec = campaign::read_record(o.dir / "runs" / t.id);
-    by_condition[t.case_name.substr(t.case_name.find('@') + 1)].push_back(rec->kpis);
+    if (rec && rec->status == "done") by_condition[t.case_name.substr(t.case_name.find('@') + 1)].push_back(rec->kpis);
   }
   Estimates out;
   for (const auto& [condition, reps] : by_condition)
@@ -140,7 +157,7 @@ Stage1 sensitivity_tasks(const Setup& base, const MeasuredSet& m, const std::vec
 }
 
 std::vector<fl::diagnose::CauseResponse> responses_of(const Stage1& s1, const Estimates& at_base, const Setup& base,
-                                                      const StudyOptions& o) {
+                                                      const StudyOptions& o, std::vector<FailedModel>& failed) {
   std::vector<fl::diagnose::CauseResponse> out;
   for (const auto& [c, values] : s1.causes) {
     fl::diagnose::CauseResponse r;
@@ -151,6 +168,9 @@ std::vector<fl::diagnose::CauseResponse> responses_of(const Stage1& s1, const Es
     r.values.push_back(r.base_value);
     r.at.push_back(at_base);
     for (const auto& [v, ts] : values) {
+      const auto f = failures(o, ts, c.name, v);
+      if (f) failed.push_back(*f);
+      if (f && f->failed == f->runs) continue;  // no KPI at this value: the response spans the others
       r.values.push_back(v);
       r.at.push_back(collect(o, ts));
     }
@@ -196,6 +216,14 @@ void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse respons
     const auto tasks = tasks_for(base, d.measured, cause_variant(name, cause, value), o.fit_repetitions, o);
     all.insert(all.end(), tasks.begin(), tasks.end());
     run_all(o, all);
+    if (const auto f = failures(o, tasks, cause.name, value)) {
+      d.failed.push_back(*f);
+      d.failed.back().extension = true;
+      if (f->failed == f->runs) {  // no KPI at the fitted value: the secondary calibration ends here
+        d.fit_path.emplace_back(value, std::numeric_limits<double>::infinity());
+        break;
+      }
+    }
     const Estimates model = fl::diagnose::with_pooled_ci(collect(o, tasks), d.pooled);
     const auto after = fl::diagnose::residuals(d.measured.estimates, model, report_order(d.measured, d.kind));
     const double chi2_fit = fl::diagnose::chi2(after, d.fit_names);
@@ -231,7 +259,8 @@ Diagnosis diagnose(const Setup& base, const std::string& base_file, const Measur
   const Stage1 s1 = sensitivity_tasks(base, measured, d.causes, o);
   std::vector<campaign::Task> all = s1.all();
   run_all(o, all);
-  std::vector<fl::diagnose::CauseResponse> responses = responses_of(s1, collect(o, s1.base), base, o);
+  require_done(o, s1.base);
+  std::vector<fl::diagnose::CauseResponse> responses = responses_of(s1, collect(o, s1.base), base, o, d.failed);
   pool(d, responses);
   const std::vector<std::string> order = report_order(measured, d.kind);
   d.before = fl::diagnose::residuals(measured.estimates, d.base, order, &d.unscaled);
@@ -245,6 +274,7 @@ Diagnosis diagnose(const Setup& base, const std::string& base_file, const Measur
   });
   extend(d, base, *top, d.ranking.front().fit_estimate, o, all);
   d.runs = all.size();
+  if (!d.extended_value) return d;  // every extended model failed: Diagnosis::failed says why
   d.after = fl::diagnose::residuals(measured.estimates, d.extended, order);
   d.fit_gain = gain_over(d.before, d.after, d.fit_names);
   d.held_out_gain = gain_over(d.before, d.after, d.held_out_names);

@@ -75,6 +75,16 @@ struct Gain {
   [[nodiscard]] bool beyond_noise() const;
 };
 
+/// A sampled model whose runs failed (all or some): a sensitivity value of a cause or an extended
+/// model. A value whose runs all failed is left out of the cause's response (and of the fit).
+struct FailedModel {
+  std::string cause;   ///< the cause's name
+  double value = 0.0;  ///< its parameter value (a discrete cause: the choice's index)
+  std::size_t failed = 0, runs = 0;
+  std::string error;       ///< the first failed run's message
+  bool extension = false;  ///< an extended model of the secondary calibration
+};
+
 struct Diagnosis {
   std::string base_file;
   SetupKind kind = SetupKind::Drum;
@@ -91,12 +101,15 @@ struct Diagnosis {
   Estimates extended;                                  ///< the extended model's estimates
   std::vector<Residual> after;                         ///< measured against the extended model
   Gain fit_gain, held_out_gain;
+  std::vector<FailedModel> failed;  ///< models whose runs failed, in the order they ran
   std::size_t runs = 0;
 };
 
 /// The whole loop: base and sensitivity runs, residuals, ranking, then (when the top cause
 /// removes any part of chi²) the secondary calibration of its parameter on the fit set. Runs what is missing in the
-/// work directory; throws fl::InputError for bad input and std::runtime_error naming the run when a run failed or the
+/// work directory. A sensitivity or extended model whose runs fail (a heap that does not form at zero wall friction:
+/// its KPIs are undefined) is recorded in Diagnosis::failed and, when all its runs failed, left out of the response;
+/// throws fl::InputError for bad input and std::runtime_error naming the run when a base model run failed or the
 /// runner was stopped.
 [[nodiscard]] Diagnosis diagnose(const Setup& base, const std::string& base_file, const MeasuredSet& measured,
                                  const StudyOptions& o);

@@ -25,3 +25,13 @@ if(FLOWLAYER_LONG_TESTS)
   set_tests_properties(diagnose.hidden_effect_full PROPERTIES LABELS long TIMEOUT 3600
     ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
+
+# The diagnosis loop on a stand-in for the incline's DEM (straight lines, no heap at low wall
+# friction) run through the campaign runner: models whose runs fail.
+add_executable(fake_incline fake_incline.cpp)
+target_link_libraries(fake_incline PRIVATE flowlayer_campaign tomlplusplus::tomlplusplus)
+flowlayer_add_gtest(NAME test_diagnose_loop PREFIX "diagnose." DISCOVERY_TIMEOUT 30
+  SOURCES test_failed_models.cpp
+  LIBS flowlayer_diagnosis flowlayer_setup)
+target_compile_definitions(test_diagnose_loop PRIVATE FAKE_INCLINE_EXE="$<TARGET_FILE:fake_incline>")
+add_dependencies(test_diagnose_loop fake_incline)
