@@ -33,11 +33,12 @@ struct Hidden {
   double lo, hi;
 };
 const std::vector<Hidden> kHidden = {
-    {"wall-friction", "interactions.particle_drum.mu_s", 0.05, 0.15},        // base 0.5: the bed slips
-    {"end-plate-friction", "interactions.particle_plates.mu_s", 0.7, 1.0},   // base 0.1
-    {"particle-rolling", "interactions.particle_particle.mu_r", 0.6, 0.95},  // base 0.1
+    {"wall-friction", "interactions.particle_drum.mu_s", 0.05, 0.15},                  // base 0.5: the bed slips
+    {"end-plate-friction", "interactions.particle_plates.mu_s", 0.7, 1.0},             // base 0.1
+    {"particle-rolling", "interactions.particle_particle.mu_r", 0.6, 0.95},            // base 0.1
+    {"cohesion", "interactions.particle_particle.cohesion_energy_density", 3e4, 6e4},  // base none [J/m3]
 };
-constexpr const char* kCandidates = "wall-friction,end-plate-friction,particle-rolling";
+constexpr const char* kCandidates = "wall-friction,end-plate-friction,particle-rolling,cohesion";
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
