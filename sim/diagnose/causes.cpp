@@ -48,6 +48,14 @@ std::vector<Cause> common(const std::string& pp) {
   };
 }
 
+/// The slice's width (`key`) with the fill in proportion, so the bed keeps its depth.
+Cause scale(const std::string& key, const std::string& what) {
+  Cause c = numeric("scale", key, 0.5, 2.0,
+                    what + ", with the fill's mass and rate in proportion (factors of the base)", true);
+  c.scaled_with = {"protocol.fill_mass", "protocol.fill_rate"};
+  return c;
+}
+
 std::vector<Cause> with(std::vector<Cause> a, const std::vector<Cause>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
@@ -65,17 +73,20 @@ const std::vector<Cause>& causes_of(SetupKind kind) {
             numeric("end-plate-rolling", "interactions.particle_plates.mu_r", 0.0, 0.5,
                     "particle-end plate rolling resistance"),
             discrete("end-plate-motion", "geometry.end_plates", {"turning", "static"},
-                     "end plates turning with the shell or static")});
-  static const std::vector<Cause> ledge = with(
-      common("interactions.particle_particle"),
-      {numeric("wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0, "particle-bottom plate friction"),
-       numeric("back-plate-friction", "interactions.particle_wood.mu_s", 0.0, 1.0, "particle-back plate friction")});
+                     "end plates turning with the shell or static"),
+            scale("geometry.width", "the drum's width between its end plates")});
+  static const std::vector<Cause> ledge =
+      with(common("interactions.particle_particle"),
+           {numeric("wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0, "particle-bottom plate friction"),
+            numeric("back-plate-friction", "interactions.particle_wood.mu_s", 0.0, 1.0, "particle-back plate friction"),
+            scale("geometry.width", "the box's width (a periodic slice or between walls)")});
   static const std::vector<Cause> incline =
       with(common("interactions.particle_particle"),
            {numeric("wall-friction", "interactions.particle_steel.mu_s", 0.0, 1.0, "particle-steel plate friction"),
             numeric("wall-rolling", "interactions.particle_steel.mu_r", 0.0, 0.5, "particle-steel plate rolling"),
             numeric("side-wall-friction", "interactions.particle_perspex.mu_s", 0.0, 1.0,
-                    "particle-side wall (perspex) friction")});
+                    "particle-side wall (perspex) friction"),
+            scale("geometry.periodic_width", "the periodic slice's width")});
   switch (kind) {
     case SetupKind::Drum:
       return drum;
@@ -125,14 +136,23 @@ double cause_value(const Cause& c, const Setup& setup) {
   return static_cast<double>(it - c.choices.begin());
 }
 
-std::string cause_overlay(const Cause& c, double value) {
+std::string cause_overlay(const Cause& c, double value, const Setup& base) {
   if (c.discrete()) return fmt::format("{} = \"{}\"\n", c.parameter, c.choices.at(static_cast<std::size_t>(value)));
-  return c.parameter + " = " + toml_float(value) + "\n";
+  std::string s = c.parameter + " = " + toml_float(value) + "\n";
+  if (c.scaled_with.empty()) return s;
+  const double factor = value / setup_value(base, c.parameter);
+  for (const std::string& key : c.scaled_with) s += key + " = " + toml_float(setup_value(base, key) * factor) + "\n";
+  return s;
 }
 
 std::pair<double, double> cause_range(const Cause& c, const Setup& base) {
   if (!c.relative) return {c.lo, c.hi};
   const double v = setup_value(base, c.parameter);
+  if (!(v > 0.0))
+    throw InputError("", 0, c.parameter,
+                     fmt::format("is not positive in the base model, so the {} cause (factors of it) has no range{}",
+                                 c.name, c.name == "scale" ? " (a walled channel has no periodic slice)" : ""),
+                     toml_float(v));
   return {c.lo * v, c.hi * v};
 }
 

@@ -2,7 +2,7 @@
 // parameter (a setup key, doc/setups.md), its physical range and the values its sensitivity runs
 // sample. Names are stable (reports and scripts use them): particle-friction, particle-rolling,
 // rolling-model, cohesion, wall-friction, wall-rolling, end-plate-friction, end-plate-rolling, end-plate-motion,
-// restitution, stiffness, time-step (and, per setup, the walls that setup has). Definitions: doc/diagnose.md.
+// restitution, stiffness, time-step, scale (and, per setup, the walls that setup has). Definitions: doc/diagnose.md.
 #pragma once
 
 #include "sim/setup.hpp"
@@ -21,6 +21,9 @@ struct Cause {
   /// A discrete cause (a setup key with text values, e.g. the end plates' motion): its values;
   /// the parameter is the index of one of them, lo and hi are 0 and the last index.
   std::vector<std::string> choices;
+  /// Keys set in proportion to the parameter: each to its base value times value / the
+  /// parameter's base value (the scale cause: the fill's mass and rate with the slice's width).
+  std::vector<std::string> scaled_with;
   [[nodiscard]] bool discrete() const { return !choices.empty(); }
 };
 
@@ -39,8 +42,9 @@ struct Cause {
 /// of a discrete cause (fl::InputError for a text that is none of them).
 [[nodiscard]] double cause_value(const Cause& c, const Setup& setup);
 
-/// The setup-file line that sets a cause's parameter to `value` ("key = 0.3", "key = \"static\"").
-[[nodiscard]] std::string cause_overlay(const Cause& c, double value);
+/// The setup-file lines that set a cause's parameter to `value` ("key = 0.3", "key = \"static\"")
+/// over `base`, with the keys scaled with it (Cause::scaled_with) in proportion.
+[[nodiscard]] std::string cause_overlay(const Cause& c, double value, const Setup& base);
 
 /// The range of a cause over a base model: [lo, hi], or [lo, hi] x base for a relative cause.
 [[nodiscard]] std::pair<double, double> cause_range(const Cause& c, const Setup& base);

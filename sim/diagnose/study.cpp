@@ -28,8 +28,8 @@ struct Variant {
   std::map<std::string, double> factors;
 };
 
-Variant cause_variant(const std::string& name, const Cause& c, double value) {
-  return {name, cause_overlay(c, value), {{c.parameter, value}}};
+Variant cause_variant(const std::string& name, const Cause& c, double value, const Setup& base) {
+  return {name, cause_overlay(c, value, base), {{c.parameter, value}}};
 }
 
 std::string short_name(const std::string& full) { return full.substr(0, full.find('@')); }
@@ -148,9 +148,9 @@ Stage1 sensitivity_tasks(const Setup& base, const MeasuredSet& m, const std::vec
     std::vector<std::pair<double, std::vector<campaign::Task>>> values;
     const std::vector<double> samples = sample_values(c, base, o.levels);
     for (std::size_t k = 0; k < samples.size(); ++k)
-      values.emplace_back(
-          samples[k],
-          tasks_for(base, m, cause_variant(fmt::format("{}-{}", c.name, k + 1), c, samples[k]), o.repetitions, o));
+      values.emplace_back(samples[k],
+                          tasks_for(base, m, cause_variant(fmt::format("{}-{}", c.name, k + 1), c, samples[k], base),
+                                    o.repetitions, o));
     s.causes.emplace_back(c, std::move(values));
   }
   return s;
@@ -212,8 +212,9 @@ void extend(Diagnosis& d, const Setup& base, fl::diagnose::CauseResponse respons
   const double tolerance = 0.01 * (*hi - *lo);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t it = 0; it < std::max<std::size_t>(o.fit_iterations, 1); ++it) {
-    const std::string name = fmt::format("fit-{}-{:08x}", cause.name, sim::fnv1a64(cause_overlay(cause, value)) >> 32);
-    const auto tasks = tasks_for(base, d.measured, cause_variant(name, cause, value), o.fit_repetitions, o);
+    const std::string name =
+        fmt::format("fit-{}-{:08x}", cause.name, sim::fnv1a64(cause_overlay(cause, value, base)) >> 32);
+    const auto tasks = tasks_for(base, d.measured, cause_variant(name, cause, value, base), o.fit_repetitions, o);
     all.insert(all.end(), tasks.begin(), tasks.end());
     run_all(o, all);
     if (const auto f = failures(o, tasks, cause.name, value)) {
@@ -256,6 +257,11 @@ Diagnosis diagnose(const Setup& base, const std::string& base_file, const Measur
   d.kind = base.kind();
   d.measured = measured;
   d.causes = select_causes(base.kind(), o.causes);
+  if (o.causes.empty())  // all of the kind: leave out those the base model has no range for (no periodic slice)
+    d.causes.erase(
+        std::remove_if(d.causes.begin(), d.causes.end(),
+                       [&](const Cause& c) { return c.relative && !(setup_value(base, c.parameter) > 0.0); }),
+        d.causes.end());
   const Stage1 s1 = sensitivity_tasks(base, measured, d.causes, o);
   std::vector<campaign::Task> all = s1.all();
   run_all(o, all);

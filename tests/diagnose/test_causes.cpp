@@ -23,7 +23,7 @@ const Cause& named(const std::string& name) {
 TEST(Causes, TheDrumHasTheIssuesNamesEachOnASetupKeyOfItsOwn) {
   for (const char* n :
        {"particle-friction", "particle-rolling", "rolling-model", "cohesion", "wall-friction", "wall-rolling",
-        "end-plate-friction", "end-plate-motion", "restitution", "stiffness", "time-step"})
+        "end-plate-friction", "end-plate-motion", "restitution", "stiffness", "time-step", "scale"})
     EXPECT_NO_THROW((void)named(n)) << n;
   const sim::Setup base = sim::Setup::defaults(SetupKind::Drum);
   for (const SetupKind kind : {SetupKind::Drum, SetupKind::Ledge, SetupKind::Incline}) {
@@ -50,11 +50,11 @@ TEST(Causes, TheEndPlatesMotionIsADiscreteCause) {
   const sim::Setup turning = sim::Setup::defaults(SetupKind::Drum);
   EXPECT_DOUBLE_EQ(cause_value(m, turning), 0.0);
   EXPECT_EQ(sample_values(m, turning), std::vector<double>{1.0});
-  EXPECT_EQ(cause_overlay(m, 1.0), "geometry.end_plates = \"static\"\n");
-  EXPECT_DOUBLE_EQ(cause_value(m, drum_with(cause_overlay(m, 1.0))), 1.0);
-  EXPECT_EQ(cause_overlay(named("rolling-model"), 2.0), "contact.rolling_model = \"epsd2\"\n");
+  EXPECT_EQ(cause_overlay(m, 1.0, turning), "geometry.end_plates = \"static\"\n");
+  EXPECT_DOUBLE_EQ(cause_value(m, drum_with(cause_overlay(m, 1.0, turning))), 1.0);
+  EXPECT_EQ(cause_overlay(named("rolling-model"), 2.0, turning), "contact.rolling_model = \"epsd2\"\n");
   EXPECT_EQ(sample_values(named("rolling-model"), turning), (std::vector<double>{1.0, 2.0, 3.0}));
-  EXPECT_EQ(cause_overlay(named("cohesion"), 20000.0),
+  EXPECT_EQ(cause_overlay(named("cohesion"), 20000.0, turning),
             "interactions.particle_particle.cohesion_energy_density = 20000.0\n");
 }
 
@@ -63,6 +63,40 @@ TEST(Causes, TheStiffnessRangeIsRelativeToTheBaseModel) {
   const auto [lo, hi] = cause_range(g, drum_with("materials.particle.shear_modulus = 3.3e6\n"));
   EXPECT_DOUBLE_EQ(lo, 3.3e5);
   EXPECT_DOUBLE_EQ(hi, 3.3e7);
+}
+
+TEST(Causes, TheScaleIsTheSlicesWidthWithTheFillInProportion) {
+  // datasets/setups/drum.toml: width 0.020 m, fill 0.0275 kg at 0.0275 kg/s (1 s).
+  const sim::Setup drum = sim::Setup::defaults(SetupKind::Drum);
+  const Cause& s = named("scale");
+  EXPECT_EQ(s.parameter, "geometry.width");
+  const auto [lo, hi] = cause_range(s, drum);
+  EXPECT_DOUBLE_EQ(lo, 0.010);
+  EXPECT_DOUBLE_EQ(hi, 0.040);
+  const sim::Setup wide = drum_with(cause_overlay(s, 0.030, drum));
+  EXPECT_DOUBLE_EQ(setup_value(wide, "geometry.width"), 0.030);
+  EXPECT_NEAR(setup_value(wide, "protocol.fill_mass"), 0.04125, 1e-15);
+  EXPECT_NEAR(setup_value(wide, "protocol.fill_rate"), 0.04125, 1e-15);
+  EXPECT_DOUBLE_EQ(setup_value(wide, "protocol.fill_time"), 1.0);
+}
+
+TEST(Causes, TheInclinesScaleNeedsAPeriodicSlice) {
+  const Cause s = select_causes(SetupKind::Incline, "scale").front();
+  EXPECT_EQ(s.parameter, "geometry.periodic_width");
+  const sim::Setup walled = sim::Setup::defaults(SetupKind::Incline);  // the paper's walled channel
+  try {
+    (void)sample_values(s, walled);
+    ADD_FAILURE() << "no error";
+  } catch (const fl::InputError& e) {
+    EXPECT_EQ(e.field(), "geometry.periodic_width");
+    EXPECT_NE(std::string(e.what()).find("periodic slice"), std::string::npos) << e.what();
+  }
+  // incline.reduced.toml: a 7.6 mm slice; 0.5x and 2x of it.
+  const sim::Setup reduced = sim::resolve_setup(SetupKind::Incline, "reduced");
+  const auto v = sample_values(s, reduced);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v[0], 0.0038, 1e-15);
+  EXPECT_NEAR(v[1], 0.0152, 1e-15);
 }
 
 TEST(Causes, AnUnknownCauseIsAnErrorListingTheKnownOnes) {
