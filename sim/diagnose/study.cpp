@@ -131,6 +131,7 @@ Gain gain_over(const std::vector<Residual>& before, const std::vector<Residual>&
 
 struct Stage1 {
   std::vector<campaign::Task> base;
+  std::vector<FailedModel> invalid;  ///< sampled values the setup refuses (a slice narrower than two diameters)
   std::vector<std::pair<Cause, std::vector<std::pair<double, std::vector<campaign::Task>>>>> causes;
   [[nodiscard]] std::vector<campaign::Task> all() const {
     std::vector<campaign::Task> out = base;
@@ -147,10 +148,15 @@ Stage1 sensitivity_tasks(const Setup& base, const MeasuredSet& m, const std::vec
   for (const Cause& c : causes) {
     std::vector<std::pair<double, std::vector<campaign::Task>>> values;
     const std::vector<double> samples = sample_values(c, base, o.levels);
-    for (std::size_t k = 0; k < samples.size(); ++k)
-      values.emplace_back(samples[k],
-                          tasks_for(base, m, cause_variant(fmt::format("{}-{}", c.name, k + 1), c, samples[k], base),
-                                    o.repetitions, o));
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const Variant v = cause_variant(fmt::format("{}-{}", c.name, k + 1), c, samples[k], base);
+      try {
+        values.emplace_back(samples[k], tasks_for(base, m, v, o.repetitions, o));
+      } catch (const InputError& e) {  // not a model the setup can run: no runs, listed in the report
+        const std::size_t runs = o.repetitions * m.conditions.size();
+        s.invalid.push_back({c.name, samples[k], runs, runs, fmt::format("invalid setup: {}", e.what()), false});
+      }
+    }
     s.causes.emplace_back(c, std::move(values));
   }
   return s;
@@ -263,6 +269,7 @@ Diagnosis diagnose(const Setup& base, const std::string& base_file, const Measur
                        [&](const Cause& c) { return c.relative && !(setup_value(base, c.parameter) > 0.0); }),
         d.causes.end());
   const Stage1 s1 = sensitivity_tasks(base, measured, d.causes, o);
+  d.failed = s1.invalid;
   std::vector<campaign::Task> all = s1.all();
   run_all(o, all);
   require_done(o, s1.base);

@@ -111,3 +111,22 @@ TEST_F(FailedModels, ABaseModelWithoutKpisStopsTheDiagnosisNamingItsRun) {
     EXPECT_NE(what.find("fewer than two bins"), std::string::npos) << what;
   }
 }
+
+TEST_F(FailedModels, AValueTheSetupRefusesIsListedAndNotRun) {
+  // incline.reduced.toml's slice is 7.6 mm; the scale's 0.5x (3.8 mm) is narrower than twice the
+  // largest sphere (2 x 3.58 mm), which the incline refuses; its 2x (15.2 mm) runs.
+  dg::StudyOptions o = options();
+  o.causes = "wall-friction,scale";
+  const fl::sim::Setup base = base_model(0.4);
+  const dg::Diagnosis d = dg::diagnose(base, "base.toml", measured_at(0.7, 0.5), o);
+  ASSERT_EQ(d.failed.size(), 2u);
+  EXPECT_EQ(d.failed[0].cause, "scale");
+  EXPECT_NEAR(d.failed[0].value, 0.0038, 1e-12);
+  EXPECT_EQ(d.failed[0].failed, 2u);
+  EXPECT_NE(d.failed[0].error.find("invalid setup"), std::string::npos) << d.failed[0].error;
+  EXPECT_NE(d.failed[0].error.find("periodic_width"), std::string::npos) << d.failed[0].error;
+  EXPECT_FALSE(fs::exists(o.dir / "runs" / "scale-1-tilt1.9-s1"));
+  EXPECT_TRUE(fs::exists(o.dir / "runs" / "scale-2-tilt1.9-s1" / "record.json"));
+  EXPECT_EQ(d.failed[1].cause, "wall-friction");
+  EXPECT_EQ(d.ranking.front().cause, "wall-friction");
+}
