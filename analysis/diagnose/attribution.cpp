@@ -106,4 +106,14 @@ std::vector<Attribution> attribute(const std::vector<Residual>& base, const std:
   return out;
 }
 
+std::vector<std::string> indistinguishable(const std::vector<Attribution>& ranking, double dchi2) {
+  constexpr double kRemoves = 1e-9;  // a score above rounding: interpolating "no change" is not exact
+  std::vector<std::string> out;
+  if (ranking.empty() || ranking.front().score <= kRemoves) return out;
+  const double top = ranking.front().chi2_predicted;
+  for (const Attribution& a : ranking)
+    if (a.score > kRemoves && a.chi2_predicted - top <= dchi2) out.push_back(a.cause);
+  return out;
+}
+
 }  // namespace fl::diagnose

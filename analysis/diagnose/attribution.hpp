@@ -52,4 +52,10 @@ struct Attribution {
                                                  const std::vector<CauseResponse>& responses,
                                                  const std::vector<std::string>& fit = {});
 
+/// The causes of a ranking (attribute's order) that the residuals do not tell apart from the top
+/// one: each removes some chi² and leaves a chi² within `dchi2` of the top cause's (1: one
+/// standard deviation of a fitted parameter). More than one name: the observables cannot name a
+/// cause — one KPI, for instance, is matched by any cause whose range reaches it.
+[[nodiscard]] std::vector<std::string> indistinguishable(const std::vector<Attribution>& ranking, double dchi2 = 1.0);
+
 }  // namespace fl::diagnose

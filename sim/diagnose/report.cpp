@@ -152,7 +152,8 @@ json report_json(const Diagnosis& d) {
             {"fit_observables", d.fit_names},
             {"held_out_observables", d.held_out_names},
             {"causes", causes},
-            {"failed_models", failed_json(d)}};
+            {"failed_models", failed_json(d)},
+            {"indistinguishable", fl::diagnose::indistinguishable(d.ranking)}};
   if (d.extended_value) {
     const Attribution& top = d.ranking.front();
     json path = json::array();
@@ -182,6 +183,12 @@ std::string report_markdown(const Diagnosis& d) {
   s += "\n## Causes, ranked\n\nScore: the fraction of the residuals' chi² that the cause removes at its best "
        "parameter value (predicted from its sensitivity runs).\n\n";
   s += ranking_table(d);
+  if (const auto tied = fl::diagnose::indistinguishable(d.ranking); tied.size() > 1)
+    s += fmt::format(
+        "\n**The observables do not tell these causes apart**: {} (each leaves a chi² within 1 of the "
+        "top cause's). The extension below takes the first; naming one needs more observables "
+        "(conditions, fields).\n",
+        fmt::join(tied, ", "));
   s += failed_table(d);
   if (!d.extended_value && !d.fit_path.empty())
     return s + "\nThe extended model gave no KPIs (above): no gain can be stated.\n";

@@ -105,6 +105,19 @@ TEST(Attribution, TheCauseWhosePatternMatchesWinsWithItsParameterRecovered) {
   EXPECT_NEAR(ranked[1].score, 0.1, 1e-3);
 }
 
+TEST(Attribution, OneResidualCannotTellCausesApartAPatternCan) {
+  // One KPI 3 CIs off: A (slope 10) and C (slope 4) both reach it inside their ranges.
+  const auto a = linear("A", 0.5, {0.5, 0.0, 1.0}, {{"a", 10.0}, {"b", -5.0}});
+  const auto c = linear("C", 0.0, {0.0, 1.0}, {{"a", 4.0}, {"b", 4.0}});
+  const auto b = linear("B", 0.2, {0.2, 1.0}, {{"a", 0.0}, {"b", 0.0}});  // moves nothing
+  const auto one = attribute(observed({{"a", 3.0}}), {a, b, c});
+  EXPECT_EQ(indistinguishable(one), (std::vector<std::string>{"A", "C"}));
+  // Two residuals of A's pattern (10, -5) x 0.3: C (same sign on both) leaves chi2 10.125 of 11.25.
+  const auto two = attribute(observed({{"a", 3.0}, {"b", -1.5}}), {a, b, c});
+  EXPECT_EQ(indistinguishable(two), std::vector<std::string>{"A"});
+  EXPECT_TRUE(indistinguishable(attribute(observed({{"a", 3.0}}), {b})).empty());
+}
+
 TEST(Attribution, TheFitEstimateUsesOnlyTheFitSet) {
   // Observable a says p = 0.8, observable b says p = 0.2 (slopes 10 on both around base 0.5).
   const auto base = observed({{"a", 3.0}, {"b", -3.0}});
