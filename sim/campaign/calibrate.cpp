@@ -11,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 #include <type_traits>
 #include <variant>
@@ -47,14 +48,32 @@ std::vector<double> levels(const std::vector<const Record*>& rs, const std::stri
   return {v.begin(), v.end()};
 }
 
-CaseRegion region_of(const Target& t, const std::vector<Record>& records, const std::string& xf,
-                     const std::string& yf) {
-  const CaseSurface cs = case_surface(records, t.case_name, t.kpi, xf, yf);
-  CaseRegion out{t, cs.design.size(), cs.nodes_expected, {}, 0.0};
-  if (!cs.surface) return out;
-  out.region = cal::extract_region(*cs.surface, t.lo, t.hi);
+CaseRegion region_of(const Target& t, const std::vector<Record>& records, const std::string& xf, const std::string& yf,
+                     SurfaceFit fit) {
+  const CaseSurface cs = case_surface(records, t.case_name, t.kpi, xf, yf, fit);
+  CaseRegion out{t, cs.design.size(), cs.nodes_expected, {}, 0.0, std::string(cs.kind()), cs.runs, cs.loo_rms()};
+  if (cs.surface) out.region = cal::extract_region(*cs.surface, t.lo, t.hi);
+  if (cs.fitted) out.region = cal::extract_region(*cs.fitted, t.lo, t.hi);
   out.area = boost::geometry::area(out.region);
   return out;
+}
+
+/// The quadratic through the samples; none when they do not determine one.
+std::optional<cal::QuadraticSurface> fit_quadratic(const std::vector<cal::Sample>& samples) {
+  if (samples.size() < static_cast<std::size_t>(cal::QuadraticSurface::kTerms)) return std::nullopt;
+  try {
+    return cal::QuadraticSurface(samples);
+  } catch (const std::invalid_argument&) {  // rank-deficient: all points on one conic
+    return std::nullopt;
+  }
+}
+
+std::string surface_text(const CaseRegion& r) {
+  if (r.surface == "quadratic")
+    return fmt::format("quadratic fit over {} runs at {} points, leave-one-out RMS {}", r.runs, r.nodes,
+                       r.loo_rms ? fmt::format("{:.3g}", *r.loo_rms) : std::string("undetermined"));
+  if (r.nodes_expected == 0) return fmt::format("{} runs at {} points: no quadratic", r.runs, r.nodes);
+  return fmt::format("grid, {} of {} nodes", r.nodes, r.nodes_expected);
 }
 
 }  // namespace
@@ -69,9 +88,25 @@ std::pair<std::string, std::string> two_factors(const std::vector<Record>& recor
   return {*factors.begin(), *factors.rbegin()};
 }
 
+SurfaceFit surface_fit_for(DesignKind kind) {
+  return kind == DesignKind::FullFactorial || kind == DesignKind::PlackettBurman ? SurfaceFit::Grid
+                                                                                 : SurfaceFit::Quadratic;
+}
+
+double CaseSurface::operator()(double x, double y) const { return surface ? (*surface)(x, y) : (*fitted)(x, y); }
+
+cal::Bounds CaseSurface::bounds() const { return surface ? surface->bounds() : fitted->bounds(); }
+
+std::string_view CaseSurface::kind() const {
+  if (surface) return "grid";
+  return fitted ? "quadratic" : "none";
+}
+
+std::optional<double> CaseSurface::loo_rms() const { return fitted ? fitted->loo_rms() : std::nullopt; }
+
 CaseSurface case_surface(const std::vector<Record>& records, const std::string& case_name, const std::string& kpi,
-                         const std::string& xf, const std::string& yf) {
-  CaseSurface out{case_name, kpi, {}, 0, std::nullopt};
+                         const std::string& xf, const std::string& yf, SurfaceFit fit) {
+  CaseSurface out{case_name, kpi, {}, 0, 0, std::nullopt, std::nullopt};
   std::vector<const Record*> rs;
   for (const auto& r : records)
     if (r.case_name == case_name && r.status == "done" && r.kpis.count(kpi) && std::isfinite(r.kpis.at(kpi)) &&
@@ -85,19 +120,24 @@ CaseSurface case_surface(const std::vector<Record>& records, const std::string& 
     nodes.insert({r->factors.at(xf), r->factors.at(yf)});
   }
   for (const auto& [x, y] : nodes) out.design.emplace_back(x, y);
+  out.runs = samples.size();
+  if (fit == SurfaceFit::Quadratic) {
+    out.fitted = fit_quadratic(samples);
+    return out;
+  }
   out.nodes_expected = xs.size() * ys.size();
   if (xs.size() >= 2 && ys.size() >= 2 && nodes.size() == out.nodes_expected) out.surface.emplace(xs, ys, samples);
   return out;
 }
 
-std::vector<CaseSurface> case_surfaces(const std::vector<Record>& records) {
+std::vector<CaseSurface> case_surfaces(const std::vector<Record>& records, SurfaceFit fit) {
   const auto [xf, yf] = two_factors(records);
   std::map<std::string, std::set<std::string>> kpis;
   for (const auto& r : records)
     for (const auto& [k, v] : r.kpis) kpis[r.case_name].insert(k);
   std::vector<CaseSurface> out;
   for (const auto& [c, ks] : kpis)
-    for (const auto& k : ks) out.push_back(case_surface(records, c, k, xf, yf));
+    for (const auto& k : ks) out.push_back(case_surface(records, c, k, xf, yf, fit));
   return out;
 }
 
@@ -125,14 +165,13 @@ std::vector<Target> targets_from(const fs::path& dir, const std::vector<Record>&
   return out;
 }
 
-Calibration calibrate(const std::vector<Record>& records, const std::vector<Target>& targets) {
+Calibration calibrate(const std::vector<Record>& records, const std::vector<Target>& targets, SurfaceFit fit) {
   Calibration c;
   std::tie(c.x_factor, c.y_factor) = two_factors(records);
   std::vector<cal::MultiPolygon> complete;
   for (const auto& t : targets) {
-    c.regions.push_back(region_of(t, records, c.x_factor, c.y_factor));
-    if (c.regions.back().nodes_expected > 0 && c.regions.back().nodes == c.regions.back().nodes_expected)
-      complete.push_back(c.regions.back().region);
+    c.regions.push_back(region_of(t, records, c.x_factor, c.y_factor, fit));
+    if (c.regions.back().has_surface()) complete.push_back(c.regions.back().region);
   }
   if (!complete.empty()) c.intersection = cal::intersect_regions(complete);
   return c;
@@ -140,12 +179,12 @@ Calibration calibrate(const std::vector<Record>& records, const std::vector<Targ
 
 std::string calibration_markdown(const Calibration& c) {
   std::string s = fmt::format("# Calibration over [{}, {}]\n\n", c.x_factor, c.y_factor);
-  s += "| case | KPI | measured band | grid nodes | region area |\n|---|---|---|---|---|\n";
+  s += "| case | KPI | measured band | surface | region area |\n|---|---|---|---|---|\n";
   for (const auto& r : c.regions)
-    s += fmt::format("| {} | {} | {:.4g} .. {:.4g} ({}) | {} of {} | {} |\n", r.target.case_name, r.target.kpi,
-                     r.target.lo, r.target.hi, r.target.source, r.nodes, r.nodes_expected,
-                     r.nodes == r.nodes_expected && r.nodes_expected > 0 ? fmt::format("{:.4g}", r.area)
-                                                                         : std::string("grid incomplete"));
+    s += fmt::format("| {} | {} | {:.4g} .. {:.4g} ({}) | {} | {} |\n", r.target.case_name, r.target.kpi, r.target.lo,
+                     r.target.hi, r.target.source, surface_text(r),
+                     r.has_surface() ? fmt::format("{:.4g}", r.area)
+                                     : std::string(r.nodes_expected > 0 ? "grid incomplete" : "no surface"));
   s += "\n";
   if (c.intersection.empty) {
     s += "Intersection: empty (no parameter set reproduces every complete KPI within its CI).\n";
@@ -169,6 +208,9 @@ std::string calibration_json(const Calibration& c) {
                             {"source", r.target.source},
                             {"nodes", r.nodes},
                             {"nodes_expected", r.nodes_expected},
+                            {"surface", r.surface},
+                            {"runs", r.runs},
+                            {"loo_rms", r.loo_rms ? nlohmann::json(*r.loo_rms) : nlohmann::json(nullptr)},
                             {"area", r.area}});
   j["intersection"] = {
       {"empty", c.intersection.empty}, {"area", c.intersection.area}, {"candidates", nlohmann::json::array()}};

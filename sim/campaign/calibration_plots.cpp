@@ -66,7 +66,7 @@ std::string axes(const std::string& xf, const std::string& yf, const cal::Bounds
 }
 
 /// The surface on an n x n grid over its bounds, x rows separated by blank lines (gnuplot's grid).
-std::string grid_block(const cal::GridSurface& g, std::size_t n) {
+std::string grid_block(const CaseSurface& g, std::size_t n) {
   const cal::Bounds b = g.bounds();
   std::string s = "$grid << EOD\n";
   for (std::size_t i = 0; i < n; ++i) {
@@ -110,7 +110,7 @@ cal::Bounds bounds_of(const std::vector<CaseSurface>& surfaces) {
   return b;
 }
 
-bool complete(const CaseRegion& r) { return r.nodes_expected > 0 && r.nodes == r.nodes_expected; }
+bool complete(const CaseRegion& r) { return r.has_surface(); }
 
 }  // namespace
 
@@ -128,12 +128,15 @@ std::vector<ReferencePoint> reference_points(const fs::path& measured, const std
 
 std::string contour_script(const CaseSurface& s, const std::string& xf, const std::string& yf, const CaseRegion* band,
                            std::size_t grid) {
-  if (!s.surface)
-    throw std::invalid_argument("contour_script: the grid of " + s.case_name + " " + s.kpi + " is incomplete");
+  if (!s.defined()) throw std::invalid_argument("contour_script: " + s.case_name + " " + s.kpi + " has no surface yet");
+  const std::string fitted =
+      s.fitted ? fmt::format(" (quadratic fit, leave-one-out RMS {})",
+                             s.loo_rms() ? fmt::format("{:.3g}", *s.loo_rms()) : std::string("undetermined"))
+               : std::string();
   std::string out = fmt::format("set title {} noenhanced\n",
-                                gp_string(fmt::format("{} ({}): response surface over [{}, {}]{}", s.kpi, s.case_name,
-                                                      xf, yf, band ? " and the measured 95 % CI" : "")));
-  out += grid_block(*s.surface, std::max<std::size_t>(grid, 2));
+                                gp_string(fmt::format("{} ({}): response surface over [{}, {}]{}{}", s.kpi, s.case_name,
+                                                      xf, yf, fitted, band ? " and the measured 95 % CI" : "")));
+  out += grid_block(s, std::max<std::size_t>(grid, 2));
   out += points_block("design", s.design);
   out += contour_table("contours", "auto 10");
   const bool shaded = band != nullptr && !band->region.empty();
@@ -141,7 +144,7 @@ std::string contour_script(const CaseSurface& s, const std::string& xf, const st
     out += contour_table("bounds", fmt::format("discrete {}, {}", num(band->target.lo), num(band->target.hi)));
     if (shaded) out += fill_block("band", band->region);
   }
-  out += axes(xf, yf, s.surface->bounds());
+  out += axes(xf, yf, s.bounds());
   out += fmt::format("set cblabel {} noenhanced\n", gp_string(s.kpi));
   out += "set key outside bottom center horizontal noenhanced\nset grid front\n";
   out += "plot $grid using 1:2:3 with image notitle";
@@ -226,7 +229,7 @@ std::vector<fs::path> write_contour_plots(const std::vector<CaseSurface>& surfac
   std::vector<fs::path> files;
   std::set<std::string> used;
   for (const auto& s : surfaces) {
-    if (!s.surface) continue;
+    if (!s.defined()) continue;
     const CaseRegion* band = nullptr;
     if (c != nullptr) {
       const auto it = std::find_if(c->regions.begin(), c->regions.end(), [&](const CaseRegion& r) {

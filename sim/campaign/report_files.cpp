@@ -81,13 +81,14 @@ ReportResult write_report(const fs::path& dir, const fs::path& out, const Report
     md += "\n" + screening_markdown(s);
     if (gnuplot) w.images(write_pareto_plots(s, plots));
   }
+  const SurfaceFit fit = campaign ? surface_fit_for(campaign->design.kind) : SurfaceFit::Grid;
   if (!o.compare.empty()) {
-    result.calibration = calibrate(records, targets_from(dir, records, o.compare));
+    result.calibration = calibrate(records, targets_from(dir, records, o.compare), fit);
     w.text("calibration.md", calibration_markdown(*result.calibration));
     w.text("calibration.json", calibration_json(*result.calibration));
   }
   if (gnuplot && factor_count(records) == 2) {
-    const auto surfaces = case_surfaces(records);
+    const auto surfaces = case_surfaces(records, fit);
     const auto [xf, yf] = two_factors(records);
     w.images(write_contour_plots(surfaces, xf, yf, result.calibration ? &*result.calibration : nullptr, plots));
     if (result.calibration) {

@@ -10,6 +10,9 @@
 
 #include <unistd.h>
 
+#include <Eigen/Dense>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -67,6 +70,86 @@ TEST(Calibrate, AnIncompleteGridIsReportedAndLeftOutOfTheIntersection) {
   EXPECT_NE(calibration_markdown(c).find("grid incomplete"), std::string::npos);
   r.front().factors["third"] = 1.0;
   EXPECT_THROW((void)calibrate(r, {}), InputError);
+}
+
+/// A scattered design over [0, 1]^2 (the corners and eight points of a 2-D Halton sequence,
+/// bases 2 and 3), KPIs linear in the factors: coi = 10 mu_s (+ `noise`, alternating in sign),
+/// daor = 30 + 20 mu_r.
+std::vector<Record> scattered_records(double noise) {
+  std::vector<std::pair<double, double>> pts = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  const double halton2[] = {0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875, 0.0625};
+  const double halton3[] = {1.0 / 3, 2.0 / 3, 1.0 / 9, 4.0 / 9, 7.0 / 9, 2.0 / 9, 5.0 / 9, 8.0 / 9};
+  for (int k = 0; k < 8; ++k) pts.emplace_back(halton2[k], halton3[k]);
+  std::vector<Record> out;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    Record r;
+    r.run_id = "lhs" + std::to_string(k);
+    r.case_name = "a";
+    r.status = "done";
+    const auto [x, y] = pts[k];
+    r.factors = {{"mu_r", y}, {"mu_s", x}};
+    r.kpis = {{"coi", 10.0 * x + (k % 2 == 0 ? noise : -noise)}, {"daor", 30.0 + 20.0 * y}};
+    out.push_back(r);
+  }
+  return out;
+}
+
+TEST(Calibrate, AScatteredDesignIsFittedByAQuadraticAndGivesTheSameRectangle) {
+  EXPECT_EQ(surface_fit_for(DesignKind::LatinHypercube), SurfaceFit::Quadratic);
+  EXPECT_EQ(surface_fit_for(DesignKind::Adaptive), SurfaceFit::Quadratic);
+  EXPECT_EQ(surface_fit_for(DesignKind::FullFactorial), SurfaceFit::Grid);
+  const std::vector<Target> t = {{"a", "coi", 2.0, 6.0, "test"}, {"a", "daor", 36.0, 40.0, "test"}};
+  // On a grid these points are no full factorial: no surface, no region.
+  EXPECT_FALSE(calibrate(scattered_records(0.0), t).regions[0].has_surface());
+  const Calibration c = calibrate(scattered_records(0.0), t, SurfaceFit::Quadratic);
+  ASSERT_EQ(c.regions.size(), 2u);
+  for (const auto& r : c.regions) {
+    EXPECT_EQ(r.surface, "quadratic");
+    EXPECT_EQ(r.runs, 12u);
+    ASSERT_TRUE(r.loo_rms.has_value());
+    EXPECT_LT(*r.loo_rms, 1e-9);  // a linear KPI is a quadratic: every left-out point predicted exactly
+  }
+  // The same rectangle as the grid's [0.2, 0.6] x [0.3, 0.5]: edges linear inside the sampling
+  // cells, moved 1e-9 of the value range into the band where they fall on nodes (as on the grid).
+  constexpr double tol = 1e-8;
+  EXPECT_NEAR(c.regions[0].area, 0.4, tol);
+  EXPECT_NEAR(c.regions[1].area, 0.2, tol);
+  ASSERT_FALSE(c.intersection.empty);
+  EXPECT_NEAR(c.intersection.area, 0.08, tol);
+  ASSERT_EQ(c.intersection.candidates.size(), 1u);
+  EXPECT_NEAR(c.intersection.candidates[0].centroid.x(), 0.4, tol);
+  EXPECT_NEAR(c.intersection.candidates[0].centroid.y(), 0.4, tol);
+  const std::string md = calibration_markdown(c);
+  EXPECT_NE(md.find("quadratic fit over 12 runs at 12 points, leave-one-out RMS"), std::string::npos) << md;
+}
+
+TEST(Calibrate, AFittedSurfacesLeaveOneOutErrorIsTheOneComputedByRefittingWithoutEachRun) {
+  const auto records = scattered_records(0.1);
+  const CaseSurface cs = case_surface(records, "a", "coi", "mu_r", "mu_s", SurfaceFit::Quadratic);
+  ASSERT_TRUE(cs.fitted.has_value());
+  // Independent: refit without each run through the plain normal equations, predict it.
+  double sum = 0.0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    Eigen::MatrixXd X(records.size() - 1, 6);
+    Eigen::VectorXd y(records.size() - 1);
+    Eigen::Index row = 0;
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      if (i == k) continue;
+      const double u = records[i].factors.at("mu_r"), v = records[i].factors.at("mu_s");
+      X.row(row) << 1.0, u, v, u * u, u * v, v * v;
+      y(row++) = records[i].kpis.at("coi");
+    }
+    const Eigen::VectorXd beta = (X.transpose() * X).ldlt().solve(X.transpose() * y);
+    const double u = records[k].factors.at("mu_r"), v = records[k].factors.at("mu_s");
+    Eigen::VectorXd phi(6);
+    phi << 1.0, u, v, u * u, u * v, v * v;
+    const double e = records[k].kpis.at("coi") - phi.dot(beta);
+    sum += e * e;
+  }
+  const double expected = std::sqrt(sum / static_cast<double>(records.size()));
+  ASSERT_TRUE(cs.loo_rms().has_value());
+  EXPECT_NEAR(*cs.loo_rms(), expected, 1e-9 * expected);
+  EXPECT_GT(expected, 0.1);  // the noise shows
 }
 
 TEST(Calibrate, TargetsComeFromTheMeasuredEntryOfTheCasesKindAndRpm) {

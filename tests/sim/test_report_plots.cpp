@@ -273,6 +273,54 @@ TEST_F(Report, CalibrationReportDrawsContoursWithBandsAndTheIntersection) {
   EXPECT_EQ(count(gp, "$reference << EOD\n0.367 0.429\n0.284 0.643\nEOD"), 1u) << gp;
 }
 
+// A Latin hypercube over the same plane: 12 scattered points, the same linear KPIs. Its report
+// fits a quadratic per KPI, states its leave-one-out error and draws the same rectangle.
+TEST_F(Report, AScatteredDesignsReportFitsQuadraticsAndStatesTheirLeaveOneOutError) {
+  std::vector<Record> records;
+  const double halton2[] = {0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875, 0.0625, 0.5625, 0.3125};
+  const double halton3[] = {1.0 / 3, 2.0 / 3, 1.0 / 9, 4.0 / 9,  7.0 / 9,
+                            2.0 / 9, 5.0 / 9, 8.0 / 9, 1.0 / 27, 10.0 / 27};
+  std::vector<std::pair<double, double>> pts = {{0, 0}, {1, 1}};
+  for (int k = 0; k < 10; ++k) pts.emplace_back(halton2[k], halton3[k]);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    Record r;
+    r.run_id = "lhs" + std::to_string(k);
+    r.case_name = "a";
+    r.status = "done";
+    r.factors = {{"mu_r", pts[k].first}, {"mu_s", pts[k].second}};
+    r.kpis = {{"coi", 10.0 * pts[k].second}, {"daor", 30.0 + 20.0 * pts[k].first}};
+    records.push_back(r);
+  }
+  write_campaign(records);
+  std::ofstream(dir / "campaign" / "campaign.toml")
+      << "[campaign]\nname = \"lhs\"\n[design]\nkind = \"latin_hypercube\"\nsamples = 12\nseed = 7\n"
+         "[[design.factor]]\nname = \"mu_r\"\npath = \"interactions.particle_particle.mu_r\"\nlo = 0.0\nhi = 1.0\n"
+         "[[design.factor]]\nname = \"mu_s\"\npath = \"interactions.particle_particle.mu_s\"\nlo = 0.0\nhi = 1.0\n"
+         "[[case]]\nname = \"a\"\nsetup = \"drum\"\n";
+  std::ofstream(dir / "m.toml") << "[[kpi]]\nsetup = \"drum\"\nname = \"CoI\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
+                                   "mean = 4.0\nci95 = 2.0\nunit = \"px800\"\n\n"
+                                   "[[kpi]]\nsetup = \"drum\"\nname = \"dAoR\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
+                                   "mean = 38.0\nci95 = 2.0\nunit = \"deg\"\n";
+  ReportOptions o;
+  o.compare = {dir / "m.toml"};
+  o.plots = have_gnuplot();
+  const ReportResult r = write_report(dir / "campaign", dir / "report", o);
+  ASSERT_TRUE(r.calibration.has_value());
+  for (const auto& region : r.calibration->regions) EXPECT_EQ(region.surface, "quadratic");
+  ASSERT_EQ(r.calibration->intersection.candidates.size(), 1u);
+  EXPECT_NEAR(r.calibration->intersection.candidates[0].centroid.x(), 0.4, 1e-8);
+  EXPECT_NEAR(r.calibration->intersection.candidates[0].centroid.y(), 0.4, 1e-8);
+  EXPECT_NE(slurp(dir / "report" / "calibration.md").find("quadratic fit over 12 runs"), std::string::npos);
+  EXPECT_NE(slurp(dir / "report" / "calibration.json").find("\"loo_rms\""), std::string::npos);
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  const std::string gp = slurp(dir / "report" / "plots" / "contour-a-coi.png.gp");
+  EXPECT_NE(gp.find("(quadratic fit, leave-one-out RMS "), std::string::npos) << gp;
+  // The evaluated grid is the fitted quadratic, here exactly coi = 10 mu_s: 2.5 at mu_s = 0.25
+  // (the bounding box of the points is [0, 1]^2).
+  EXPECT_NE(gp.find("\n0.5 0.25 2.5\n"), std::string::npos);
+  expect_png(dir / "report" / "plots" / "intersection.png");
+}
+
 TEST_F(Report, AnIncompleteGridHasNoContourAndNoGnuplotMeansANote) {
   auto records = grid_records();
   records.pop_back();
