@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <boost/geometry.hpp>
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -54,6 +55,9 @@ CaseRegion region_of(const Target& t, const std::vector<Record>& records, const 
   CaseRegion out{t, cs.design.size(), cs.nodes_expected, {}, 0.0, std::string(cs.kind()), cs.runs, cs.loo_rms()};
   if (cs.surface) out.region = cal::extract_region(*cs.surface, t.lo, t.hi);
   if (cs.fitted) out.region = cal::extract_region(*cs.fitted, t.lo, t.hi);
+  if (cs.process)
+    out.region =
+        cal::extract_region([&](double x, double y) { return cs.process->mean(x, y); }, cs.bounds(), t.lo, t.hi);
   out.area = boost::geometry::area(out.region);
   return out;
 }
@@ -68,10 +72,45 @@ std::optional<cal::QuadraticSurface> fit_quadratic(const std::vector<cal::Sample
   }
 }
 
+/// The Gaussian process over the runs (hyperparameters by maximum likelihood) over their box.
+std::optional<cal::GaussianProcess> fit_process(const std::vector<cal::Sample>& samples, const cal::Bounds& box) {
+  if (samples.empty() || !(box.x_min < box.x_max) || !(box.y_min < box.y_max)) return std::nullopt;
+  return cal::fit_gaussian_process(samples, box);
+}
+
+/// Each run against the process refitted without it at the same hyperparameters; absent for
+/// fewer than 3 runs.
+std::optional<double> process_loo(const cal::GaussianProcess& gp) {
+  const auto& all = gp.samples();
+  if (all.size() < 3) return std::nullopt;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    std::vector<cal::Sample> rest = all;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
+    const cal::GaussianProcess without(rest, gp.box(), gp.hyperparameters());
+    const double e = all[k].value - without.mean(all[k].x, all[k].y);
+    sum += e * e;
+  }
+  return std::sqrt(sum / static_cast<double>(all.size()));
+}
+
+cal::Bounds box_of(const std::vector<cal::Sample>& samples) {
+  cal::Bounds b{INFINITY, -INFINITY, INFINITY, -INFINITY};
+  for (const auto& p : samples) {
+    b.x_min = std::min(b.x_min, p.x);
+    b.x_max = std::max(b.x_max, p.x);
+    b.y_min = std::min(b.y_min, p.y);
+    b.y_max = std::max(b.y_max, p.y);
+  }
+  return b;
+}
+
 std::string surface_text(const CaseRegion& r) {
+  const std::string loo = r.loo_rms ? fmt::format("{:.3g}", *r.loo_rms) : std::string("undetermined");
   if (r.surface == "quadratic")
-    return fmt::format("quadratic fit over {} runs at {} points, leave-one-out RMS {}", r.runs, r.nodes,
-                       r.loo_rms ? fmt::format("{:.3g}", *r.loo_rms) : std::string("undetermined"));
+    return fmt::format("quadratic fit over {} runs at {} points, leave-one-out RMS {}", r.runs, r.nodes, loo);
+  if (r.surface == "gaussian process")
+    return fmt::format("Gaussian process over {} runs at {} points, leave-one-out RMS {}", r.runs, r.nodes, loo);
   if (r.nodes_expected == 0) return fmt::format("{} runs at {} points: no quadratic", r.runs, r.nodes);
   return fmt::format("grid, {} of {} nodes", r.nodes, r.nodes_expected);
 }
@@ -89,24 +128,34 @@ std::pair<std::string, std::string> two_factors(const std::vector<Record>& recor
 }
 
 SurfaceFit surface_fit_for(DesignKind kind) {
-  return kind == DesignKind::FullFactorial || kind == DesignKind::PlackettBurman ? SurfaceFit::Grid
-                                                                                 : SurfaceFit::Quadratic;
+  if (kind == DesignKind::FullFactorial || kind == DesignKind::PlackettBurman) return SurfaceFit::Grid;
+  return kind == DesignKind::Adaptive ? SurfaceFit::Gaussian : SurfaceFit::Quadratic;
 }
 
-double CaseSurface::operator()(double x, double y) const { return surface ? (*surface)(x, y) : (*fitted)(x, y); }
+double CaseSurface::operator()(double x, double y) const {
+  if (surface) return (*surface)(x, y);
+  return fitted ? (*fitted)(x, y) : process->mean(x, y);
+}
 
-cal::Bounds CaseSurface::bounds() const { return surface ? surface->bounds() : fitted->bounds(); }
+cal::Bounds CaseSurface::bounds() const {
+  if (surface) return surface->bounds();
+  return fitted ? fitted->bounds() : process->box();
+}
 
 std::string_view CaseSurface::kind() const {
   if (surface) return "grid";
-  return fitted ? "quadratic" : "none";
+  if (fitted) return "quadratic";
+  return process ? "gaussian process" : "none";
 }
 
-std::optional<double> CaseSurface::loo_rms() const { return fitted ? fitted->loo_rms() : std::nullopt; }
+std::optional<double> CaseSurface::loo_rms() const {
+  if (fitted) return fitted->loo_rms();
+  return process ? process_loo_rms : std::nullopt;
+}
 
 CaseSurface case_surface(const std::vector<Record>& records, const std::string& case_name, const std::string& kpi,
                          const std::string& xf, const std::string& yf, SurfaceFit fit) {
-  CaseSurface out{case_name, kpi, {}, 0, 0, std::nullopt, std::nullopt};
+  CaseSurface out{case_name, kpi, {}, 0, 0, std::nullopt, std::nullopt, std::nullopt, std::nullopt};
   std::vector<const Record*> rs;
   for (const auto& r : records)
     if (r.case_name == case_name && r.status == "done" && r.kpis.count(kpi) && std::isfinite(r.kpis.at(kpi)) &&
@@ -123,6 +172,11 @@ CaseSurface case_surface(const std::vector<Record>& records, const std::string& 
   out.runs = samples.size();
   if (fit == SurfaceFit::Quadratic) {
     out.fitted = fit_quadratic(samples);
+    return out;
+  }
+  if (fit == SurfaceFit::Gaussian) {
+    out.process = fit_process(samples, box_of(samples));
+    if (out.process) out.process_loo_rms = process_loo(*out.process);
     return out;
   }
   out.nodes_expected = xs.size() * ys.size();

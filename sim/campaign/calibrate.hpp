@@ -5,6 +5,7 @@
 // candidate sets.
 #pragma once
 
+#include "analysis/calibration/gaussian_process.hpp"
 #include "analysis/calibration/intersection.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/record.hpp"
@@ -34,9 +35,13 @@ std::vector<Target> targets_from(const std::filesystem::path& dir, const std::ve
 /// How a case's KPI becomes a surface over the two factors: interpolated on a full factorial's
 /// grid (none until every node has a run), or the full quadratic least-squares fit for a
 /// scattered design (Latin hypercube, adaptive, an explicit list), its leave-one-out error stated.
-enum class SurfaceFit { Grid, Quadratic };
+/// An adaptive design's runs cluster along the CI bands' edges, where one global quadratic fits
+/// badly: it gets the Gaussian process its own proposals use (analysis/calibration), its
+/// leave-one-out error by refitting without each run at the fitted hyperparameters.
+enum class SurfaceFit { Grid, Quadratic, Gaussian };
 
-/// The design kind's surface: Grid for a full factorial, Quadratic for the scattered designs.
+/// The design kind's surface: Grid for a full factorial, Gaussian for the adaptive design,
+/// Quadratic for the other scattered designs.
 [[nodiscard]] SurfaceFit surface_fit_for(DesignKind kind);
 
 /// The surface of one case's KPI over the design's two factors, from its done runs with the KPI
@@ -49,15 +54,18 @@ struct CaseSurface {
   std::optional<calibration::GridSurface> surface;  ///< Grid: when every node has a run (two levels or more each)
   /// Quadratic: when the runs determine one (6 design points or more, not all on one conic).
   std::optional<calibration::QuadraticSurface> fitted;
+  /// Gaussian: the process fitted to the runs (one run or more), and its leave-one-out RMS.
+  std::optional<calibration::GaussianProcess> process;
+  std::optional<double> process_loo_rms;
 
-  [[nodiscard]] bool defined() const { return surface.has_value() || fitted.has_value(); }
+  [[nodiscard]] bool defined() const { return surface.has_value() || fitted.has_value() || process.has_value(); }
   /// The surface at (x, y); defined() must hold.
   [[nodiscard]] double operator()(double x, double y) const;
   /// The grid's bounds, or the fitted samples' bounding box; defined() must hold.
   [[nodiscard]] calibration::Bounds bounds() const;
-  /// "grid", "quadratic" or "none".
+  /// "grid", "quadratic", "gaussian process" or "none".
   [[nodiscard]] std::string_view kind() const;
-  /// The fitted surface's leave-one-out RMS error (absent for a grid or an undetermined one).
+  /// A fitted surface's leave-one-out RMS error (absent for a grid or an undetermined one).
   [[nodiscard]] std::optional<double> loo_rms() const;
 };
 

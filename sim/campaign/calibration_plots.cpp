@@ -129,10 +129,10 @@ std::vector<ReferencePoint> reference_points(const fs::path& measured, const std
 std::string contour_script(const CaseSurface& s, const std::string& xf, const std::string& yf, const CaseRegion* band,
                            std::size_t grid) {
   if (!s.defined()) throw std::invalid_argument("contour_script: " + s.case_name + " " + s.kpi + " has no surface yet");
+  const std::string loo = s.loo_rms() ? fmt::format("{:.3g}", *s.loo_rms()) : std::string("undetermined");
   const std::string fitted =
-      s.fitted ? fmt::format(" (quadratic fit, leave-one-out RMS {})",
-                             s.loo_rms() ? fmt::format("{:.3g}", *s.loo_rms()) : std::string("undetermined"))
-               : std::string();
+      s.surface ? std::string()
+                : fmt::format(" ({}, leave-one-out RMS {})", s.fitted ? "quadratic fit" : "Gaussian process", loo);
   std::string out = fmt::format("set title {} noenhanced\n",
                                 gp_string(fmt::format("{} ({}): response surface over [{}, {}]{}{}", s.kpi, s.case_name,
                                                       xf, yf, fitted, band ? " and the measured 95 % CI" : "")));

@@ -96,7 +96,7 @@ std::vector<Record> scattered_records(double noise) {
 
 TEST(Calibrate, AScatteredDesignIsFittedByAQuadraticAndGivesTheSameRectangle) {
   EXPECT_EQ(surface_fit_for(DesignKind::LatinHypercube), SurfaceFit::Quadratic);
-  EXPECT_EQ(surface_fit_for(DesignKind::Adaptive), SurfaceFit::Quadratic);
+  EXPECT_EQ(surface_fit_for(DesignKind::Explicit), SurfaceFit::Quadratic);
   EXPECT_EQ(surface_fit_for(DesignKind::FullFactorial), SurfaceFit::Grid);
   const std::vector<Target> t = {{"a", "coi", 2.0, 6.0, "test"}, {"a", "daor", 36.0, 40.0, "test"}};
   // On a grid these points are no full factorial: no surface, no region.
@@ -150,6 +150,31 @@ TEST(Calibrate, AFittedSurfacesLeaveOneOutErrorIsTheOneComputedByRefittingWithou
   ASSERT_TRUE(cs.loo_rms().has_value());
   EXPECT_NEAR(*cs.loo_rms(), expected, 1e-9 * expected);
   EXPECT_GT(expected, 0.1);  // the noise shows
+}
+
+TEST(Calibrate, AnAdaptiveDesignGetsTheGaussianProcessItsProposalsUse) {
+  EXPECT_EQ(surface_fit_for(DesignKind::Adaptive), SurfaceFit::Gaussian);
+  // Linear KPIs are the process's trend plane: the same rectangle, no leave-one-out error.
+  const std::vector<Target> t = {{"a", "coi", 2.0, 6.0, "test"}, {"a", "daor", 36.0, 40.0, "test"}};
+  const Calibration c = calibrate(scattered_records(0.0), t, SurfaceFit::Gaussian);
+  for (const auto& r : c.regions) {
+    EXPECT_EQ(r.surface, "gaussian process");
+    ASSERT_TRUE(r.loo_rms.has_value());
+    EXPECT_LT(*r.loo_rms, 1e-6);
+  }
+  ASSERT_FALSE(c.intersection.empty);
+  EXPECT_NEAR(c.intersection.area, 0.08, 1e-6);
+  EXPECT_NE(calibration_markdown(c).find("Gaussian process over 12 runs at 12 points"), std::string::npos);
+  // A curved KPI, coi = 10 mu_s^2: inside [2, 6] for mu_s in [sqrt 0.2, sqrt 0.6], area 0.3274
+  // over the unit square; the process interpolates 12 points of it (a few per cent of area at that
+  // density), and its leave-one-out error shows.
+  auto curved = scattered_records(0.0);
+  for (auto& r : curved) r.kpis["coi"] = 10.0 * r.factors.at("mu_s") * r.factors.at("mu_s");
+  const Calibration k = calibrate(curved, {t[0]}, SurfaceFit::Gaussian);
+  const double exact = std::sqrt(0.6) - std::sqrt(0.2);
+  EXPECT_NEAR(k.regions[0].area, exact, 0.05 * exact);
+  ASSERT_TRUE(k.regions[0].loo_rms.has_value());
+  EXPECT_GT(*k.regions[0].loo_rms, 1e-4);
 }
 
 TEST(Calibrate, TargetsComeFromTheMeasuredEntryOfTheCasesKindAndRpm) {
