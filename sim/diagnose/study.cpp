@@ -2,6 +2,7 @@
 
 #include "analysis/diagnose/drum_observables.hpp"
 #include "analysis/io/error.hpp"
+#include "analysis/kpi/drum_run.hpp"
 #include "sim/campaign/campaign_file.hpp"
 #include "sim/campaign/record.hpp"
 #include "sim/campaign/task.hpp"
@@ -14,6 +15,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <variant>
 
 namespace fl::sim::diagnose {
 
@@ -44,6 +46,15 @@ bool fits_by_default(SetupKind kind, const std::string& name) {
   return info != nullptr && info->fit;
 }
 
+/// Where a drum run's frames start, after its rotation start: the start-up rule unless given.
+double drum_skip(const Setup& s, const StudyOptions& o) {
+  if (o.skip) return *o.skip;
+  const auto* d = std::get_if<dem::DrumParams>(&s.params);
+  if (d == nullptr) return 0.0;
+  const std::optional<double> steady = kpi::steady_from(to_toml(s), "diagnose");
+  return steady ? std::max(0.0, *steady - d->rotation_start()) : 0.0;
+}
+
 std::vector<campaign::Task> tasks_for(const Setup& base, const MeasuredSet& m, const Variant& v, std::size_t reps,
                                       const StudyOptions& o) {
   const auto seed0 = static_cast<std::uint64_t>(setup_value(base, "protocol.seed"));
@@ -61,7 +72,7 @@ std::vector<campaign::Task> tasks_for(const Setup& base, const MeasuredSet& m, c
       t.seed = seed;
       t.kpis = observable_names(base.kind());
       t.frame_interval = o.frame_interval;
-      t.skip = o.skip;
+      t.skip = drum_skip(s, o);
       out.push_back(std::move(t));
     }
   }

@@ -61,8 +61,10 @@ struct StudyOptions {
   std::size_t levels = 2;           ///< sampled values per cause besides the base value
   std::size_t fit_iterations = 3;   ///< extended models run at most (the secondary calibration)
   double frame_interval = 0.05;     ///< [s]
-  double skip = 0.25;               ///< [s] drum: frames from this long after the rotation starts
-  campaign::RunnerOptions runner;   ///< workers, executable
+  /// [s] drum: frames from this long after the rotation starts; unset: from when the bed is in
+  /// its regime (kpi::steady_from: spin-up + max(0.5 s, 1/6 revolution)), as `kpi drum` reads runs.
+  std::optional<double> skip;
+  campaign::RunnerOptions runner;  ///< workers, executable
 };
 
 struct Gain {

@@ -4,6 +4,7 @@
 // through the campaign runner, so the test is about the loop, not the physics.
 #include "fake_incline.hpp"
 
+#include "sim/campaign/task.hpp"
 #include "sim/diagnose/report.hpp"
 #include "sim/diagnose/study.hpp"
 #include "sim/setup_io.hpp"
@@ -129,4 +130,24 @@ TEST_F(FailedModels, AValueTheSetupRefusesIsListedAndNotRun) {
   EXPECT_TRUE(fs::exists(o.dir / "runs" / "scale-2-tilt1.9-s1" / "record.json"));
   EXPECT_EQ(d.failed[1].cause, "wall-friction");
   EXPECT_EQ(d.ranking.front().cause, "wall-friction");
+}
+
+TEST_F(FailedModels, DrumRunsFramesStartWhenTheBedIsInItsRegime) {
+  // At 10 rpm a sixth of a revolution takes 1 s (> 0.5 s): frames from 1 s after the rotation
+  // starts (plus the spin-up), as `kpi drum` reads a run; at 60 rpm the 0.5 s minimum.
+  const fs::path m = dir_ / "drum.toml";
+  std::ofstream(m) << "[[kpi]]\nsetup = \"drum\"\nname = \"CoI\"\ncondition = \"10 rpm\"\nrpm = 10.0\nmean = 8.7\n"
+                      "ci95 = 0.25\nunit = \"px800\"\n\n[[kpi]]\nsetup = \"drum\"\nname = \"CoI\"\ncondition = "
+                      "\"60 rpm\"\nrpm = 60.0\nmean = 8.77\nci95 = 0.35\nunit = \"px800\"\n";
+  const fl::sim::Setup base = fl::sim::Setup::defaults(fl::sim::SetupKind::Drum);
+  const double spin_up = dg::setup_value(base, "protocol.spin_up_time");
+  dg::StudyOptions o = options();
+  o.causes = "wall-friction";
+  // The stand-in knows only the incline: every drum run fails, the base first, after the runs are prepared.
+  EXPECT_THROW((void)dg::diagnose(base, "drum.toml", dg::measured_from_toml(m, fl::sim::SetupKind::Drum), o),
+               std::runtime_error);
+  const auto skip_of = [&](const std::string& id) { return fl::sim::campaign::read_task(o.dir / "runs" / id).skip; };
+  EXPECT_DOUBLE_EQ(skip_of("base-rpm10-s1"), spin_up + 1.0);
+  EXPECT_DOUBLE_EQ(skip_of("base-rpm60-s1"), spin_up + 0.5);
+  EXPECT_DOUBLE_EQ(skip_of("wall-friction-1-rpm10-s2"), spin_up + 1.0);
 }
