@@ -34,6 +34,7 @@ struct DiagnoseArgs {
   std::size_t repetitions = 3, fit_repetitions = 3, levels = 2, windows = 4, fit_iterations = 3;
   int workers = 0;
   bool retry_failed = false;
+  bool no_run = false;
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -92,6 +93,7 @@ int diagnose(const DiagnoseArgs& a) {
   o.runner.workers = a.workers;
   o.runner.retry_failed = a.retry_failed;
   o.runner.quiet = true;
+  o.no_run = a.no_run;
   const dg::Diagnosis d = dg::diagnose(base, file.string(), measured, o);
   dg::write_report(d, a.out);
   print_summary(d, a.out);
@@ -128,6 +130,8 @@ void register_diagnose(CLI::App& app) {
   c->add_option("--dir", a->dir, "Work directory of the runs (a campaign; default OUT/runs): resumable");
   c->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")->capture_default_str();
   c->add_flag("--retry-failed", a->retry_failed, "Run failed runs again");
+  c->add_flag("--no-run", a->no_run,
+              "Run nothing: the report from the records in --dir alone (an error naming the runs without one)");
   c->add_option("--out", a->out, "Report directory (report.md, report.json, residuals.png)")->required();
   c->callback([a]() {
     const int rc = diagnose(*a);

@@ -79,8 +79,22 @@ std::vector<campaign::Task> tasks_for(const Setup& base, const MeasuredSet& m, c
   return out;
 }
 
+/// With --no-run: every task must have its record already.
+void require_records(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
+  std::size_t missing = 0;
+  std::string first;
+  for (const campaign::Task& t : tasks)
+    if (!campaign::read_record(o.dir / "runs" / t.id) && missing++ == 0) first = t.id;
+  if (missing > 0)
+    throw std::runtime_error(
+        fmt::format("diagnose --no-run: {} of {} runs have no record in {} (the first: {}); run "
+                    "without --no-run to make them",
+                    missing, tasks.size(), o.dir.string(), first));
+}
+
 void run_all(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
   campaign::prepare(o.dir, tasks);
+  if (o.no_run) return require_records(o, tasks);
   const campaign::RunnerResult r = campaign::run_campaign(o.dir, o.runner);
   if (r.interrupted || r.pending > 0)
     throw std::runtime_error(

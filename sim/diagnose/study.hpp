@@ -65,6 +65,7 @@ struct StudyOptions {
   /// its regime (kpi::steady_from: spin-up + max(0.5 s, 1/6 revolution)), as `kpi drum` reads runs.
   std::optional<double> skip;
   campaign::RunnerOptions runner;  ///< workers, executable
+  bool no_run = false;             ///< report from the records alone: a run without one is an error
 };
 
 struct Gain {

@@ -151,3 +151,23 @@ TEST_F(FailedModels, DrumRunsFramesStartWhenTheBedIsInItsRegime) {
   EXPECT_DOUBLE_EQ(skip_of("base-rpm60-s1"), spin_up + 0.5);
   EXPECT_DOUBLE_EQ(skip_of("wall-friction-1-rpm10-s2"), spin_up + 1.0);
 }
+
+TEST_F(FailedModels, NoRunReportsFromTheRecordsAloneOrNamesTheRunsWithout) {
+  const fl::sim::Setup base = base_model(0.4);
+  dg::StudyOptions o = options();
+  o.causes = "wall-friction";
+  o.no_run = true;
+  try {
+    (void)dg::diagnose(base, "base.toml", measured_at(0.7, 0.5), o);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("6 of 6 runs have no record"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("base-tilt1.9-s1"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.dir / "runs" / "base-tilt1.9-s1" / "record.json"));
+  o.no_run = false;
+  const dg::Diagnosis made = dg::diagnose(base, "base.toml", measured_at(0.7, 0.5), o);
+  o.no_run = true;
+  const dg::Diagnosis again = dg::diagnose(base, "base.toml", measured_at(0.7, 0.5), o);
+  EXPECT_EQ(dg::report_markdown(again), dg::report_markdown(made));
+}
