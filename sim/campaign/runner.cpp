@@ -13,6 +13,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -127,21 +128,30 @@ int default_workers() {
 
 }  // namespace
 
-void prepare(const fs::path& dir, const std::vector<Task>& tasks) {
-  fs::create_directories(dir / "runs");
-  std::string ids;
+std::vector<std::string> check_prepared(const fs::path& dir, const std::vector<Task>& tasks) {
+  std::vector<std::string> missing;
   for (const Task& t : tasks) {
     const fs::path rd = dir / "runs" / t.id;
-    if (fs::exists(rd / "task.json")) {
-      const Task old = read_task(rd);
-      if (!same_setup(old.setup_toml, t.setup_toml, (rd / "setup.toml").string()) || old.factors != t.factors ||
-          old.seed != t.seed)
-        throw InputError((rd / "task.json").string(), 0, "run_id",
-                         "holds another campaign's run of this id (its setup or factors differ): use another --dir",
-                         t.id);
-    } else {
-      write_task(rd, t);
+    if (!fs::exists(rd / "task.json")) {
+      missing.push_back(t.id);
+      continue;
     }
+    const Task old = read_task(rd);
+    if (!same_setup(old.setup_toml, t.setup_toml, (rd / "setup.toml").string()) || old.factors != t.factors ||
+        old.seed != t.seed)
+      throw InputError((rd / "task.json").string(), 0, "run_id",
+                       "holds another campaign's run of this id (its setup or factors differ): use another --dir",
+                       t.id);
+  }
+  return missing;
+}
+
+void prepare(const fs::path& dir, const std::vector<Task>& tasks) {
+  fs::create_directories(dir / "runs");
+  const std::vector<std::string> missing = check_prepared(dir, tasks);
+  std::string ids;
+  for (const Task& t : tasks) {
+    if (std::find(missing.begin(), missing.end(), t.id) != missing.end()) write_task(dir / "runs" / t.id, t);
     ids += t.id + "\n";
   }
   write_text_atomic(dir / "ids.txt", ids);

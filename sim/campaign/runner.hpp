@@ -21,6 +21,9 @@ namespace fl::sim::campaign {
 /// `tasks`, which a Slurm array indexes). A task already there must be the same task (same
 /// setup hash and factors): fl::InputError otherwise (DIR holds another campaign).
 void prepare(const std::filesystem::path& dir, const std::vector<Task>& tasks);
+/// prepare's check alone, writing nothing: each task already in DIR must be the same task.
+/// Returns the ids of the tasks not in DIR.
+std::vector<std::string> check_prepared(const std::filesystem::path& dir, const std::vector<Task>& tasks);
 
 /// The run ids of DIR in order (DIR/ids.txt).
 std::vector<std::string> run_ids(const std::filesystem::path& dir);

@@ -79,12 +79,15 @@ std::vector<campaign::Task> tasks_for(const Setup& base, const MeasuredSet& m, c
   return out;
 }
 
-/// With --no-run: every task must have its record already.
+/// With --no-run: every task must be in the directory (the same task) with its record; nothing written.
 void require_records(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
+  const std::vector<std::string> unprepared = campaign::check_prepared(o.dir, tasks);
   std::size_t missing = 0;
   std::string first;
-  for (const campaign::Task& t : tasks)
-    if (!campaign::read_record(o.dir / "runs" / t.id) && missing++ == 0) first = t.id;
+  for (const campaign::Task& t : tasks) {
+    const bool in_dir = std::find(unprepared.begin(), unprepared.end(), t.id) == unprepared.end();
+    if ((!in_dir || !campaign::read_record(o.dir / "runs" / t.id)) && missing++ == 0) first = t.id;
+  }
   if (missing > 0)
     throw std::runtime_error(
         fmt::format("diagnose --no-run: {} of {} runs have no record in {} (the first: {}); run "
@@ -93,8 +96,8 @@ void require_records(const StudyOptions& o, const std::vector<campaign::Task>& t
 }
 
 void run_all(const StudyOptions& o, const std::vector<campaign::Task>& tasks) {
-  campaign::prepare(o.dir, tasks);
   if (o.no_run) return require_records(o, tasks);
+  campaign::prepare(o.dir, tasks);
   const campaign::RunnerResult r = campaign::run_campaign(o.dir, o.runner);
   if (r.interrupted || r.pending > 0)
     throw std::runtime_error(

@@ -164,7 +164,7 @@ TEST_F(FailedModels, NoRunReportsFromTheRecordsAloneOrNamesTheRunsWithout) {
     EXPECT_NE(std::string(e.what()).find("6 of 6 runs have no record"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("base-tilt1.9-s1"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(fs::exists(o.dir / "runs" / "base-tilt1.9-s1" / "record.json"));
+  EXPECT_FALSE(fs::exists(o.dir)) << "--no-run writes nothing";
   o.no_run = false;
   const dg::Diagnosis made = dg::diagnose(base, "base.toml", measured_at(0.7, 0.5), o);
   o.no_run = true;
