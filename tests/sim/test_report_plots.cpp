@@ -228,13 +228,18 @@ std::vector<Record> grid_records(const std::string& case_name = "a", const std::
   return out;
 }
 
+/// The measured bands of these tests: CoI 4 +- 2, dAoR 38 +- 2 at 1 rpm.
+void write_bands(const fs::path& file) {
+  std::ofstream(file) << "[[kpi]]\nsetup = \"drum\"\nname = \"CoI\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
+                         "mean = 4.0\nci95 = 2.0\nunit = \"px800\"\n\n"
+                         "[[kpi]]\nsetup = \"drum\"\nname = \"dAoR\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
+                         "mean = 38.0\nci95 = 2.0\nunit = \"deg\"\n";
+}
+
 TEST_F(Report, CalibrationReportDrawsContoursWithBandsAndTheIntersection) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
   write_campaign(grid_records());
-  std::ofstream(dir / "m.toml") << "[[kpi]]\nsetup = \"drum\"\nname = \"CoI\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
-                                   "mean = 4.0\nci95 = 2.0\nunit = \"px800\"\n\n"
-                                   "[[kpi]]\nsetup = \"drum\"\nname = \"dAoR\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
-                                   "mean = 38.0\nci95 = 2.0\nunit = \"deg\"\n";
+  write_bands(dir / "m.toml");
   ReportOptions o;
   o.compare = {dir / "m.toml"};
   o.reference = fs::path(FLOWLAYER_SOURCE_DIR) / "datasets/measured/reference_paper_simulations.toml";
@@ -297,10 +302,7 @@ TEST_F(Report, AScatteredDesignsReportFitsQuadraticsAndStatesTheirLeaveOneOutErr
          "[[design.factor]]\nname = \"mu_r\"\npath = \"interactions.particle_particle.mu_r\"\nlo = 0.0\nhi = 1.0\n"
          "[[design.factor]]\nname = \"mu_s\"\npath = \"interactions.particle_particle.mu_s\"\nlo = 0.0\nhi = 1.0\n"
          "[[case]]\nname = \"a\"\nsetup = \"drum\"\n";
-  std::ofstream(dir / "m.toml") << "[[kpi]]\nsetup = \"drum\"\nname = \"CoI\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
-                                   "mean = 4.0\nci95 = 2.0\nunit = \"px800\"\n\n"
-                                   "[[kpi]]\nsetup = \"drum\"\nname = \"dAoR\"\ncondition = \"1 rpm\"\nrpm = 1.0\n"
-                                   "mean = 38.0\nci95 = 2.0\nunit = \"deg\"\n";
+  write_bands(dir / "m.toml");
   ReportOptions o;
   o.compare = {dir / "m.toml"};
   o.plots = have_gnuplot();
