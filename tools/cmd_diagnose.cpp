@@ -2,6 +2,8 @@
 // wrong, which candidate cause explains it, the extended model and its gain (doc/diagnose.md).
 // Options and printing only: the loop is sim/diagnose.
 #include "analysis/io/error.hpp"
+#include "analysis/io/series.hpp"
+#include "analysis/kpi/drum_run.hpp"
 #include "sim/diagnose/report.hpp"
 #include "sim/diagnose/study.hpp"
 #include "sim/setup_io.hpp"
@@ -30,7 +32,8 @@ struct DiagnoseArgs {
   Common read;  ///< --format, --density, --dt, --length-scale for other codes' snapshots
   std::string setup_file, measured, causes, fit, dir, out;
   std::vector<std::string> frames;
-  std::optional<double> rpm;
+  std::vector<std::vector<std::string>> frame_repetitions;
+  std::optional<double> rpm, from;
   std::size_t repetitions = 3, fit_repetitions = 3, levels = 2, windows = 4, fit_iterations = 3;
   int workers = 0;
   bool retry_failed = false;
@@ -47,19 +50,38 @@ std::vector<std::string> split_list(const std::string& s) {
 
 dg::MeasuredSet measured_of(const DiagnoseArgs& a, const sim::Setup& base) {
   const sim::SetupKind kind = base.kind();
-  if (a.measured.empty() == a.frames.empty())
-    throw InputError("command line", 0, "--measured/--frames", "give exactly one of --measured and --frames");
+  const bool frames = !a.frames.empty() || !a.frame_repetitions.empty();
+  if (a.measured.empty() != frames)
+    throw InputError("command line", 0, "--measured/--frames",
+                     "give exactly one of --measured and --frames (or --repetition)");
   if (!a.measured.empty()) return dg::measured_from_toml(a.measured, kind);
   if (kind != sim::SetupKind::Drum)
     throw InputError("command line", 0, "--frames",
                      "frames are diagnosed for the drum; give the ledge's or the "
                      "incline's KPIs with --measured");
   // Other codes' snapshots are read with the base model's drum (geometry, speed) and density.
-  io::ReadOptions read = read_options(a.read);
+  dg::FramesOptions o;
+  o.read = read_options(a.read);
   const std::string toml = sim::to_toml(base);
-  read.setup = sim::setup_meta(base, toml);
-  if (!read.density) read.density = base.get<dem::DrumParams>().particle.density;
-  return dg::measured_from_frames(std::vector<fs::path>(a.frames.begin(), a.frames.end()), a.rpm, a.windows, read);
+  o.read.setup = sim::setup_meta(base, toml);
+  if (!o.read.density) o.read.density = base.get<dem::DrumParams>().particle.density;
+  o.rpm = a.rpm;
+  o.from = a.from;
+  o.windows = a.windows;
+  return dg::measured_from_frames(io::group_repetitions(a.frames, a.frame_repetitions, o.read.format), o);
+}
+
+/// Per repetition of measured frames: the frames used and, as `kpi drum` says it, the start-up.
+void print_frames(const dg::MeasuredSet& m) {
+  for (const dg::FramesRepetition& r : m.repetitions) {
+    fmt::print("measured {} ({}): {} of {} frames", r.name, r.condition, r.frames_used, r.frames_seen);
+    if (r.start_up_skipped)
+      fmt::print(
+          "; start-up left out: frames before t = {:.4g} s (rotation start + spin-up + max({} s, 1/6 "
+          "revolution); doc/kpi.md); --from sets the window",
+          *r.steady_from, kpi::kStartUpMinSeconds);
+    fmt::print("\n");
+  }
 }
 
 void print_summary(const dg::Diagnosis& d, const std::string& out) {
@@ -81,6 +103,7 @@ int diagnose(const DiagnoseArgs& a) {
   const fs::path file = a.setup_file;
   const sim::Setup base = sim::read_setup(sim::read_text_file(file), file.string());
   const dg::MeasuredSet measured = measured_of(a, base);
+  print_frames(measured);
   dg::StudyOptions o;
   o.dir = a.dir.empty() ? fs::path(a.out) / "runs" : fs::path(a.dir);
   o.causes = a.causes;
@@ -109,7 +132,17 @@ void register_diagnose(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   c->add_option("--measured", a->measured, "Measured KPIs with CIs (datasets/measured/*.toml)");
-  c->add_option("--frames", a->frames, "Measured frames: run files or other codes' snapshots (drum)");
+  c->add_option("--frames", a->frames,
+                "Measured drum frames, as `kpi drum` takes them: each of our run files is one repetition; other "
+                "codes' files (LIGGGHTS/LAMMPS dumps, EDEM CSV) and directories of them are together one run, its "
+                "frames in time order");
+  c->add_option("--repetition", a->frame_repetitions,
+                "FILES... of one measured repetition (files or directories: one run, frames in time order); give it "
+                "once per repetition")
+      ->expected(1, -1);
+  c->add_option("--from", a->from,
+                "[s] first measured frame time used (default: for run files the end of their start-up, rotation "
+                "start + max(0.5 s, 1/6 revolution), doc/kpi.md; other codes' files every frame)");
   c->add_option("--rpm", a->rpm, "Drum speed of other codes' snapshots (default: the base model's)");
   add_reader_options(c, a->read);
   c->add_option("--windows", a->windows, "CI of a condition with one frames file: over this many time windows")

@@ -3,6 +3,7 @@
 // data. Conventions: doc/kpi.md.
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
+#include "analysis/io/series.hpp"
 #include "analysis/kpi/compare.hpp"
 #include "analysis/kpi/drum.hpp"
 #include "analysis/kpi/drum_run.hpp"
@@ -91,24 +92,10 @@ kpi::DrumRunKpiOptions run_options(const KpiArgs& a) {
   return o;
 }
 
-/// The repetitions: each of our run files among FILE..., the other FILE arguments (other codes'
-/// files, directories) together as one series, then each --repetition as one series.
+/// The repetitions (io::group_repetitions): each of our run files among FILE..., the other FILE
+/// arguments together as one series, then each --repetition as one series.
 std::vector<std::vector<std::string>> repetitions(const KpiArgs& a) {
-  std::vector<std::vector<std::string>> reps;
-  std::vector<std::string> foreign;
-  for (const auto& f : a.files) {
-    std::error_code ec;
-    const bool run_file = !std::filesystem::is_directory(f, ec) && io::detect_format(f) == io::Format::RunFile;
-    if (run_file && (a.format == "auto" || io::parse_format(a.format) == io::Format::RunFile)) {
-      reps.push_back({f});
-    } else {
-      foreign.push_back(f);
-    }
-  }
-  if (!foreign.empty()) reps.push_back(foreign);
-  for (const auto& r : a.repetitions) reps.push_back(r);
-  if (reps.empty()) throw InputError(kCmdLine, 0, "FILE", "give the runs: FILE... and/or --repetition FILES...");
-  return reps;
+  return io::group_repetitions(a.files, a.repetitions, io::parse_format(a.format));
 }
 
 /// The line saying which frames the start-up took, or a warning when a given window holds it.

@@ -154,4 +154,29 @@ std::unique_ptr<SeriesReader> open_series(const std::vector<std::string>& args, 
   return std::make_unique<SeriesReader>(series_files(args), options);
 }
 
+std::vector<std::vector<std::string>> group_repetitions(const std::vector<std::string>& files,
+                                                        const std::vector<std::vector<std::string>>& groups,
+                                                        Format format) {
+  std::vector<std::vector<std::string>> reps;
+  std::vector<std::string> foreign;
+  for (const auto& f : files) {
+    std::error_code ec;
+    const bool run_file = !fs::is_directory(f, ec) && detect_format(f) == Format::RunFile;
+    if (run_file && (format == Format::Auto || format == Format::RunFile)) {
+      reps.push_back({f});
+    } else {
+      foreign.push_back(f);
+    }
+  }
+  if (!foreign.empty()) reps.push_back(foreign);
+  for (const auto& g : groups) reps.push_back(g);
+  if (reps.empty()) throw InputError("command line", 0, "FILE", "give the runs: FILE... and/or --repetition FILES...");
+  return reps;
+}
+
+std::string series_name(const std::vector<std::string>& args, const SeriesReader& r) {
+  if (args.size() == 1) return args.front();
+  return fmt::format("{} .. {} ({} files)", r.files().front().string(), r.files().back().string(), r.files().size());
+}
+
 }  // namespace fl::io

@@ -54,4 +54,17 @@ class SeriesReader : public FrameReader {
 /// series_files(args) opened as one SeriesReader.
 std::unique_ptr<SeriesReader> open_series(const std::vector<std::string>& args, const ReadOptions& options);
 
+/// The repetitions of a verb's inputs, one rule for `kpi drum`, `kpi ledge|incline` and
+/// `diagnose --frames`: each of our run files among `files` is one repetition (unless `format`
+/// names another format), the other files and directories together one series (one
+/// repetition), then each of `groups` (the --repetition options) as one series. Throws
+/// fl::InputError (field "FILE") when there are none.
+std::vector<std::vector<std::string>> group_repetitions(const std::vector<std::string>& files,
+                                                        const std::vector<std::vector<std::string>>& groups,
+                                                        Format format);
+
+/// A series' name in results and errors: the one argument, or "FIRST .. LAST (N files)" in time
+/// order.
+std::string series_name(const std::vector<std::string>& args, const SeriesReader& reader);
+
 }  // namespace fl::io

@@ -40,12 +40,6 @@ std::optional<double> number_at(const toml::table& t, const char* path, const st
                    "is not a number");
 }
 
-/// "FILE", or "FIRST .. LAST (N files)" for a series of several.
-std::string series_name(const std::vector<std::string>& args, const io::SeriesReader& r) {
-  if (args.size() == 1) return args.front();
-  return fmt::format("{} .. {} ({} files)", r.files().front().string(), r.files().back().string(), r.files().size());
-}
-
 }  // namespace
 
 std::optional<double> rpm_from_setup(const std::string& text, const std::string& file) {
@@ -74,7 +68,7 @@ std::vector<DrumRunKpi> drum_run_kpis(const std::string& file, const DrumRunKpiO
 std::vector<DrumRunKpi> drum_run_kpis(const std::vector<std::string>& series, const DrumRunKpiOptions& o) {
   o.validate();
   auto reader = io::open_series(series, o.read);
-  const std::string name = series_name(series, *reader);
+  const std::string name = io::series_name(series, *reader);
   analysis::Frame f;
   if (!reader->next(f)) throw InputError(name, 0, "", "holds no frames");
   const std::optional<double> rpm = rpm_from_setup(f.setup.setup_text, reader->path().string());

@@ -3,7 +3,9 @@
 #include "analysis/diagnose/drum_observables.hpp"
 #include "analysis/io/error.hpp"
 #include "analysis/io/reader.hpp"
+#include "analysis/io/series.hpp"
 #include "analysis/kpi/drum_run.hpp"
+#include "analysis/time_window.hpp"
 #include "sim/diagnose/study.hpp"
 
 #include <fmt/format.h>
@@ -41,43 +43,94 @@ void add_condition(MeasuredSet& m, const Condition& c) {
     m.conditions.push_back(c);
 }
 
-/// `read` for one file: a run file keeps its own setup.
-io::ReadOptions options_for(const fs::path& file, const io::ReadOptions& read) {
-  io::ReadOptions r = read;
-  if (io::detect_format(file) == io::Format::RunFile) r.setup.reset();
+/// Whether a series is of our run files (its first file), which carry their own setup.
+bool run_files(const std::vector<std::string>& args) {
+  return io::detect_format(io::series_files(args).front()) == io::Format::RunFile;
+}
+
+/// One repetition of measured frames: its series, how it is read, its drum speed, the frames used.
+struct Repetition {
+  std::vector<std::string> args;
+  io::ReadOptions read;
+  analysis::TimeWindow window;
+  double rpm = 0.0;
+  FramesRepetition info;
+};
+
+/// The repetition's speed and start-up from its first frame; the window its frames are used in.
+Repetition prepare(const std::vector<std::string>& args, const FramesOptions& o) {
+  Repetition r;
+  r.args = args;
+  r.read = o.read;
+  const bool own_setup = run_files(args);
+  if (own_setup) r.read.setup.reset();
+  auto reader = io::open_series(args, r.read);
+  r.info.name = io::series_name(args, *reader);
+  analysis::Frame f;
+  if (!reader->next(f)) throw InputError(r.info.name, 0, "frames", "holds no frame");
+  const std::string where = reader->path().string();
+  std::optional<double> rpm = o.rpm && r.read.setup ? o.rpm : kpi::rpm_from_setup(f.setup.setup_text, where);
+  if (!rpm) rpm = o.rpm;
+  if (!rpm) throw InputError(r.info.name, 0, "rpm", "the frames' setup gives no drum speed: give --rpm");
+  r.rpm = *rpm;
+  // As `kpi drum`: the start-up from our run files' stored protocol; other codes' files use every
+  // frame (or --from).
+  if (own_setup) r.info.steady_from = kpi::steady_from(f.setup.setup_text, where);
+  r.info.start_up_skipped = !o.from && r.info.steady_from;
+  r.window.from = r.info.start_up_skipped ? r.info.steady_from : o.from;
+  r.window.validate();
+  if (r.window.from && f.time_in_steps) throw InputError(r.info.name, 0, "--dt", analysis::needs_seconds("--from [s]"));
   return r;
 }
 
-/// The observables of each of `k` consecutive windows of a file's frames.
-std::vector<fl::diagnose::Observables> windowed(const fs::path& file, std::size_t k, std::optional<double> rpm,
-                                                const io::ReadOptions& read) {
-  std::size_t total = 0;
-  {
-    auto reader = io::open_frames(file, read);
-    analysis::Frame f;
-    while (reader->next(f)) ++total;
+/// Calls fn(frame, file) for each frame of the repetition in its window; sets frames_used/seen.
+template <class Fn>
+std::size_t each_used(Repetition& r, Fn&& fn) {
+  auto reader = io::open_series(r.args, r.read);
+  analysis::Frame f;
+  std::size_t used = 0, seen = 0;
+  while (reader->next(f)) {
+    ++seen;
+    if (!r.window.contains(f.time)) continue;
+    fn(f, reader->path().string());
+    ++used;
   }
+  r.info.frames_used = used;
+  r.info.frames_seen = seen;
+  if (used == 0)
+    throw InputError(r.info.name, 0, r.info.start_up_skipped ? "frames" : "--from",
+                     r.info.start_up_skipped
+                         ? fmt::format("none of the {} frames lies after the start-up (t >= {:.4g} s, doc/kpi.md); "
+                                       "give --from to use earlier frames",
+                                       seen, *r.window.from)
+                         : fmt::format("none of the {} frames lies in the time window", seen));
+  return used;
+}
+
+fl::diagnose::Observables observed(Repetition& r, std::optional<double> rpm) {
+  fl::diagnose::DrumObservableOptions o;
+  o.rpm = rpm;
+  fl::diagnose::DrumObservables obs(o);
+  each_used(r, [&](const analysis::Frame& f, const std::string& where) { obs.add(f, where); });
+  return obs.finish(r.info.name);
+}
+
+/// The observables of each of `k` consecutive windows of a repetition's frames.
+std::vector<fl::diagnose::Observables> windowed(Repetition& r, std::size_t k, std::optional<double> rpm) {
+  const std::size_t total = each_used(r, [](const analysis::Frame&, const std::string&) {});
   if (total < k)
-    throw InputError(file.string(), 0, "frames", fmt::format("has {} frames: fewer than {} windows", total, k));
+    throw InputError(r.info.name, 0, "frames",
+                     fmt::format("has {} frames{}: fewer than {} windows", total,
+                                 r.info.start_up_skipped ? " after the start-up" : "", k));
   fl::diagnose::DrumObservableOptions o;
   o.rpm = rpm;
   std::vector<fl::diagnose::DrumObservables> parts(k, fl::diagnose::DrumObservables(o));
-  auto reader = io::open_frames(file, read);
-  analysis::Frame f;
-  for (std::size_t i = 0; reader->next(f); ++i) parts[i * k / total].add(f, file.string());
+  std::size_t i = 0;
+  each_used(r, [&](const analysis::Frame& f, const std::string& where) { parts[i++ * k / total].add(f, where); });
   std::vector<fl::diagnose::Observables> out;
   for (std::size_t w = 0; w < k; ++w)
-    out.push_back(parts[w].finish(fmt::format("{} [window {}/{}]", file.string(), w + 1, k)));
+    out.push_back(parts[w].finish(fmt::format("{} [window {}/{}]", r.info.name, w + 1, k)));
   return out;
-}
-
-std::optional<double> rpm_of(const fs::path& file, std::optional<double> rpm, const io::ReadOptions& read) {
-  if (rpm && read.setup) return rpm;  // another code's snapshot: the speed given
-  auto reader = io::open_frames(file, read);
-  analysis::Frame f;
-  if (!reader->next(f)) throw InputError(file.string(), 0, "frames", "holds no frame");
-  if (const auto r = kpi::rpm_from_setup(f.setup.setup_text, file.string())) return r;
-  return rpm;
 }
 
 }  // namespace
@@ -100,29 +153,26 @@ MeasuredSet measured_from_toml(const fs::path& file, SetupKind kind) {
   return m;
 }
 
-MeasuredSet measured_from_frames(const std::vector<fs::path>& files, std::optional<double> rpm, std::size_t windows,
-                                 const io::ReadOptions& read) {
-  if (files.empty()) throw InputError("", 0, "--frames", "names no file");
-  std::map<std::string, std::vector<fs::path>> by_condition;
+MeasuredSet measured_from_frames(const std::vector<std::vector<std::string>>& repetitions, const FramesOptions& o) {
+  if (repetitions.empty()) throw InputError("command line", 0, "--frames", "names no file");
+  std::map<std::string, std::vector<Repetition>> by_condition;
   MeasuredSet m;
-  for (const fs::path& file : files) {
-    const auto r = rpm_of(file, rpm, options_for(file, read));
-    if (!r) throw InputError(file.string(), 0, "rpm", "the frames' setup gives no drum speed: give --rpm");
-    const Condition c = drum_condition(*r);
+  for (const auto& args : repetitions) {
+    Repetition r = prepare(args, o);
+    const Condition c = drum_condition(r.rpm);
     add_condition(m, c);
-    by_condition[c.name].push_back(file);
-    m.sources.push_back(file.string());
+    r.info.condition = c.name;
+    m.sources.push_back(r.info.name);
+    by_condition[c.name].push_back(std::move(r));
   }
-  for (const auto& [name, group] : by_condition) {
+  for (auto& [name, group] : by_condition) {
     std::vector<fl::diagnose::Observables> reps;
     if (group.size() == 1) {
-      reps = windowed(group.front(), windows, rpm, options_for(group.front(), read));
+      reps = windowed(group.front(), o.windows, o.rpm);
     } else {
-      fl::diagnose::DrumObservableOptions o;
-      o.rpm = rpm;
-      for (const fs::path& f : group)
-        reps.push_back(fl::diagnose::drum_observables(f.string(), o, options_for(f, read)));
+      for (Repetition& r : group) reps.push_back(observed(r, o.rpm));
     }
+    for (const Repetition& r : group) m.repetitions.push_back(r.info);
     for (const auto& [obs, e] : fl::diagnose::estimates(reps)) m.estimates[obs + "@" + name] = e;
   }
   return m;

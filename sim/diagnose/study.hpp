@@ -30,11 +30,22 @@ struct Condition {
   std::string overlay;  ///< the setup keys it sets ("protocol.rpm = 60\n")
 };
 
+/// What one repetition of measured frames gave (diagnose --frames).
+struct FramesRepetition {
+  std::string name;       ///< the file, or "FIRST .. LAST (N files)" of a series
+  std::string condition;  ///< its condition's name
+  std::size_t frames_used = 0, frames_seen = 0;
+  /// [s] when the bed is in its regime by the frames' setup (kpi::steady_from), when it tells.
+  std::optional<double> steady_from;
+  bool start_up_skipped = false;  ///< the frames before steady_from were left out
+};
+
 /// What was measured: per condition, estimates of observables named "NAME@CONDITION".
 struct MeasuredSet {
   std::vector<Condition> conditions;
   Estimates estimates;
-  std::vector<std::string> sources;  ///< the files it came from
+  std::vector<std::string> sources;           ///< the files (or series) it came from
+  std::vector<FramesRepetition> repetitions;  ///< measured frames: each repetition
 };
 
 /// Measured KPIs from a datasets/measured TOML: the entries of the base model's setup kind with a
@@ -42,15 +53,28 @@ struct MeasuredSet {
 /// or tilting rate. fl::InputError when the file has no such entry.
 [[nodiscard]] MeasuredSet measured_from_toml(const std::filesystem::path& file, SetupKind kind);
 
-/// Measured drum frames (our run files or other codes' snapshots, analysis/io): the observables
-/// of each file (diagnose/drum_observables.hpp), one condition per drum speed (a run file's from
-/// its setup, else `rpm`; another code's snapshots `rpm`, else the speed in `read`'s setup); the
-/// CI over the files of a condition, or over `windows` consecutive windows of its frames when it
-/// has one file. `read` (format, density, time step, length scale, the drum's geometry) applies
-/// to other codes' snapshots; run files carry their own setup.
-[[nodiscard]] MeasuredSet measured_from_frames(const std::vector<std::filesystem::path>& files,
-                                               std::optional<double> rpm = std::nullopt, std::size_t windows = 4,
-                                               const io::ReadOptions& read = {});
+/// How measured frames are read and which of them are used.
+struct FramesOptions {
+  std::optional<double> rpm;  ///< [rpm] drum speed of other codes' snapshots
+  std::size_t windows = 4;    ///< a condition with one repetition: its CI over this many windows
+  /// [s] the first frame time used; unset: the start-up rule of `kpi drum` (kpi::steady_from of
+  /// the frames' setup: our run files' own, other codes' snapshots `read`'s), when it tells.
+  std::optional<double> from;
+  /// Format, density, time step, length scale and the drum's setup for other codes' snapshots;
+  /// our run files carry their own setup.
+  io::ReadOptions read;
+};
+
+/// Measured drum frames: each repetition a series (io::open_series: one file, or several files
+/// and directories read as one run in time order; io::group_repetitions groups a command line),
+/// its observables (diagnose/drum_observables.hpp) over the frames after the start-up, one
+/// condition per drum speed (a run file's from its setup, else `rpm`; another code's snapshots
+/// `rpm`, else the speed in `read`'s setup); the CI over the repetitions of a condition, or over
+/// `windows` consecutive windows of its frames when it has one. fl::InputError naming "--dt" for
+/// frames whose times are step numbers when a start-up or `from` needs seconds, "rpm" for a
+/// repetition without a drum speed, "frames" for one without frames in the window.
+[[nodiscard]] MeasuredSet measured_from_frames(const std::vector<std::vector<std::string>>& repetitions,
+                                               const FramesOptions& o);
 
 struct StudyOptions {
   std::filesystem::path dir;        ///< the work directory (a campaign directory)

@@ -253,3 +253,31 @@ TEST_F(SeriesCli, UsageErrorsExitTwoWithThePrefix) {
   EXPECT_EQ(help.rc, 0);
   EXPECT_NE(help.out.find("theta_deg [deg"), std::string::npos) << "the columns' units in --help";
 }
+
+TEST_F(SeriesCli, DiagnoseTakesItsFramesAsKpiDrumDoes) {
+  const std::string base = std::string("'") + FLOWLAYER_SOURCE_DIR + "/tests/diagnose/data/tiny_drum.toml'";
+  const std::string a = dump(dir_ / "split" / "dump_a", {{1000, 0.1}, {2000, 0.1}});
+  const std::string b = dump(dir_ / "split" / "dump_b", {{3000, 0.1}, {4000, 0.1}});
+  const std::string diagnose = "diagnose --setup-file " + base + " --out '" + (dir_ / "report").string() + "'";
+  // Another code's files given together are one series (4 frames), not one repetition each.
+  Result r = run(diagnose + " --frames " + b + " " + a + " --windows 5");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("(2 files)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("has 4 frames: fewer than 5 windows"), std::string::npos) << r.err;
+  // A window in seconds of a dump without its time step.
+  r = run(diagnose + " --frames " + a + " --from 0.01");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("field '--dt'"), std::string::npos) << r.err;
+  // Our run file: the start-up its protocol implies is left out, and said. The tiny drum fills for
+  // 0.06 s, settles 0.1 s and turns at 30 rpm: 1/6 revolution is 0.33 s, so the bed is in its
+  // regime from 0.06 + 0.1 + max(0.5, 0.33) = 0.66 s.
+  const fs::path run_file = dir_ / "measured.h5";
+  r = run("simulate drum --setup-file " + base + " --settle 0.1 --rotate 0.8 --threads 1 --out '" + run_file.string() +
+          "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  // An unknown cause stops the diagnosis after the measured side is read.
+  r = run(diagnose + " --frames '" + run_file.string() + "' --windows 2 --causes no-such-cause");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("field '--causes'"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("of 17 frames; start-up left out: frames before t = 0.66 s"), std::string::npos) << r.out;
+}
