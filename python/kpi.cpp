@@ -6,11 +6,13 @@
 #include "analysis/kpi/drum.hpp"
 #include "analysis/kpi/drum_run.hpp"
 #include "analysis/kpi/heap.hpp"
+#include "analysis/kpi/heap_run.hpp"
 #include "analysis/kpi/stats.hpp"
 #include "python/bindings.hpp"
 #include "python/frames.hpp"
 #include "python/numpy_util.hpp"
 #include "python/options.hpp"
+#include "sim/setup_io.hpp"
 #include "tools/cli_util.hpp"
 
 #include <pybind11/numpy.h>
@@ -132,8 +134,24 @@ py::dict heap_fit(const fa::HeapAngle& h) {
   return d;
 }
 
-py::dict kpi_ledge(const std::string& run_file, double lo, double hi, std::optional<double> bin_width,
-                   double max_speed) {
+/// One run's files as the CLI's heap verbs read them: a path or a sequence of paths (one series),
+/// the reader options, and the setup file for other codes' files.
+kpi::HeapRun heap_run(const py::handle& source, std::optional<std::string> setup_file, const py::kwargs& kw,
+                      const char* function) {
+  const Source src = source_of(source, function);
+  if (!src.from_files()) throw py::type_error(std::string(function) + ": give the run's file path(s), not Frames");
+  kpi::HeapRun r;
+  r.series = src.files;
+  r.read = tools::read_options(common_options(kw, function, {.reader = true}));
+  if (setup_file) {
+    r.setup_toml = sim::read_text_file(*setup_file);
+    r.setup_source = *setup_file;
+  }
+  return r;
+}
+
+py::dict kpi_ledge(const py::handle& source, double lo, double hi, std::optional<double> bin_width, double max_speed,
+                   std::optional<std::string> setup_file, const py::kwargs& kw) {
   if (!(lo >= 0.0 && lo < hi && hi <= 1.0))
     throw InputError("arguments", 0, "window_lo/window_hi", "need 0 <= lo < hi <= 1",
                      std::to_string(lo) + ", " + std::to_string(hi));
@@ -142,12 +160,14 @@ py::dict kpi_ledge(const std::string& run_file, double lo, double hi, std::optio
   o.window_hi = hi;
   o.bin_width = bin_width;
   o.max_speed = max_speed;
+  const kpi::HeapRun run = heap_run(source, setup_file, kw, "kpi_ledge");
   kpi::LedgeKpi k;
   {
     py::gil_scoped_release free;
-    k = kpi::ledge_kpi(run_file, o);
+    k = kpi::ledge_kpi(run, o);
   }
   py::dict d;
+  d["run"] = k.run;
   d["saor_deg"] = k.saor_deg();
   d["time"] = k.time;
   d["particles"] = k.particles;
@@ -158,19 +178,22 @@ py::dict kpi_ledge(const std::string& run_file, double lo, double hi, std::optio
   return d;
 }
 
-py::dict kpi_incline(const std::string& run_file, double psi3_fraction, std::optional<double> bin_width,
-                     double initiation_fraction, double collapse_rate_fraction) {
+py::dict kpi_incline(const py::handle& source, double psi3_fraction, std::optional<double> bin_width,
+                     double initiation_fraction, double collapse_rate_fraction, std::optional<std::string> setup_file,
+                     const py::kwargs& kw) {
   kpi::InclineKpiOptions o;
   o.psi3_fraction = psi3_fraction;
   o.bin_width = bin_width;
   o.initiation_fraction = initiation_fraction;
   o.collapse_rate_fraction = collapse_rate_fraction;
+  const kpi::HeapRun run = heap_run(source, setup_file, kw, "kpi_incline");
   kpi::InclineKpi k;
   {
     py::gil_scoped_release free;
-    k = kpi::incline_kpi(run_file, o);
+    k = kpi::incline_kpi(run, o);
   }
   py::dict d;
+  d["run"] = k.run;
   d["rate"] = k.rate;
   d["d50"] = k.d50;
   d["psi1"] = k.psi1;
@@ -197,14 +220,16 @@ void bind_kpi(py::module_& m) {
         py::arg("drum_center") = py::none(), py::arg("skip_start_up") = py::none(),
         "Drum CoI, dAoR and free surface (the CLI's `kpi drum`): a list of dicts, one per repetition (file or "
         "window; Frames: one); reader options format, density, dt, length_scale");
-  m.def("kpi_ledge", &kpi_ledge, py::arg("run_file"), py::kw_only(), py::arg("window_lo") = 0.1,
+  m.def("kpi_ledge", &kpi_ledge, py::arg("source"), py::kw_only(), py::arg("window_lo") = 0.1,
         py::arg("window_hi") = 0.9, py::arg("bin_width") = py::none(),
-        py::arg("max_speed") = std::numeric_limits<double>::infinity(),
-        "The static angle of repose of a ledge run file (the CLI's `kpi ledge`)");
-  m.def("kpi_incline", &kpi_incline, py::arg("run_file"), py::kw_only(), py::arg("psi3_fraction") = 0.6,
+        py::arg("max_speed") = std::numeric_limits<double>::infinity(), py::arg("setup_file") = py::none(),
+        "The static angle of repose of one ledge run (the CLI's `kpi ledge`): a run file, or another code's files "
+        "(a path or paths, one series) with setup_file; reader options format, density, dt, length_scale");
+  m.def("kpi_incline", &kpi_incline, py::arg("source"), py::kw_only(), py::arg("psi3_fraction") = 0.6,
         py::arg("bin_width") = py::none(), py::arg("initiation_fraction") = 0.005,
-        py::arg("collapse_rate_fraction") = 0.5,
-        "Psi_1, Psi_3, Psi_2, Psi_max of an incline run file (the CLI's `kpi incline`)");
+        py::arg("collapse_rate_fraction") = 0.5, py::arg("setup_file") = py::none(),
+        "Psi_1, Psi_3, Psi_2, Psi_max of one incline run (the CLI's `kpi incline`): a run file, or another code's "
+        "files (one series) with setup_file and dt; reader options format, density, dt, length_scale");
   m.def(
       "mean_ci",
       [](const std::vector<double>& values, double level) {

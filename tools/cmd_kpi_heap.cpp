@@ -2,10 +2,14 @@
 // files with mean +- 95 % CI over repetitions: options and printing; the KPIs are fl::kpi
 // (analysis/kpi/heap.hpp). doc/heap.md.
 #include "analysis/io/error.hpp"
+#include "analysis/io/series.hpp"
 #include "analysis/kpi/compare.hpp"
 #include "analysis/kpi/heap.hpp"
+#include "analysis/kpi/heap_run.hpp"
 #include "analysis/kpi/measured.hpp"
 #include "analysis/kpi/stats.hpp"
+#include "sim/setup_io.hpp"
+#include "tools/analysis_options.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
 
@@ -58,8 +62,50 @@ std::string ci_text(const kpi::MeanCI& m) {
                       : fmt::format("{:.2f} deg (n = 1, no CI)", m.mean);
 }
 
+/// The runs of a heap verb: FILE... and --repetition FILES... as io::group_repetitions makes
+/// repetitions of them, read with the reader options, other codes' files with --setup-file.
+struct HeapInputs {
+  std::vector<std::string> files;
+  std::vector<std::vector<std::string>> repetitions;
+  Common read;
+  std::string setup_file;
+};
+
+std::vector<kpi::HeapRun> heap_runs(const HeapInputs& in) {
+  kpi::HeapRun proto;
+  proto.read = read_options(in.read);
+  if (!in.setup_file.empty()) {
+    proto.setup_toml = sim::read_text_file(in.setup_file);
+    proto.setup_source = in.setup_file;
+  }
+  std::vector<kpi::HeapRun> runs;
+  for (auto& series : io::group_repetitions(in.files, in.repetitions, proto.read.format)) {
+    runs.push_back(proto);
+    runs.back().series = std::move(series);
+  }
+  return runs;
+}
+
+/// FILE..., --repetition, --setup-file and the reader options of a heap verb.
+void add_heap_inputs(CLI::App* c, HeapInputs& in, const std::string& kind) {
+  c->add_option("FILE", in.files,
+                "Each of our " + kind +
+                    " run files (.h5) is one repetition; other codes' files (LIGGGHTS/LAMMPS dumps, EDEM CSV) and "
+                    "directories of them are together one run, its frames in time order (give --setup-file)");
+  c->add_option("--repetition", in.repetitions,
+                "FILES... of one repetition (files or directories: one run, frames in time order); give it once "
+                "per repetition")
+      ->expected(1, -1);
+  c->add_option("--setup-file", in.setup_file,
+                "The " + kind +
+                    "'s setup file (geometry, PSD, protocol; doc/setups.md) for other codes' files, which carry "
+                    "none; our run files use their stored setup")
+      ->check(CLI::ExistingFile);
+  add_reader_options(c, in.read);
+}
+
 struct LedgeKpiOptions {
-  std::vector<std::string> runs;
+  HeapInputs in;
   kpi::LedgeKpiOptions opt;
   std::string profile_out;
   std::vector<std::string> compare;
@@ -69,8 +115,9 @@ int kpi_ledge(const LedgeKpiOptions& o) {
   std::vector<double> angles;
   std::string profiles = kpi::kLedgeProfileHeader;
   fmt::print("flowlayer kpi ledge: sAoR = atan|slope| of the least-squares line through the heap surface\n");
-  for (const std::string& path : o.runs) {
-    const kpi::LedgeKpi k = kpi::ledge_kpi(path, o.opt);
+  for (const kpi::HeapRun& run : heap_runs(o.in)) {
+    const kpi::LedgeKpi k = kpi::ledge_kpi(run, o.opt);
+    const std::string& path = k.run;
     angles.push_back(k.saor_deg());
     fmt::print(
         "  {}: t = {:.3g} s, {} particles, window y = {:.1f}..{:.1f} mm, {} bins: sAoR = {:.2f} deg (rmse {:.2f} mm)\n",
@@ -86,7 +133,7 @@ int kpi_ledge(const LedgeKpiOptions& o) {
 }
 
 struct InclineKpiOptions {
-  std::vector<std::string> runs;
+  HeapInputs in;
   kpi::InclineKpiOptions opt;
   std::string profile_out;
   std::vector<std::string> compare;
@@ -99,8 +146,9 @@ int kpi_incline(const InclineKpiOptions& o) {
       "flowlayer kpi incline: Psi_1 (full heap at the tilt start), Psi_3 (central {:.0f} % of the receiving "
       "bin, final frame), Psi_2 / Psi_max from the discharge history (not for validation)\n",
       100.0 * o.opt.psi3_fraction);
-  for (const std::string& path : o.runs) {
-    const kpi::InclineKpi k = kpi::incline_kpi(path, o.opt);
+  for (const kpi::HeapRun& run : heap_runs(o.in)) {
+    const kpi::InclineKpi k = kpi::incline_kpi(run, o.opt);
+    const std::string& path = k.run;
     profiles += k.profile_rows;
     psi1.push_back(k.psi1);
     psi3.push_back(k.psi3);
@@ -146,7 +194,7 @@ void register_kpi_heap(CLI::App& app) {
   {
     auto o = std::make_shared<LedgeKpiOptions>();
     CLI::App* c = kpi->add_subcommand("ledge", "Static angle of repose of ledge runs (mean +- 95 % CI)");
-    c->add_option("runs", o->runs, "Ledge run files (repetitions); the last frame of each is used")->required();
+    add_heap_inputs(c, o->in, "ledge");
     c->add_option("--window-lo", o->opt.window_lo, "Fit window start, fraction of back plate -> ledge")
         ->capture_default_str();
     c->add_option("--window-hi", o->opt.window_hi, "Fit window end, fraction of back plate -> ledge")
@@ -169,7 +217,7 @@ void register_kpi_heap(CLI::App& app) {
   {
     auto o = std::make_shared<InclineKpiOptions>();
     CLI::App* c = kpi->add_subcommand("incline", "Psi_1, Psi_3 (and Psi_2, Psi_max) of inclined-surface runs");
-    c->add_option("runs", o->runs, "Incline run files (repetitions)")->required();
+    add_heap_inputs(c, o->in, "incline");
     c->add_option("--psi3-fraction", o->opt.psi3_fraction, "Central fraction of the receiving bin for Psi_3")
         ->capture_default_str();
     c->add_option("--bin-width", o->opt.bin_width,

@@ -19,6 +19,7 @@ add_library(flowlayer_kpi
   plot_layer.cpp
   plot_style.cpp
   heap.cpp
+  heap_run.cpp
   compare.cpp
   drum_run.cpp
 )

@@ -2,8 +2,6 @@
 #include "analysis/kpi/heap.hpp"
 
 #include "analysis/io/error.hpp"
-#include "analysis/io/reader.hpp"
-#include "sim/setup_io.hpp"
 
 #include <fmt/core.h>
 
@@ -132,20 +130,6 @@ LedgeKpi ledge_kpi(const analysis::Frame& f, const dem::LedgeParams& p, const Le
   return k;
 }
 
-LedgeKpi ledge_kpi(const std::string& path, const LedgeKpiOptions& o) {
-  auto reader = io::open_frames(path);
-  analysis::Frame f, last;
-  bool any = false;
-  while (reader->next(f)) {
-    last = f;
-    any = true;
-  }
-  if (!any) throw InputError(path, 0, "frames", "the run file holds no frame");
-  if (last.setup.kind != "ledge") throw InputError(path, 0, "/setup/kind", "is not a ledge run", last.setup.kind);
-  const dem::LedgeParams p = sim::ledge_from_toml(last.setup.setup_text, path + " (/setup/setup_toml)");
-  return ledge_kpi(last, p, o);
-}
-
 std::string ledge_profile_rows(const std::string& run, const LedgeKpi& k) {
   std::string out;
   const analysis::HeapAngle& a = k.fit;
@@ -160,6 +144,7 @@ std::string ledge_profile_rows(const std::string& run, const LedgeKpi& k) {
 
 InclineKpiAnalysis::InclineKpiAnalysis(const dem::InclineParams& p, const InclineKpiOptions& o, std::string source)
     : p_(p), o_(o), source_(std::move(source)) {
+  k_.run = source_;
   k_.d50 = mass_median_diameter(p_.psd);
   k_.rate = p_.tilt_rate_deg;
   bin_ = o_.bin_width.value_or(2.0 * k_.d50);
@@ -240,18 +225,6 @@ InclineKpi InclineKpiAnalysis::finish() const {
   k.discharge =
       analysis::discharge_angles(k.history_time, k.history_mass, p_.tilt_start(), p_.tilt_rate_deg, p_.tilt_end(), d);
   return k;
-}
-
-InclineKpi incline_kpi(const std::string& path, const InclineKpiOptions& o) {
-  auto reader = io::open_frames(path);
-  analysis::Frame f;
-  if (!reader->next(f)) throw InputError(path, 0, "frames", "the run file holds no frame");
-  if (f.setup.kind != "incline") throw InputError(path, 0, "/setup/kind", "is not an incline run", f.setup.kind);
-  InclineKpiAnalysis a(sim::incline_from_toml(f.setup.setup_text, path + " (/setup/setup_toml)"), o, path);
-  do {
-    a.add(f);
-  } while (reader->next(f));
-  return a.finish();
 }
 
 }  // namespace fl::kpi

@@ -42,6 +42,7 @@ struct LedgeKpiOptions {
 };
 
 struct LedgeKpi {
+  std::string run;                  ///< the run's file or series (heap_run.hpp); empty from a frame
   double time = 0.0;                ///< of the frame used (the final state)
   std::size_t particles = 0;        ///< in that frame
   double d50 = 0.0;                 ///< [m] of the run's PSD
@@ -53,9 +54,7 @@ struct LedgeKpi {
 /// The sAoR of the final frame of a ledge run with parameters `p`. Throws std::invalid_argument
 /// when fewer than two surface bins hold particles.
 LedgeKpi ledge_kpi(const analysis::Frame& final_frame, const dem::LedgeParams& p, const LedgeKpiOptions& o);
-/// The same from a run file: its last frame and the setup stored in it (/setup/setup_toml).
-/// Throws fl::InputError naming the file for a run without frames or one that is not a ledge run.
-LedgeKpi ledge_kpi(const std::string& run_file, const LedgeKpiOptions& o);
+/// From a run's files (our run file or another code's series): heap_run.hpp.
 
 /// `kpi ledge --profile-out` CSV: the header, and the rows "run,s_m,top_m,fit_m" of one run's
 /// fitted bins.
@@ -72,6 +71,7 @@ struct InclineKpiOptions {
 };
 
 struct InclineKpi {
+  std::string run;                          ///< the run's source name
   double rate = 0.0;                        ///< tilting rate of the run [deg/s]
   double d50 = 0.0;                         ///< [m] of the run's PSD
   double psi1 = 0.0, psi3 = 0.0;            ///< [deg]
@@ -116,8 +116,6 @@ class InclineKpiAnalysis {
   std::optional<double> gate_;
 };
 
-/// The same from a run file and the setup stored in it. Throws fl::InputError naming the file
-/// for a run without frames or one that is not an incline run.
-InclineKpi incline_kpi(const std::string& run_file, const InclineKpiOptions& o);
+/// From a run's files (our run file or another code's series): heap_run.hpp.
 
 }  // namespace fl::kpi

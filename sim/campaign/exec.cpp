@@ -4,6 +4,7 @@
 #include "analysis/io/reader.hpp"
 #include "analysis/kpi/drum.hpp"
 #include "analysis/kpi/heap.hpp"
+#include "analysis/kpi/heap_run.hpp"
 #include "sim/campaign/json_file.hpp"
 #include "sim/campaign/record.hpp"
 #include "sim/checkpoint.hpp"

@@ -9,6 +9,7 @@ flowlayer_add_gtest(NAME test_heap PREFIX "heap." DISCOVERY_TIMEOUT 30
     test_heap_setups.cpp
     test_heap_runs.cpp
     test_heap_cli.cpp
+    test_heap_foreign_cli.cpp
     test_heap_resume_cli.cpp
   LIBS flowlayer_analysis flowlayer_sim flowlayer_dem)
 target_compile_definitions(test_heap PRIVATE FLOWLAYER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -3,6 +3,7 @@
 // frames with surfaces at known slopes. Expected angles are the construction's; tolerances are
 // stated with the geometry that bounds them.
 #include "analysis/kpi/heap.hpp"
+#include "analysis/kpi/heap_run.hpp"
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
