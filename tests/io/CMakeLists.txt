@@ -14,3 +14,9 @@ flowlayer_add_gtest(NAME test_io PREFIX "io." DISCOVERY_TIMEOUT 60
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_io PRIVATE FLOWLAYER_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   H5_USE_110_API)
+
+# The XDMF sidecar in ParaView's three XDMF readers (pvpython, headless); skipped (exit 77) where
+# ParaView is not installed. Label `paraview`: ctest -L paraview.
+add_test(NAME io.paraview_xdmf
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/paraview_xdmf.sh $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(io.paraview_xdmf PROPERTIES LABELS paraview SKIP_RETURN_CODE 77 TIMEOUT 300)
