@@ -1,6 +1,7 @@
 // flowlayer campaign — run | propose | exec | status | slurm | report: a campaign file's runs in a
 // directory (doc/campaigns.md), executed by local workers or a Slurm job array, with one small
 // record per run and the tables made from them.
+#include "analysis/diagnose/drum_observables.hpp"
 #include "analysis/io/error.hpp"
 #include "sim/campaign/adaptive_campaign.hpp"
 #include "sim/campaign/adaptive_step.hpp"
@@ -189,6 +190,27 @@ void add_verb(CLI::App* parent, const char* name, const char* help, const std::s
   });
 }
 
+/// A KPI's unit as the help names it.
+std::string unit_text(const std::string& unit) {
+  if (unit == "px800") return "800-px units";
+  if (unit == "-") return "1";
+  if (unit == "d") return "mean diameters";
+  return unit;
+}
+
+/// The report's CSV columns and their units, every KPI a case can record included.
+std::string report_columns() {
+  std::string kpis;
+  for (const auto& o : diagnose::drum_observable_info()) kpis += fmt::format("{} [{}], ", o.name, unit_text(o.unit));
+  return "runs.csv columns (units): run_id, case, status [text], one column per factor [the unit of its setup key, "
+         "doc/setups.md], seed [integer], one column per KPI: " +
+         kpis +
+         "saor, psi1, psi2, psi3, psimax [deg]. summary.csv: case [text], one column per factor [its key's unit], n "
+         "[runs], KPI_mean, KPI_ci95 [the KPI's unit]. main_effects.csv: case, kpi, factor [text], column [design "
+         "column], assigned, significant [0|1], effect, se, threshold [the KPI's unit], n_plus, n_minus [runs], method "
+         "[text], dof [degrees of freedom], t [1], p [probability]. doc/campaigns.md\n";
+}
+
 }  // namespace
 
 void register_campaign_commands(CLI::App& app) {
@@ -239,6 +261,7 @@ void register_campaign_commands(CLI::App& app) {
                            "A measured file whose [x, y] parameter sets are marked on the intersection plot "
                            "(e.g. datasets/measured/reference_paper_simulations.toml)");
              v->add_flag("--no-plots", a->no_plots, "Write no plots (otherwise PNG and SVG in REPORT_DIR/plots)");
+             v->footer(report_columns());
            });
 }
 

@@ -92,9 +92,9 @@ void register_inspect(CLI::App& app) {
   c->add_option("--out", o->out, "Output CSV (default: stdout); written to FILE.partial and renamed on success");
   c->add_flag("--quiet", o->quiet, "No summary line on stderr");
   c->footer(
-      "CSV columns (units): file, frame [index in its file], time [s; TIMESTEP step number for a dump read without "
-      "--dt], particles, mean_speed, max_speed [m/s], id_fastest, max_spin [rad/s], id_fastest_spin. "
-      "doc/analysis.md\n");
+      "CSV columns (units): file [path], frame [index in its file], time [s; TIMESTEP step number for a dump read "
+      "without --dt], particles [count], mean_speed, max_speed [m/s], id_fastest [particle id], max_spin [rad/s], "
+      "id_fastest_spin [particle id]. doc/analysis.md\n");
   c->callback([o, limit] { run_inspect(*o, *limit); });
 }
 

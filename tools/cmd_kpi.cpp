@@ -252,10 +252,11 @@ void register_kpi_commands(CLI::App& app) {
     c->add_option("--drum-radius", a->drum_radius, "[m] drum inner radius, for files without drum setup metadata");
     c->add_option("--drum-center", a->drum_center, "[m] drum axis X,Z (default 0,0; with --drum-radius)");
     c->footer(
-        "--out CSV columns (units): file, rpm [rpm], frames_used, frames_seen, t_first, t_last [s; TIMESTEP step "
-        "number for a dump read without --dt], image_px [px across D], crop [fraction of D], coi [800-px units], "
-        "daor_deg, line_angle_deg [deg]. --profile-out: run [index], x_m, z_m, sigma_m [m], n_frames, z_cubic_m, "
-        "z_piecewise_m [m]. doc/kpi.md\n");
+        "--out CSV columns (units): file [path, or FIRST .. LAST (N files) of a series], rpm [rpm], frames_used, "
+        "frames_seen [count], t_first, t_last [s; TIMESTEP step number for a dump read without --dt], image_px [px "
+        "across D], crop [fraction of D], coi [800-px units], "
+        "daor_deg, line_angle_deg [deg]. --profile-out: run [index], x_m, z_m, sigma_m [m], n_frames [count], "
+        "z_cubic_m, z_piecewise_m [m]. doc/kpi.md\n");
     c->callback([a] { run_kpi_drum(*a); });
   }
 }

@@ -206,6 +206,10 @@ void register_kpi_heap(CLI::App& app) {
     c->add_option("--compare", o->compare,
                   "Measured/reference TOML(s), e.g. datasets/measured/table1_ledge_drum.toml "
                   "datasets/measured/reference_paper_simulations.toml");
+    c->footer(
+        "--profile-out CSV columns (units): run [path, or FIRST .. LAST (N files) of a series], s_m [m: y from the "
+        "back "
+        "plate], top_m [m: z of the surface bin's top], fit_m [m: the fitted line's z at s_m]. doc/heap.md\n");
     c->callback([o]() {
       const kpi::LedgeKpiOptions& k = o->opt;
       if (!(k.window_lo >= 0.0 && k.window_lo < k.window_hi && k.window_hi <= 1.0))
@@ -234,6 +238,10 @@ void register_kpi_heap(CLI::App& app) {
     c->add_option("--compare", o->compare,
                   "Measured/reference TOML(s), e.g. datasets/measured/table2_inclined_surface.toml "
                   "datasets/measured/reference_paper_simulations.toml");
+    c->footer(
+        "--profile-out CSV columns (units): run [path, or FIRST .. LAST (N files) of a series], kpi [name: psi1|psi3], "
+        "time_s [s], s_m [m: x], top_m [m: z of the surface bin's top], in_fit [0|1], fit_m [m: the fitted line's z at "
+        "s_m]. doc/heap.md\n");
     c->callback([o]() { kpi_incline(*o); });
   }
 }

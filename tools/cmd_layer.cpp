@@ -119,7 +119,8 @@ void register_layer(CLI::App& app) {
   c->footer(
       "CSV columns (units): time [s; TIMESTEP step number for a dump read without --dt], vmin, vmax [normalised "
       "speed, 1], n_flowing [particles], d_mean [m], v_mean [m/s], theta_deg [deg, < 0 downward], h [m], I [1], "
-      "regime (quasi-static|dense|gaseous|undefined), reason (with --reason). --profile: time [s], vmin, vmax [1], "
+      "regime [name: quasi-static|dense|gaseous|undefined], reason [text, with --reason]. --profile: time [s], vmin, "
+      "vmax [1], "
       "bin_width [m], x_center [m], n [particles], thickness [m]. doc/analysis.md\n");
   c->callback([o, profile] { run_layer(*o, *profile); });
 }

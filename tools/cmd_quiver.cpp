@@ -107,7 +107,8 @@ void register_quiver(CLI::App& app) {
   c->add_option("--out", o->out, "Output CSV (default: stdout); written to FILE.partial and renamed on success");
   c->add_flag("--quiet", o->quiet, "No summary line on stderr");
   c->footer(
-      "CSV columns (units): id, x (ledge: y) and z [m], vx (ledge: vy) and vz [m/s], v_norm [speed / the frame's "
+      "CSV columns (units): id [particle id], x (ledge: y) and z [m], vx (ledge: vy) and vz [m/s], v_norm [speed / the "
+      "frame's "
       "largest, 1], flowing [0|1]. doc/analysis.md\n");
   c->callback([o, interval, frame, time] { run_quiver(*o, *interval, *frame, *time); });
 }

@@ -84,7 +84,8 @@ void register_regime(CLI::App& app) {
   c->add_option("--out", a->out, "Output CSV (default: stdout)");
   c->footer(
       "CSV columns (units): rpm [rpm], omega_rad_s [rad/s], Fr, Fr_mellmann, Fr_c, Fr_c_mellmann [1], omega_c_rad_s "
-      "[rad/s], rpm_c, band_lo_rpm, band_hi_rpm [rpm], regime, mellmann, mellmann_ranges. doc/analysis.md\n");
+      "[rad/s], rpm_c, band_lo_rpm, band_hi_rpm [rpm], regime, mellmann [name], mellmann_ranges [text: Fr_M "
+      "ranges]. doc/analysis.md\n");
   c->callback([a] { run_regime(*a); });
 }
 

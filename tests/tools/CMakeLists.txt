@@ -56,3 +56,8 @@ set_tests_properties(tools.install_smoke PROPERTIES TIMEOUT 120)
 add_test(NAME tools.build_info
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_info.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND})
 set_tests_properties(tools.build_info PROPERTIES TIMEOUT 60)
+
+# Every CSV column a verb writes has its unit in that verb's --help (a two-run campaign included).
+add_test(NAME tools.csv_units
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/csv_units.py $<TARGET_FILE:flowlayer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.csv_units PROPERTIES TIMEOUT 120 ENVIRONMENT "OMP_WAIT_POLICY=passive")
