@@ -3,6 +3,7 @@
 // record per run and the tables made from them.
 #include "analysis/diagnose/drum_observables.hpp"
 #include "analysis/io/error.hpp"
+#include "analysis/kpi/plot_style.hpp"
 #include "sim/campaign/adaptive_campaign.hpp"
 #include "sim/campaign/adaptive_step.hpp"
 #include "sim/campaign/calibrate.hpp"
@@ -16,6 +17,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -30,7 +32,7 @@ namespace fs = std::filesystem;
 namespace cp = sim::campaign;
 
 struct CampaignArgs {
-  std::string file, dir, out, id, reference;
+  std::string file, dir, out, id, reference, formats = "png,svg";
   std::vector<std::string> compare;
   int workers = 0;
   bool retry_failed = false, json = false, no_plots = false;
@@ -167,11 +169,27 @@ int slurm(const CampaignArgs& a) {
   return 0;
 }
 
+/// `--formats png,svg,pdf`: each as `plot --format` names it, once; fl::InputError naming the option.
+std::vector<kpi::ImageFormat> plot_formats(const std::string& list) {
+  std::vector<kpi::ImageFormat> out;
+  std::size_t at = 0;
+  while (at <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    const kpi::ImageFormat f = kpi::parse_format(list.substr(at, comma - at), "--formats");
+    if (std::find(out.begin(), out.end(), f) != out.end())
+      throw InputError("command line", 0, "--formats", "names a format twice", list);
+    out.push_back(f);
+    at = comma + 1;
+  }
+  return out;
+}
+
 int report(const CampaignArgs& a) {
   cp::ReportOptions o;
   o.compare.assign(a.compare.begin(), a.compare.end());
   if (!a.reference.empty()) o.reference = a.reference;
   o.plots = !a.no_plots;
+  o.formats = plot_formats(a.formats);
   const cp::ReportResult r = cp::write_report(a.dir, a.out, o);
   fmt::print("flowlayer campaign report: {} records ({} runs without one) -> {}\n", r.records, r.missing, a.out);
   for (const auto& f : r.files) fmt::print("  {}\n", fs::relative(f, a.out).string());
@@ -260,7 +278,11 @@ void register_campaign_commands(CLI::App& app) {
              v->add_option("--reference", a->reference,
                            "A measured file whose [x, y] parameter sets are marked on the intersection plot "
                            "(e.g. datasets/measured/reference_paper_simulations.toml)");
-             v->add_flag("--no-plots", a->no_plots, "Write no plots (otherwise PNG and SVG in REPORT_DIR/plots)");
+             v->add_flag("--no-plots", a->no_plots, "Write no plots (otherwise REPORT_DIR/plots, --formats)");
+             v->add_option("--formats", a->formats,
+                           "Image formats of every plot, comma-separated: png, svg, pdf (the choices of `plot "
+                           "--format`)")
+                 ->capture_default_str();
              v->footer(report_columns());
            });
 }

@@ -222,7 +222,8 @@ std::string intersection_script(const Calibration& c, const std::vector<CaseSurf
 }
 
 std::vector<fs::path> write_contour_plots(const std::vector<CaseSurface>& surfaces, const std::string& xf,
-                                          const std::string& yf, const Calibration* c, const fs::path& out) {
+                                          const std::string& yf, const Calibration* c, const fs::path& out,
+                                          const std::vector<kpi::ImageFormat>& formats) {
   std::vector<fs::path> files;
   std::set<std::string> used;
   for (const auto& s : surfaces) {
@@ -235,15 +236,16 @@ std::vector<fs::path> write_contour_plots(const std::vector<CaseSurface>& surfac
       if (it != c->regions.end()) band = &*it;
     }
     const auto images =
-        render_png_svg(contour_script(s, xf, yf, band), out, plot_stem({"contour", s.case_name, s.kpi}, used));
+        render_images(contour_script(s, xf, yf, band), out, plot_stem({"contour", s.case_name, s.kpi}, used), formats);
     files.insert(files.end(), images.begin(), images.end());
   }
   return files;
 }
 
 std::vector<fs::path> write_intersection_plot(const Calibration& c, const std::vector<CaseSurface>& surfaces,
-                                              const std::vector<ReferencePoint>& references, const fs::path& out) {
-  return render_png_svg(intersection_script(c, surfaces, references), out, "intersection", 1100, 800);
+                                              const std::vector<ReferencePoint>& references, const fs::path& out,
+                                              const std::vector<kpi::ImageFormat>& formats) {
+  return render_images(intersection_script(c, surfaces, references), out, "intersection", formats, 1100, 800);
 }
 
 }  // namespace fl::sim::campaign

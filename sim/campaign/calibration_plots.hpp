@@ -13,6 +13,7 @@
 #pragma once
 
 #include "sim/campaign/calibrate.hpp"
+#include "sim/campaign/plot_files.hpp"
 
 #include <filesystem>
 #include <string>
@@ -40,15 +41,15 @@ std::string contour_script(const CaseSurface& s, const std::string& x_factor, co
 std::string intersection_script(const Calibration& c, const std::vector<CaseSurface>& surfaces,
                                 const std::vector<ReferencePoint>& references);
 
-/// OUT/contour-CASE-KPI.{png,svg} for every surface with a complete grid, with its band when `c`
-/// has a region for it; returns the images.
+/// OUT/contour-CASE-KPI.{png,svg,pdf} (`formats`) for every surface with a complete grid, with
+/// its band when `c` has a region for it; returns the images.
 std::vector<std::filesystem::path> write_contour_plots(const std::vector<CaseSurface>& surfaces,
                                                        const std::string& x_factor, const std::string& y_factor,
-                                                       const Calibration* c, const std::filesystem::path& out);
-/// OUT/intersection.{png,svg}.
-std::vector<std::filesystem::path> write_intersection_plot(const Calibration& c,
-                                                           const std::vector<CaseSurface>& surfaces,
-                                                           const std::vector<ReferencePoint>& references,
-                                                           const std::filesystem::path& out);
+                                                       const Calibration* c, const std::filesystem::path& out,
+                                                       const std::vector<kpi::ImageFormat>& formats = kReportFormats);
+/// OUT/intersection.{png,svg,pdf} (`formats`).
+std::vector<std::filesystem::path> write_intersection_plot(
+    const Calibration& c, const std::vector<CaseSurface>& surfaces, const std::vector<ReferencePoint>& references,
+    const std::filesystem::path& out, const std::vector<kpi::ImageFormat>& formats = kReportFormats);
 
 }  // namespace fl::sim::campaign

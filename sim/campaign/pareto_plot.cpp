@@ -75,12 +75,13 @@ std::string pareto_script(const Screening& s) {
   return out + plot;
 }
 
-std::vector<fs::path> write_pareto_plots(const std::vector<Screening>& s, const fs::path& out) {
+std::vector<fs::path> write_pareto_plots(const std::vector<Screening>& s, const fs::path& out,
+                                         const std::vector<kpi::ImageFormat>& formats) {
   std::vector<fs::path> files;
   std::set<std::string> used;
   for (const auto& x : s) {
     if (!x.effects) continue;
-    const auto images = render_png_svg(pareto_script(x), out, plot_stem({"pareto", x.case_name, x.kpi}, used));
+    const auto images = render_images(pareto_script(x), out, plot_stem({"pareto", x.case_name, x.kpi}, used), formats);
     files.insert(files.end(), images.begin(), images.end());
   }
   return files;

@@ -6,6 +6,7 @@
 // case and KPI names are gnuplot single-quoted literals (kpi::gp_string) in tics, key and title.
 #pragma once
 
+#include "sim/campaign/plot_files.hpp"
 #include "sim/campaign/screening.hpp"
 
 #include <filesystem>
@@ -17,8 +18,9 @@ namespace fl::sim::campaign {
 /// The body after kpi::script_head; std::invalid_argument when the screening has no effects.
 std::string pareto_script(const Screening& s);
 
-/// OUT/pareto-CASE-KPI.{png,svg} for every screening with effects; returns the images.
-std::vector<std::filesystem::path> write_pareto_plots(const std::vector<Screening>& s,
-                                                      const std::filesystem::path& out);
+/// OUT/pareto-CASE-KPI.{png,svg,pdf} (`formats`) for every screening with effects; returns the
+/// images.
+std::vector<std::filesystem::path> write_pareto_plots(const std::vector<Screening>& s, const std::filesystem::path& out,
+                                                      const std::vector<kpi::ImageFormat>& formats = kReportFormats);
 
 }  // namespace fl::sim::campaign

@@ -21,11 +21,11 @@ std::string plot_stem(const std::vector<std::string>& parts, std::set<std::strin
   return out;
 }
 
-std::vector<fs::path> render_png_svg(const std::string& body, const fs::path& dir, const std::string& stem, int width,
-                                     int height) {
+std::vector<fs::path> render_images(const std::string& body, const fs::path& dir, const std::string& stem,
+                                    const std::vector<kpi::ImageFormat>& formats, int width, int height) {
   std::vector<fs::path> out;
-  for (const auto format : {kpi::ImageFormat::Png, kpi::ImageFormat::Svg}) {
-    const fs::path image = dir / (stem + (format == kpi::ImageFormat::Svg ? ".svg" : ".png"));
+  for (const auto format : formats) {
+    const fs::path image = dir / (stem + "." + kpi::format_name(format));
     const std::string script = "# flowlayer campaign report\n" + kpi::script_head(format, width, height) + body;
     out.push_back(kpi::render_script(script, image).png);
   }

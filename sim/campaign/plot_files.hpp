@@ -1,7 +1,10 @@
 // flowlayer campaign — the report's image files: a safe, unique file name stem per plot and one
-// script body rendered twice, as PNG and as SVG (analysis/kpi/plot.hpp: gnuplot in the output's
+// script body rendered in each asked-for format, PNG, SVG or PDF, with the head every flowlayer
+// plot shares (analysis/kpi/plot_style.hpp; analysis/kpi/plot.hpp: gnuplot in the output's
 // directory on names of flowlayer's own, the image replaced only when gnuplot succeeds).
 #pragma once
+
+#include "analysis/kpi/plot_style.hpp"
 
 #include <filesystem>
 #include <set>
@@ -14,9 +17,14 @@ namespace fl::sim::campaign {
 /// unique within `used` by a suffix -2, -3, ... (and added to it).
 std::string plot_stem(const std::vector<std::string>& parts, std::set<std::string>& used);
 
-/// DIR/STEM.png and DIR/STEM.svg (each with its .gp script) from one body: the text after the
-/// script head (title, datablocks, plots). Returns the two images.
-std::vector<std::filesystem::path> render_png_svg(const std::string& body, const std::filesystem::path& dir,
-                                                  const std::string& stem, int width = 1000, int height = 800);
+/// The reports' image formats unless others are asked for: PNG and SVG.
+inline const std::vector<kpi::ImageFormat> kReportFormats = {kpi::ImageFormat::Png, kpi::ImageFormat::Svg};
+
+/// DIR/STEM.png, .svg, .pdf — one per format in `formats`, each with its .gp script — from one
+/// body: the text after the script head (title, datablocks, plots). Returns the images.
+std::vector<std::filesystem::path> render_images(const std::string& body, const std::filesystem::path& dir,
+                                                 const std::string& stem,
+                                                 const std::vector<kpi::ImageFormat>& formats = kReportFormats,
+                                                 int width = 1000, int height = 800);
 
 }  // namespace fl::sim::campaign

@@ -9,6 +9,7 @@
 #include "sim/campaign/screening.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <set>
 
@@ -46,13 +47,22 @@ std::size_t factor_count(const std::vector<Record>& records) {
 std::string plots_section(const ReportResult& r, const fs::path& out) {
   std::string s = "\n## Plots\n\n";
   if (!r.plots_note.empty()) return s + r.plots_note + "\n";
-  bool any = false;
-  for (const auto& f : r.files)
-    if (f.extension() == ".png") {
-      s += fmt::format("- {} (and .svg)\n", fs::relative(f, out).string());
-      any = true;
+  // One line per plot: its first image, and the other formats it was drawn in.
+  std::vector<std::pair<fs::path, std::vector<std::string>>> plots;
+  for (const auto& f : r.files) {
+    if (!kpi::format_of_extension(f)) continue;
+    fs::path stem = f;
+    stem.replace_extension();
+    if (plots.empty() || plots.back().first.stem() != stem.filename()) {
+      plots.push_back({f, {}});
+    } else {
+      plots.back().second.push_back(f.extension().string());
     }
-  return any ? s : s + "None: no complete two-factor grid and no Plackett–Burman design.\n";
+  }
+  for (const auto& [first, others] : plots)
+    s += fmt::format("- {}{}\n", fs::relative(first, out).string(),
+                     others.empty() ? "" : fmt::format(" (also {})", fmt::join(others, ", ")));
+  return plots.empty() ? s + "None: no complete two-factor grid and no Plackett–Burman design.\n" : s;
 }
 
 }  // namespace
@@ -79,7 +89,7 @@ ReportResult write_report(const fs::path& dir, const fs::path& out, const Report
     const auto s = screen(*campaign, records, o.alpha);
     w.text("main_effects.csv", main_effects_csv(s));
     md += "\n" + screening_markdown(s);
-    if (gnuplot) w.images(write_pareto_plots(s, plots));
+    if (gnuplot) w.images(write_pareto_plots(s, plots, o.formats));
   }
   if (!o.compare.empty()) {
     result.calibration = calibrate(records, targets_from(dir, records, o.compare));
@@ -89,10 +99,11 @@ ReportResult write_report(const fs::path& dir, const fs::path& out, const Report
   if (gnuplot && factor_count(records) == 2) {
     const auto surfaces = case_surfaces(records);
     const auto [xf, yf] = two_factors(records);
-    w.images(write_contour_plots(surfaces, xf, yf, result.calibration ? &*result.calibration : nullptr, plots));
+    w.images(
+        write_contour_plots(surfaces, xf, yf, result.calibration ? &*result.calibration : nullptr, plots, o.formats));
     if (result.calibration) {
       const auto refs = o.reference ? reference_points(*o.reference, xf, yf) : std::vector<ReferencePoint>{};
-      w.images(write_intersection_plot(*result.calibration, surfaces, refs, plots));
+      w.images(write_intersection_plot(*result.calibration, surfaces, refs, plots, o.formats));
     }
   }
   md += plots_section(result, out);

@@ -4,12 +4,13 @@
 //   plots/contour-*                       for a two-factor design with complete grids;
 //   calibration.md/json, plots/intersection.* with measured files to compare with (calibrate.hpp);
 //   report.md                             the records, the main effects section, the plots.
-// Plots are PNG and SVG through gnuplot; without gnuplot (or with `plots` false) they are left
-// out and `plots_note` says why. DIR/campaign.toml (the copy `campaign run` keeps) gives the
+// Plots are PNG and SVG (or the formats asked for: PNG, SVG, PDF) through gnuplot; without gnuplot (or with `plots`
+// false) they are left out and `plots_note` says why. DIR/campaign.toml (the copy `campaign run` keeps) gives the
 // design's kind.
 #pragma once
 
 #include "sim/campaign/calibrate.hpp"
+#include "sim/campaign/plot_files.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -22,7 +23,8 @@ struct ReportOptions {
   std::vector<std::filesystem::path> compare;      ///< measured files (targets of the calibration)
   std::optional<std::filesystem::path> reference;  ///< a measured file whose parameter sets are marked
   bool plots = true;
-  double alpha = 0.05;  ///< of the main effects' significance
+  std::vector<kpi::ImageFormat> formats = kReportFormats;  ///< of every plot
+  double alpha = 0.05;                                     ///< of the main effects' significance
 };
 
 struct ReportResult {

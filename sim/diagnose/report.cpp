@@ -193,7 +193,8 @@ std::vector<fs::path> write_report(const Diagnosis& d, const fs::path& out) {
   std::string md = report_markdown(d);
   std::vector<fs::path> plots;
   if (kpi::find_gnuplot()) {
-    for (const fs::path& image : campaign::render_png_svg(residual_plot_body(d), out, "residuals", 1200, 700))
+    for (const fs::path& image :
+         campaign::render_images(residual_plot_body(d), out, "residuals", campaign::kReportFormats, 1200, 700))
       plots.insert(plots.end(), {image, fs::path(image.string() + ".gp")});
     md += "\n![residuals before and after](residuals.png)\n";
   } else {

@@ -202,7 +202,7 @@ TEST_F(Report, PlackettBurmanReportWritesMainEffectsAndParetoPlots) {
   const std::string gp = slurp(dir / "report" / "plots" / "pareto-rpm1-coi.png.gp");
   EXPECT_NE(gp.find("$bars << EOD\n1 8 2062260\n2 4 16744206\n3 3 2062260\n"), std::string::npos) << gp;
   EXPECT_NE(gp.find("set xtics ('nabh4_mu_r' 1, 'glass_mu_r' 2, 'nabh4_mu_s' 3,"), std::string::npos);
-  EXPECT_NE(md.find("plots/pareto-rpm1-coi.png (and .svg)"), std::string::npos);
+  EXPECT_NE(md.find("plots/pareto-rpm1-coi.png (also .svg)"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -271,6 +271,35 @@ TEST_F(Report, CalibrationReportDrawsContoursWithBandsAndTheIntersection) {
   EXPECT_NE(gp.find("'reference mu_r = 0.284, mu_s = 0.643'"), std::string::npos);
   EXPECT_NE(gp.find("'reference mu_r = 0.367, mu_s = 0.429'"), std::string::npos);
   EXPECT_EQ(count(gp, "$reference << EOD\n0.367 0.429\n0.284 0.643\nEOD"), 1u) << gp;
+}
+
+TEST_F(Report, ContourPlotsComeInTheAskedFormatsWithTheSharedPlotStyle) {
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed (Debian package gnuplot-nox)";
+  write_campaign(grid_records());
+  ReportOptions o;
+  o.formats = {kpi::ImageFormat::Pdf, kpi::ImageFormat::Png};
+  const ReportResult r = write_report(dir / "campaign", dir / "report", o);
+  const fs::path plots = dir / "report" / "plots";
+  for (const char* kpi : {"coi", "daor"}) {
+    const fs::path p = plots / (std::string("contour-a-") + kpi);
+    EXPECT_EQ(slurp(p.string() + ".pdf").rfind("%PDF-", 0), 0u) << "a PDF file";
+    expect_png(p.string() + ".png");
+    EXPECT_FALSE(fs::exists(p.string() + ".svg")) << "SVG not asked for";
+    // The head every flowlayer plot script has (`plot --format pdf` writes the same): the
+    // terminal at 1000 x 800 px as inches with the shared font, the grid, the viridis palette.
+    const std::string pdf = slurp(p.string() + ".pdf.gp"), png = slurp(p.string() + ".png.gp");
+    EXPECT_NE(pdf.find("set terminal pdfcairo size 10in,8in enhanced font 'Sans,9'\n"), std::string::npos) << pdf;
+    EXPECT_NE(png.find("  set terminal pngcairo size 1000,800 enhanced font 'Sans,11'\n"), std::string::npos) << png;
+    for (const std::string* gp : {&pdf, &png}) {
+      EXPECT_NE(gp->find("set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 "
+                         "'#fde725')\n"),
+                std::string::npos);
+      EXPECT_NE(gp->find("set datafile missing 'NaN'\nset grid\n"), std::string::npos);
+    }
+    // One body: the two scripts differ only in their terminal lines and output names.
+    EXPECT_EQ(pdf.substr(pdf.find("set title")), png.substr(png.find("set title")));
+  }
+  EXPECT_NE(r.markdown.find("- plots/contour-a-coi.pdf (also .png)\n"), std::string::npos) << r.markdown;
 }
 
 TEST_F(Report, AnIncompleteGridHasNoContourAndNoGnuplotMeansANote) {

@@ -143,3 +143,25 @@ TEST_F(Campaign, KilledRunnerResumesToTheKpisOfAnUninterruptedCampaignAndSlurmTa
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CampaignReportCli, PlotFormatsAreThoseOfThePlotVerbsEachOnce) {
+  const fs::path dir = fs::temp_directory_path() / ("flowlayer_report_formats_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string report = std::string("'") + FLOWLAYER_EXE + "' campaign report '" + dir.string() + "' --out '" +
+                             (dir / "report").string() + "' --formats ";
+  const fs::path err = dir / "err.txt";
+  EXPECT_EQ(sh(report + "png,gif 2>'" + err.string() + "'"), 2);
+  EXPECT_NE(slurp(err).find("field '--formats': expected png, svg or pdf (value 'gif')"), std::string::npos)
+      << slurp(err);
+  EXPECT_EQ(sh(report + "pdf,svg,pdf 2>'" + err.string() + "'"), 2);
+  EXPECT_NE(slurp(err).find("field '--formats': names a format twice"), std::string::npos) << slurp(err);
+  // Accepted formats get as far as the directory, which is no campaign.
+  EXPECT_EQ(sh(report + "pdf,svg,png 2>'" + err.string() + "'"), 2);
+  EXPECT_NE(slurp(err).find("field '--dir'"), std::string::npos) << slurp(err);
+  fs::remove_all(dir);
+}
+
+}  // namespace
