@@ -15,7 +15,7 @@ namespace fl::sim::diagnose {
 [[nodiscard]] nlohmann::json report_json(const Diagnosis& d);
 [[nodiscard]] std::string report_markdown(const Diagnosis& d);
 /// The residual plot after the script head (z before and after per observable, the ±1 band),
-/// rendered as PNG and SVG by campaign::render_png_svg.
+/// rendered as PNG and SVG by campaign::render_images.
 [[nodiscard]] std::string residual_plot_body(const Diagnosis& d);
 
 /// Write report.md, report.json and residuals.png and .svg (each + .gp, when gnuplot is installed; otherwise
