@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 namespace dg = sim::diagnose;
 
 struct DiagnoseArgs {
-  Common read;  ///< --format, --density, --dt, --length-scale for other codes' snapshots
+  Common read;  ///< --format, --density, --dt, --length-scale, --drum-radius/-center for other codes' snapshots
   std::string setup_file, measured, causes, fit, dir, out;
   std::vector<std::string> frames;
   std::vector<std::vector<std::string>> frame_repetitions;
@@ -64,6 +64,10 @@ dg::MeasuredSet measured_of(const DiagnoseArgs& a, const sim::Setup& base) {
   o.read = read_options(a.read);
   const std::string toml = sim::to_toml(base);
   o.read.setup = sim::setup_meta(base, toml);
+  if (a.read.drum_radius && !(*a.read.drum_radius > 0.0))
+    throw InputError(kCmdLine, 0, "--drum-radius", "must be a positive length [m]",
+                     fmt::format("{}", *a.read.drum_radius));
+  if (a.read.drum_radius || !a.read.drum_center.empty()) apply_setup(a.read, *o.read.setup, kCmdLine, true);
   if (!o.read.density) o.read.density = base.get<dem::DrumParams>().particle.density;
   o.rpm = a.rpm;
   o.from = a.from;
@@ -145,6 +149,10 @@ void register_diagnose(CLI::App& app) {
                 "start + max(0.5 s, 1/6 revolution), doc/kpi.md; other codes' files every frame)");
   c->add_option("--rpm", a->rpm, "Drum speed of other codes' snapshots (default: the base model's)");
   add_reader_options(c, a->read);
+  c->add_option("--drum-radius", a->read.drum_radius,
+                "[m] inner radius of the measured drum, for other codes' snapshots (default: the base model's)");
+  c->add_option("--drum-center", a->read.drum_center,
+                "[m] its axis X,Z in the snapshots' coordinates (default: the base model's, 0,0)");
   c->add_option("--windows", a->windows, "CI of a condition with one frames file: over this many time windows")
       ->capture_default_str();
   c->add_option("--causes", a->causes, "Candidate causes, comma-separated (default: every cause of the setup)");

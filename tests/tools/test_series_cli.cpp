@@ -268,6 +268,13 @@ TEST_F(SeriesCli, DiagnoseTakesItsFramesAsKpiDrumDoes) {
   r = run(diagnose + " --frames " + a + " --from 0.01");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("field '--dt'"), std::string::npos) << r.err;
+  // The measured drum's own geometry for other codes' files: a radius must be a length.
+  r = run(diagnose + " --frames " + a + " --drum-radius -0.02");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("field '--drum-radius'"), std::string::npos) << r.err;
+  r = run(diagnose + " --frames " + a + " --drum-center 0.1");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("field '--drum-center'"), std::string::npos) << r.err;
   // Our run file: the start-up its protocol implies is left out, and said. The tiny drum fills for
   // 0.06 s, settles 0.1 s and turns at 30 rpm: 1/6 revolution is 0.33 s, so the bed is in its
   // regime from 0.06 + 0.1 + max(0.5, 0.33) = 0.66 s.
