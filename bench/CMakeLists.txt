@@ -4,6 +4,10 @@
 add_executable(bench_layer bench_layer.cpp)
 target_link_libraries(bench_layer PRIVATE flowlayer_analysis benchmark::benchmark flowlayer_warnings)
 
+# The sweep against numpy (bench/numpy/sweep_vs_numpy.sh): a synthetic drum frame as a LIGGGHTS dump.
+add_executable(bench_make_dump numpy/make_dump.cpp)
+target_link_libraries(bench_make_dump PRIVATE flowlayer_analysis flowlayer_io flowlayer_warnings)
+
 # DEM benchmarks.
 #  bench_drum_side: the side-by-side drum benchmark against LIGGGHTS (bench/liggghts/side_by_side.sh).
 #  bench_dem:       Google Benchmark kernels (contact law per pair, neighbour build, one full step).
@@ -15,6 +19,16 @@ add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE flowlayer_dem benchmark::benchmark flowlayer_warnings)
 
 if(FLOWLAYER_BUILD_TESTS)
+  # The numpy program of the sweep benchmark computes what `flowlayer sweep` does (skipped without numpy).
+  if(Python3_EXECUTABLE)
+    set(_py ${Python3_EXECUTABLE})
+  else()
+    set(_py python3)
+  endif()
+  add_test(NAME bench.SweepAgreesWithNumpy
+           COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/numpy/check_sweep.py $<TARGET_FILE:flowlayer>
+                   $<TARGET_FILE:bench_make_dump> ${CMAKE_CURRENT_BINARY_DIR}/sweep_numpy_check)
+  set_tests_properties(bench.SweepAgreesWithNumpy PROPERTIES LABELS numpy SKIP_RETURN_CODE 77 TIMEOUT 120)
   # Bad input to the benchmark: an option value that is not a number is named, and the exit is non-zero.
   add_test(NAME bench.DrumSideNamesAnOptionThatIsNotANumber COMMAND bench_drum_side params --shear-modulus 3.3e7x)
   set_tests_properties(bench.DrumSideNamesAnOptionThatIsNotANumber PROPERTIES PASS_REGULAR_EXPRESSION

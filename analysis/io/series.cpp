@@ -47,13 +47,14 @@ struct FirstFrame {
   Format format = Format::Auto;
 };
 
-FirstFrame first_frame(const fs::path& p, const ReadOptions& options) {
+/// The first frame of `p`, read by `reader` (left open, positioned after that frame).
+FirstFrame first_frame(const fs::path& p, const ReadOptions& options, std::unique_ptr<FrameReader>& reader,
+                       analysis::Frame& f) {
   FirstFrame ff;
   ff.format = options.format == Format::Auto ? detect_format(p) : options.format;
   ReadOptions o = options;
   o.format = ff.format;
-  auto reader = open_frames(p, o);
-  analysis::Frame f;
+  reader = open_frames(p, o);
   if (!reader->next(f)) throw InputError(p.string(), 0, "", "holds no frames");
   ff.time = f.time;
   ff.in_steps = f.time_in_steps;
@@ -88,7 +89,17 @@ std::vector<fs::path> series_files(const std::vector<std::string>& args) {
 SeriesReader::SeriesReader(std::vector<fs::path> files, const ReadOptions& options) : options_(options) {
   if (files.empty()) throw InputError("", 0, "", "no snapshot files given");
   std::vector<FirstFrame> first;
-  for (const auto& p : files) first.push_back(first_frame(p, options));
+  std::size_t held = 0;  // the file with the earliest first frame so far: its reader and frame are kept
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    std::unique_ptr<FrameReader> reader;
+    analysis::Frame f;
+    first.push_back(first_frame(files[k], options, reader, f));
+    if (k == 0 || first[k].time < first[held].time) {
+      held = k;
+      held_reader_ = std::move(reader);
+      held_frame_ = std::move(f);
+    }
+  }
   std::vector<std::size_t> order(files.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return first[a].time < first[b].time; });
@@ -110,7 +121,10 @@ SeriesReader::SeriesReader(std::vector<fs::path> files, const ReadOptions& optio
     formats_.push_back(f.format);
     count_ = (count_ < 0 || f.count < 0) ? -1 : count_ + f.count;
   }
-  open(0);
+  // The first file in time order is the one held (its first time is the smallest, and equal
+  // times were refused): its reader goes on after the frame already read.
+  reader_ = std::move(held_reader_);
+  have_held_ = true;
 }
 
 void SeriesReader::open(std::size_t k) {
@@ -121,6 +135,15 @@ void SeriesReader::open(std::size_t k) {
 }
 
 bool SeriesReader::next(analysis::Frame& out) {
+  if (have_held_) {
+    have_held_ = false;
+    out = std::move(held_frame_);
+    held_frame_ = analysis::Frame{};
+    any_ = true;
+    last_time_ = out.time;
+    last_in_steps_ = out.time_in_steps;
+    return true;
+  }
   out.time_in_steps = false;
   if (!reader_->next(out)) {
     if (current_ + 1 >= files_.size()) return false;

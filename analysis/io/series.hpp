@@ -18,7 +18,8 @@ namespace fl::io {
 std::vector<std::filesystem::path> series_files(const std::vector<std::string>& args);
 
 /// Frames of several files as one series in time order. The files are ordered by the time of
-/// their first frame (each file's first frame is read once to learn it); the frames of a file
+/// their first frame (each file's first frame is read once to learn it; the earliest file's
+/// reader and first frame are kept, so that file is not read twice); the frames of a file
 /// keep the file's order, and every frame after a change of file must be later than the frame
 /// before it. Equal first times, or a file whose frames reach into the next file's, are an
 /// fl::InputError naming both files and the times; so is a series mixing times in seconds
@@ -44,6 +45,9 @@ class SeriesReader : public FrameReader {
   std::vector<Format> formats_;
   ReadOptions options_;
   std::unique_ptr<FrameReader> reader_;
+  std::unique_ptr<FrameReader> held_reader_;  // while constructing: the earliest file's reader
+  analysis::Frame held_frame_;                // that file's first frame, returned by the first next()
+  bool have_held_ = false;
   std::size_t current_ = 0;
   long count_ = 0;
   bool any_ = false;        // a frame was returned
