@@ -13,7 +13,11 @@ void Frame::resize(std::size_t n, bool with_angular_velocity) {
   position.resize(rows, 3);
   velocity.resize(rows, 3);
   if (with_angular_velocity) {
-    angular_velocity.emplace(rows, 3);
+    if (angular_velocity) {
+      angular_velocity->resize(rows, 3);  // the storage of the frame before is reused
+    } else {
+      angular_velocity.emplace(rows, 3);
+    }
   } else {
     angular_velocity.reset();
   }

@@ -8,6 +8,8 @@ add_library(flowlayer_io
   edem.cpp
   series.cpp
   detail/text.cpp
+  detail/block_source.cpp
+  detail/dump_atoms.cpp
   detail/csv.cpp
   detail/hdf5.cpp
   provenance.cpp
@@ -19,4 +21,4 @@ add_library(flowlayer_io
 )
 target_include_directories(flowlayer_io PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(flowlayer_io PRIVATE ${HDF5_DEFINITIONS} H5_USE_110_API)
-target_link_libraries(flowlayer_io PUBLIC flowlayer_frame PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB fmt::fmt flowlayer_warnings)
+target_link_libraries(flowlayer_io PUBLIC flowlayer_frame PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB fmt::fmt OpenMP::OpenMP_CXX flowlayer_warnings)

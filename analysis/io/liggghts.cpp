@@ -1,5 +1,7 @@
 #include "analysis/io/liggghts.hpp"
 
+#include "analysis/io/detail/block_source.hpp"
+#include "analysis/io/detail/dump_atoms.hpp"
 #include "analysis/io/detail/text.hpp"
 #include "analysis/io/error.hpp"
 
@@ -13,7 +15,6 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <unordered_map>
 #include <vector>
 
 namespace fl::io {
@@ -35,24 +36,9 @@ bool item_name(std::string_view line, std::string_view& name) {
   return true;
 }
 
-enum class PosKind { Wrapped, Unwrapped, Scaled, ScaledUnwrapped };
-
-struct Columns {
-  std::string header;  // the raw "ITEM: ATOMS" line, to reuse the map while it does not change
-  std::vector<std::string> names;
-  int id = -1, type = -1, radius = -1, diameter = -1, mass = -1;
-  int pos[3] = {-1, -1, -1};
-  int vel[3] = {-1, -1, -1};
-  int omega[3] = {-1, -1, -1};
-  PosKind pos_kind = PosKind::Wrapped;
-  [[nodiscard]] bool has_omega() const { return omega[0] >= 0; }
-};
-
-struct Box {
-  double lo[3] = {0, 0, 0};
-  double hi[3] = {0, 0, 0};
-  double xy = 0, xz = 0, yz = 0;
-};
+using detail::DumpBox;
+using detail::DumpColumns;
+using detail::PosKind;
 
 class DumpReader final : public FrameReader {
  public:
@@ -99,8 +85,10 @@ class DumpReader final : public FrameReader {
       line_no_ = pending_no_;
       return true;
     }
-    while (src_.getline(line_)) {
-      if (!detail::is_blank(line_)) {
+    std::string_view line;
+    while (src_.getline(line)) {
+      if (!detail::is_blank(line)) {
+        line_.assign(line);
         line_no_ = src_.line_no();
         return true;
       }
@@ -164,7 +152,7 @@ class DumpReader final : public FrameReader {
     if (!next_line()) fail("BOX BOUNDS", "file ends early: expected 'ITEM: BOX BOUNDS'");
     expect_item("BOX BOUNDS", rest);
     const bool triclinic = starts_with(rest, "xy");
-    Box box;
+    DumpBox box;
     for (int k = 0; k < 3; ++k) {
       static const char* const kAxis[3] = {"BOX BOUNDS x", "BOX BOUNDS y", "BOX BOUNDS z"};
       need_line(kAxis[k], "a line of box bounds");
@@ -208,73 +196,7 @@ class DumpReader final : public FrameReader {
     const bool omega = cols_.has_omega();
     out.resize(n, omega);
     if (cols_.type < 0) out.material.clear();
-    const double ls = options_.length_scale;
-    const double lx = box.hi[0] - box.lo[0], ly = box.hi[1] - box.lo[1], lz = box.hi[2] - box.lo[2];
-    const bool scaled = cols_.pos_kind == PosKind::Scaled || cols_.pos_kind == PosKind::ScaledUnwrapped;
-    const std::size_t ncols = cols_.names.size();
-    first_line_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!next_line()) {
-        throw InputError(file_, src_.line_no(), "ATOMS",
-                         "frame ends early: expected " + std::to_string(n) + " atoms (NUMBER OF ATOMS at line " +
-                             std::to_string(count_line) + "), read " + std::to_string(i) +
-                             " before the end of the file");
-      }
-      if (item_name(line_, name)) {
-        fail("ATOMS",
-             "frame ends early: expected " + std::to_string(n) + " atoms (NUMBER OF ATOMS at line " +
-                 std::to_string(count_line) + "), read " + std::to_string(i) + " before the next ITEM line",
-             line_);
-      }
-      detail::split_blanks(line_, tok_);
-      if (tok_.size() != ncols) {
-        fail("ATOMS",
-             "atom line has " + std::to_string(tok_.size()) + " values, the 'ITEM: ATOMS' header at line " +
-                 std::to_string(header_line) + " names " + std::to_string(ncols) + " columns",
-             line_);
-      }
-      const auto k = static_cast<Eigen::Index>(i);
-      const auto num = [&](int c) { return parse_double(tok_[c], file_, line_no_, cols_.names[c]); };
-      out.id[i] = parse_int(tok_[cols_.id], file_, line_no_, "id");
-      check_new_id(out.id[i]);
-      if (cols_.type >= 0) {
-        const std::int64_t t = parse_int(tok_[cols_.type], file_, line_no_, "type");
-        if (t < std::numeric_limits<std::int32_t>::min() || t > std::numeric_limits<std::int32_t>::max()) {
-          fail("type", "is out of range", tok_[cols_.type]);
-        }
-        out.material[i] = static_cast<std::int32_t>(t);
-      }
-      double p[3] = {num(cols_.pos[0]), num(cols_.pos[1]), num(cols_.pos[2])};
-      if (scaled) {
-        const double x = box.lo[0] + p[0] * lx + p[1] * box.xy + p[2] * box.xz;
-        const double y = box.lo[1] + p[1] * ly + p[2] * box.yz;
-        const double z = box.lo[2] + p[2] * lz;
-        p[0] = x;
-        p[1] = y;
-        p[2] = z;
-      }
-      for (int c = 0; c < 3; ++c) {
-        out.position(k, c) = p[c] * ls;
-        out.velocity(k, c) = num(cols_.vel[c]) * ls;
-        if (omega) (*out.angular_velocity)(k, c) = num(cols_.omega[c]);
-      }
-      double d = 0.0;
-      if (cols_.radius >= 0) {
-        d = 2.0 * num(cols_.radius) * ls;
-        if (!(d > 0.0)) fail("radius", "must be > 0", tok_[cols_.radius]);
-      } else {
-        d = num(cols_.diameter) * ls;
-        if (!(d > 0.0)) fail("diameter", "must be > 0", tok_[cols_.diameter]);
-      }
-      out.diameter[k] = d;
-      if (cols_.mass >= 0) {
-        const double mv = num(cols_.mass);
-        if (!(mv > 0.0)) fail("mass", "must be > 0", tok_[cols_.mass]);
-        out.mass[k] = mv;
-      } else {
-        out.mass[k] = *options_.density * std::numbers::pi * d * d * d / 6.0;
-      }
-    }
+    read_atoms(out, n, count_line, header_line, box);
     check_no_extra_atoms(n, count_line);
 
     out.step = step;
@@ -293,6 +215,28 @@ class DumpReader final : public FrameReader {
       throw InputError(file_, frame_line, e.field(), e.message() + " (frame starting at this line)", e.value());
     }
     return true;
+  }
+
+  /// The n atom lines of a frame, block by block (each block's lines parsed in parallel).
+  void read_atoms(analysis::Frame& out, std::size_t n, long count_line, long header_line, const DumpBox& box) {
+    const detail::AtomContext ctx{cols_, box, options_.length_scale, options_.density, file_, header_line};
+    atoms_.begin_frame(n);
+    std::size_t i = 0;
+    while (i < n) {
+      src_.lines(n - i, kItem, block_);
+      if (block_.empty()) atoms_end_early(n, i, count_line);
+      atoms_.parse(ctx, block_, i, out);
+      i += block_.size();
+    }
+  }
+
+  /// The file ends, or an ITEM line comes, after `i` of the `n` atoms.
+  [[noreturn]] void atoms_end_early(std::size_t n, std::size_t i, long count_line) {
+    const std::string expected = "frame ends early: expected " + std::to_string(n) +
+                                 " atoms (NUMBER OF ATOMS at line " + std::to_string(count_line) + "), read " +
+                                 std::to_string(i);
+    if (!next_line()) throw InputError(file_, src_.line_no(), "ATOMS", expected + " before the end of the file");
+    fail("ATOMS", expected + " before the next ITEM line", line_);
   }
 
   /// TIMESTEP never decreases from one frame to the next (equal steps are allowed).
@@ -321,15 +265,6 @@ class DumpReader final : public FrameReader {
                      std::to_string(n));
   }
 
-  /// A particle id may appear once per frame.
-  void check_new_id(std::int64_t id) {
-    const auto [it, inserted] = first_line_.emplace(id, line_no_);
-    if (!inserted) {
-      fail("id", "particle id appears twice in this frame (first at line " + std::to_string(it->second) + ")",
-           tok_[cols_.id]);
-    }
-  }
-
   /// After a frame: the next non-blank line must start a new frame (or the file must end).
   void check_no_extra_atoms(std::size_t n, long count_line) {
     if (!next_line()) return;
@@ -346,7 +281,7 @@ class DumpReader final : public FrameReader {
   }
 
   void parse_columns(std::string_view rest) {
-    Columns c;
+    DumpColumns c;
     c.header = line_;
     detail::split_blanks(rest, tok_);
     for (std::string_view t : tok_) c.names.emplace_back(t);
@@ -402,7 +337,7 @@ class DumpReader final : public FrameReader {
   }
 
   fs::path path_;
-  detail::LineSource src_;
+  detail::BlockSource src_;
   std::string file_;
   ReadOptions options_;
   std::string line_;
@@ -411,13 +346,14 @@ class DumpReader final : public FrameReader {
   long pending_no_ = 0;
   bool have_pending_ = false;
   std::vector<std::string_view> tok_;
-  Columns cols_;
+  DumpColumns cols_;
+  detail::DumpAtoms atoms_;
+  std::vector<detail::BlockLine> block_;
   long returned_ = 0;
   long empty_seen_ = 0;
   bool have_step_ = false;
   std::int64_t last_step_ = 0;
   long last_step_line_ = 0;
-  std::unordered_map<std::int64_t, long> first_line_;  // id -> line, in the frame being read
 };
 
 // ---------------------------------------------------------------- writer
