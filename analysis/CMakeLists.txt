@@ -1,6 +1,7 @@
 # Frame model, time window and error type: shared by readers, analyses and tools.
 add_library(flowlayer_frame
   frame.cpp
+  huge_pages.cpp
   time_window.cpp
   io/error.cpp
 )

@@ -1,5 +1,6 @@
 #include "analysis/frame.hpp"
 
+#include "analysis/huge_pages.hpp"
 #include "analysis/io/error.hpp"
 
 #include <cmath>
@@ -7,23 +8,30 @@
 
 namespace fl::analysis {
 
+namespace {
+/// m.resize(rows, cols), a fresh allocation advised for huge pages (analysis/huge_pages.hpp).
+template <class M>
+void resize_huge(M& m, Eigen::Index rows, Eigen::Index cols) {
+  const bool fresh = m.size() != rows * cols;
+  m.resize(rows, cols);
+  if (fresh) advise_huge_pages(m.data(), static_cast<std::size_t>(m.size()) * sizeof(typename M::Scalar));
+}
+}  // namespace
+
 void Frame::resize(std::size_t n, bool with_angular_velocity) {
   const auto rows = static_cast<Eigen::Index>(n);
-  id.resize(n);
-  position.resize(rows, 3);
-  velocity.resize(rows, 3);
+  analysis::resize_huge(id, n);
+  resize_huge(position, rows, 3);
+  resize_huge(velocity, rows, 3);
   if (with_angular_velocity) {
-    if (angular_velocity) {
-      angular_velocity->resize(rows, 3);  // the storage of the frame before is reused
-    } else {
-      angular_velocity.emplace(rows, 3);
-    }
+    if (!angular_velocity) angular_velocity.emplace();
+    resize_huge(*angular_velocity, rows, 3);  // the storage of the frame before is reused
   } else {
     angular_velocity.reset();
   }
-  diameter.resize(rows);
-  mass.resize(rows);
-  material.resize(n);
+  resize_huge(diameter, rows, 1);
+  resize_huge(mass, rows, 1);
+  analysis::resize_huge(material, n);
 }
 
 namespace {

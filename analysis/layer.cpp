@@ -1,5 +1,7 @@
 #include "analysis/layer.hpp"
 
+#include "analysis/huge_pages.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -259,8 +261,8 @@ const std::vector<LayerResult>& LayerAnalysis::compute(const Frame& frame, std::
   const double* D = frame.diameter.data();
 
   // 1. speeds and the normalisation speed (over every particle of the frame, before filters)
-  sel_speed_.resize(n_all);
-  mean_speed_.resize(n_all);
+  resize_huge(sel_speed_, n_all);
+  resize_huge(mean_speed_, n_all);
   double vmax_all = 0.0;
   const bool sel3d = options_.normalise_by == SpeedMeasure::Full3D;
   const bool mean3d = options_.mean_speed == SpeedMeasure::Full3D;
@@ -290,7 +292,7 @@ const std::vector<LayerResult>& LayerAnalysis::compute(const Frame& frame, std::
   const std::size_t n_class = 2 * bounds_.size() + 1;
   class_offset_.assign(n_class + 1, 0);
   class_sums_.assign(n_class * kSums, 0.0);
-  cls_.resize(n_all);
+  resize_huge(cls_, n_all);
   for (std::size_t i = 0; i < n_all; ++i) {
     if (!passes(res, P + 3 * i, V + 3 * i)) {
       cls_[i] = kSkip;
@@ -312,8 +314,8 @@ const std::vector<LayerResult>& LayerAnalysis::compute(const Frame& frame, std::
   }
   for (std::size_t c = 0; c < n_class; ++c) class_offset_[c + 1] += class_offset_[c];
   const std::size_t n_kept = class_offset_[n_class];
-  p1_.resize(n_kept);
-  p2_.resize(n_kept);
+  resize_huge(p1_, n_kept);
+  resize_huge(p2_, n_kept);
   {
     // scatter the in-plane positions into class order (cursor per class, reusing a copy)
     std::vector<std::size_t>& cursor = scatter_cursor_;

@@ -1,5 +1,6 @@
 #include "analysis/io/detail/block_source.hpp"
 
+#include "analysis/huge_pages.hpp"
 #include "analysis/io/detail/text.hpp"
 #include "analysis/io/error.hpp"
 
@@ -27,7 +28,8 @@ bool blank_or_stop(std::string_view s, std::string_view stop, bool& is_stop) {
 }  // namespace
 
 BlockSource::BlockSource(const std::filesystem::path& path, std::size_t block)
-    : file_(path.string()), block_(std::max<std::size_t>(block, 16)), buf_(block_) {
+    : file_(path.string()), block_(std::max<std::size_t>(block, 16)) {
+  analysis::resize_huge(buf_, block_);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(file_, 0, "", "file does not exist");
   if (std::filesystem::is_directory(path, ec)) throw InputError(file_, 0, "", "is a directory, not a file");
@@ -66,7 +68,7 @@ void BlockSource::refill() {
     end_ -= pos_;
     pos_ = 0;
   }
-  if (end_ == buf_.size()) buf_.resize(2 * buf_.size());  // one line longer than a block
+  if (end_ == buf_.size()) analysis::resize_huge(buf_, 2 * buf_.size());  // one line longer than a block
   auto* f = static_cast<gzFile>(gz_);
   const auto room = static_cast<unsigned>(std::min<std::size_t>(buf_.size() - end_, INT_MAX));
   const int got = gzread(f, buf_.data() + end_, room);

@@ -1,8 +1,10 @@
 #include "analysis/io/detail/dump_atoms.hpp"
 
+#include "analysis/huge_pages.hpp"
 #include "analysis/io/detail/text.hpp"
 #include "analysis/io/error.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -213,15 +215,21 @@ long IdLines::insert(std::int64_t id, long line) {
   if (!have_lo_) {
     const auto n = static_cast<std::int64_t>(atoms_);
     lo_ = id < std::numeric_limits<std::int64_t>::min() + n ? std::numeric_limits<std::int64_t>::min() : id - n;
-    dense_.assign(2 * atoms_ + 1024, 0);
+    analysis::resize_huge(dense_, 2 * atoms_ + 1024);
+    std::fill(dense_.begin(), dense_.end(), 0U);
     have_lo_ = true;
   }
   const std::uint64_t off = static_cast<std::uint64_t>(id) - static_cast<std::uint64_t>(lo_);
   if (id >= lo_ && off < dense_.size()) {
-    long& slot = dense_[off];
-    if (slot != 0) return slot;
-    slot = line;
-    return 0;
+    constexpr std::uint32_t kInSparse = std::numeric_limits<std::uint32_t>::max();  // a line too large for a slot
+    std::uint32_t& slot = dense_[off];
+    if (slot == kInSparse) return sparse_.at(id);
+    if (slot != 0) return static_cast<long>(slot);
+    if (line < static_cast<long>(kInSparse)) {
+      slot = static_cast<std::uint32_t>(line);
+      return 0;
+    }
+    slot = kInSparse;
   }
   const auto [it, inserted] = sparse_.emplace(id, line);
   return inserted ? 0 : it->second;

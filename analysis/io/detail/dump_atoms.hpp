@@ -59,7 +59,7 @@ class IdLines {
   std::size_t atoms_ = 0;
   bool have_lo_ = false;
   std::int64_t lo_ = 0;
-  std::vector<long> dense_;
+  std::vector<std::uint32_t> dense_;  // line numbers (0: not seen; all ones: the line is in sparse_)
   std::unordered_map<std::int64_t, long> sparse_;
 };
 
