@@ -3,6 +3,7 @@ flowlayer_add_gtest(NAME test_io PREFIX "io." DISCOVERY_TIMEOUT 60
   SOURCES
     test_runfile.cpp
     test_liggghts.cpp
+    test_dump_blocks.cpp
     test_edem.cpp
     test_reader.cpp
     test_state_file.cpp

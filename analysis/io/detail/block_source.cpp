@@ -21,7 +21,7 @@ bool space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c
 bool blank_or_stop(std::string_view s, std::string_view stop, bool& is_stop) {
   std::size_t i = 0;
   while (i < s.size() && space(s[i])) ++i;
-  is_stop = s.substr(i, stop.size()) == stop;
+  is_stop = i < s.size() && !stop.empty() && s[i] == stop.front() && s.substr(i, stop.size()) == stop;
   return i == s.size();
 }
 

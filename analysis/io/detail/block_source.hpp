@@ -23,7 +23,7 @@ struct BlockLine {
 class BlockSource {
  public:
   static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
-  static constexpr std::size_t kDefaultBlock = std::size_t{8} << 20;
+  static constexpr std::size_t kDefaultBlock = std::size_t{1} << 20;
   /// Throws fl::InputError if the file cannot be opened. `block`: bytes read at a time.
   explicit BlockSource(const std::filesystem::path& path, std::size_t block = kDefaultBlock);
   ~BlockSource();
