@@ -15,6 +15,8 @@ add_executable(bench_drum_side drum_side.cpp)
 target_link_libraries(bench_drum_side PRIVATE flowlayer_dem flowlayer_io flowlayer_warnings)
 add_executable(bench_runfile_write runfile_write.cpp)
 target_link_libraries(bench_runfile_write PRIVATE flowlayer_io flowlayer_warnings)
+add_executable(bench_memory memory_scale.cpp)
+target_link_libraries(bench_memory PRIVATE flowlayer_dem flowlayer_warnings)
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE flowlayer_dem benchmark::benchmark flowlayer_warnings)
 
