@@ -11,6 +11,7 @@
 #pragma once
 
 #include "analysis/frame.hpp"
+#include "analysis/huge_pages.hpp"
 #include "analysis/regimes.hpp"
 
 #include <Eigen/Core>
@@ -158,15 +159,15 @@ class LayerAnalysis {
   double base_width_ = 1.0;
   // workspace (reused across intervals and frames)
   std::vector<double> bounds_;
-  std::vector<std::uint32_t> cls_;
+  WorkArray<std::uint32_t> cls_;
   std::vector<std::size_t> class_offset_;
   std::vector<double> class_sums_;
-  std::vector<double> p1_, p2_;
+  WorkArray<double> p1_, p2_;
   std::vector<Cell> cells_;
   std::vector<std::pair<std::int64_t, double>> sparse_;
   std::vector<Bin> base_bins_, bins_, chosen_bins_;
   std::vector<std::vector<Bin>> per_width_bins_;
-  std::vector<double> sel_speed_, mean_speed_;
+  WorkArray<double> sel_speed_, mean_speed_;
   std::vector<std::size_t> scatter_cursor_;
   std::vector<std::size_t> order_;
 };
