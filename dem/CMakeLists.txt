@@ -10,6 +10,7 @@ add_library(flowlayer_dem
   pair_geometry.cpp
   history_transfer.cpp
   wall_reach.cpp
+  wall_slots.cpp
   wall_contacts.cpp
   force_schedule.cpp
   thread_buffers.cpp

@@ -47,8 +47,7 @@ void System::prepare_pass(int nthreads) {
   const std::size_t npairs = nlist_.pair_count();
   if (pair_touch_.size() != npairs) pair_touch_.assign(npairs, 1);
   if (stale_.wall_reach) {
-    wall_reach_.update(walls_, p_.position.data(), p_.radius.data(), n, nlist_.skin(), wall_slots_.data(),
-                       active_threads());
+    wall_reach_.update(walls_, p_.position.data(), p_.radius.data(), n, nlist_.skin(), wall_slots_, active_threads());
     stale_.wall_reach = false;
   }
   if (stale_.pair_geometry || stale_.work_split || !schedule_.fits(n, nthreads)) {
@@ -87,7 +86,8 @@ detail::WallInputs System::wall_inputs() {
   detail::WallInputs in{};
   in.walls = walls_.data();
   in.nwalls = static_cast<int>(walls_.size());
-  in.slots = wall_slots_.data();
+  in.slot_pool = wall_slots_.pool();
+  in.slot_block = wall_slots_.blocks();
   in.mask = wall_reach_.mask.data();
   in.always = wall_reach_.always;
   in.cand = wall_reach_.candidates.data();

@@ -27,8 +27,10 @@ SystemState System::checkpoint() const {
   s.has_forces = !stale_.forces && p_.force.size() == p_.size();
   for (const ContactRecord& r : pair_history()) s.pairs.push_back({r.id_a, r.id_b, r.state});
   for (std::size_t i = 0; i < p_.size(); ++i) {
+    const WallSlot* slots = wall_slots_.of(i);
+    if (slots == nullptr) continue;
     for (int k = 0; k < kWallSlots; ++k) {
-      const WallSlot& w = wall_slots_[i * kWallSlots + static_cast<std::size_t>(k)];
+      const WallSlot& w = slots[k];
       if (w.wall >= 0) s.walls.push_back({p_.id[i], w.wall, k, w.state});
     }
   }
@@ -88,14 +90,14 @@ void System::restore(const SystemState& s, bool use_forces) {
     p_.torque.assign(n, Vec3::Zero());
   }
   // Wall histories.
-  wall_slots_.assign(n * kWallSlots, WallSlot{});
+  wall_slots_.clear(n);
   for (const auto& w : s.walls) {
     const auto it = index.find(w.id);
     if (it == index.end()) bad("wall contacts", "particle id " + std::to_string(w.id) + " is not in the state");
     if (w.wall < 0 || w.wall >= static_cast<std::int32_t>(walls_.size()))
       bad("wall contacts", "wall index " + std::to_string(w.wall) + " is not defined in this setup");
     if (w.slot < 0 || w.slot >= kWallSlots) bad("wall contacts", "slot " + std::to_string(w.slot));
-    wall_slots_[it->second * kWallSlots + static_cast<std::size_t>(w.slot)] = WallSlot{w.wall, w.state};
+    wall_slots_.ensure(it->second)[w.slot] = WallSlot{w.wall, w.state};
   }
   time_ = s.time;
   step_ = s.step;

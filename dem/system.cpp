@@ -76,7 +76,7 @@ std::int64_t System::add_particle(const Vec3& x, const Vec3& v, double radius, i
     throw std::invalid_argument("add_particle: radius = " + std::to_string(radius) + " (need > 0)");
   const std::int64_t pid = next_id_++;
   p_.add(pid, x, v, radius, materials_[static_cast<std::size_t>(material)].density, material);
-  wall_slots_.resize(p_.size() * kWallSlots);
+  wall_slots_.resize(p_.size());
   nlist_.forget_outer();
   stale_.neighbours = true;
   stale_.forces = true;
@@ -155,10 +155,7 @@ void System::rebuild_neighbours(bool force_sort) {
     for (std::size_t k = 0; k < order.size(); ++k) inverse[order[k]] = k;
     p_.permute(order);
     nlist_.forget_outer();
-    std::vector<WallSlot> slots(wall_slots_.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      for (int s = 0; s < kWallSlots; ++s) slots[k * kWallSlots + s] = wall_slots_[order[k] * kWallSlots + s];
-    wall_slots_.swap(slots);
+    wall_slots_.permute(order);
     nlist_.build(p_.position, p_.radius, cfg_.domain, skin, active_threads());
     transfer_history(old_i, old_j, old_state, &inverse);
   } else if (merge) {
@@ -176,19 +173,17 @@ void System::rebuild_neighbours(bool force_sort) {
 void System::remove_particles(const std::vector<char>& remove) {
   if (remove.size() != p_.size()) throw std::invalid_argument("remove_particles: flag count mismatch");
   std::vector<std::size_t> inverse(p_.size(), SIZE_MAX);
-  std::vector<WallSlot> slots;
   std::size_t k = 0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (remove[i]) continue;
     inverse[i] = k++;
-    for (int s = 0; s < kWallSlots; ++s) slots.push_back(wall_slots_[i * kWallSlots + s]);
   }
   if (k == p_.size()) return;
   std::vector<std::uint32_t> old_i = nlist_.pair_i(), old_j = nlist_.pair_j();
   std::vector<ContactState> old_state = std::move(pair_state_);
   p_.remove_if(remove);
   nlist_.forget_outer();
-  wall_slots_.swap(slots);
+  wall_slots_.remove_if(remove);
   const double r_min = p_.size() ? *std::min_element(p_.radius.begin(), p_.radius.end()) : 0.0;
   nlist_.build(p_.position, p_.radius, cfg_.domain, cfg_.skin_fraction * 2.0 * r_min, active_threads());
   if (old_state.size() == old_i.size()) {

@@ -24,6 +24,7 @@
 #include "dem/thread_buffers.hpp"
 #include "dem/wall_contacts.hpp"
 #include "dem/wall_reach.hpp"
+#include "dem/wall_slots.hpp"
 #include "dem/walls.hpp"
 
 #include <cmath>
@@ -210,7 +211,7 @@ class System {
   std::vector<std::uint8_t> pair_touch_;         // parallel: 1 while the pair's history may be non-zero
   std::vector<detail::PairGeometry> pair_geom_;  // parallel to the neighbour list
   using WallSlot = detail::WallSlot;
-  std::vector<WallSlot> wall_slots_;  // [n * kWallSlots]
+  detail::WallSlotTable wall_slots_;  // kWallSlots per particle in reach of a wall
   detail::WallReach wall_reach_;
   detail::ThreadBuffers buffers_;
   detail::ForceSchedule schedule_;

@@ -101,7 +101,7 @@ template <class Sink>
 void WallContacts::contacts_of(std::size_t i, std::uint32_t mask, Sink& sink) {
   // The walls of the mask (and every wall from the 33rd).
   const WallInputs& in = in_;
-  WallSlot* my = in.slots + i * kWallSlots;
+  WallSlot* my = in.slot_pool + std::size_t{in.slot_block[i]} * kWallSlots;
   for (int wi = 0; wi < in.nwalls; ++wi) {
     if (wi < 32 && !(mask & (static_cast<std::uint32_t>(1u) << wi))) continue;
     const Wall& wall = in.walls[static_cast<std::size_t>(wi)];
@@ -144,12 +144,12 @@ void WallContacts::chunk_into(std::size_t i0, std::size_t i1, Sink& sink) {
   }
   const auto* c0 = std::lower_bound(in.cand, in.cand_end, static_cast<std::uint32_t>(i0));
   const auto* c1 = std::lower_bound(c0, in.cand_end, static_cast<std::uint32_t>(i1));
-  // The wall slots of a later candidate (224 B, scattered over n particles' slots) on their
+  // The wall slots of a later candidate (224 B, a block of the pool) on their
   // way to the cache while this one computes (no effect on the arithmetic).
   constexpr std::ptrdiff_t kAhead = 4;
   for (const auto* c = c0; c != c1; ++c) {
     if (c1 - c > kAhead) {
-      const char* s = reinterpret_cast<const char*>(in.slots + std::size_t{c[kAhead]} * kWallSlots);
+      const char* s = reinterpret_cast<const char*>(in.slot_pool + std::size_t{in.slot_block[c[kAhead]]} * kWallSlots);
       for (std::size_t b = 0; b < sizeof(WallSlot) * kWallSlots; b += 64) __builtin_prefetch(s + b);
       __builtin_prefetch(s + sizeof(WallSlot) * kWallSlots - 1);
     }

@@ -37,10 +37,11 @@ using WallLaw = ContactForces (*)(const ContactLaw&, const PairConstants&, const
 struct WallInputs {
   const Wall* walls;
   int nwalls;
-  WallSlot* slots;            ///< [n * kWallSlots]
-  const std::uint32_t* mask;  ///< per particle: bit w = test wall w (w < 32)
-  std::uint32_t always;       ///< walls tested against every particle
-  const std::uint32_t* cand;  ///< particles with a non-zero mask, ascending
+  WallSlot* slot_pool;              ///< the slots of particle i: slot_pool + slot_block[i] * kWallSlots
+  const std::uint32_t* slot_block;  ///< (every particle the pass visits holds a block)
+  const std::uint32_t* mask;        ///< per particle: bit w = test wall w (w < 32)
+  std::uint32_t always;             ///< walls tested against every particle
+  const std::uint32_t* cand;        ///< particles with a non-zero mask, ascending
   const std::uint32_t* cand_end;
   const Vec3 *x, *v, *w;
   const double *rad, *mass, *inert;

@@ -51,7 +51,7 @@ bool wall_surface_is_static(const Wall& w) {
 }  // namespace
 
 void WallReach::update(const std::vector<Wall>& walls, const Vec3* x, const double* rad, std::size_t n, double skin,
-                       WallSlot* slots, int nthreads) {
+                       WallSlotTable& slots, int nthreads) {
   const auto nwalls = walls.size();
   always = 0;
   mask.assign(n, 0u);
@@ -66,8 +66,10 @@ void WallReach::update(const std::vector<Wall>& walls, const Vec3* x, const doub
     }
   }
   // (walls from the 33rd on have no mask bit and are always tested)
+  const bool every = always != 0u || nwalls > 32;  // the pass visits every particle
   if (tested == 0u) {
     candidates.clear();
+    slots.hold(candidates, every);
     return;
   }
   std::uint32_t* m_out = mask.data();
@@ -83,8 +85,8 @@ void WallReach::update(const std::vector<Wall>& walls, const Vec3* x, const doub
       if (wall_gap(w[wi], x[i], rad[i]) < reach) {
         m |= bit;
       } else {
-        WallSlot* my = slots + i * kWallSlots;
-        for (int sl = 0; sl < kWallSlots; ++sl)
+        WallSlot* my = slots.of(i);
+        for (int sl = 0; my != nullptr && sl < kWallSlots; ++sl)
           if (my[sl].wall == static_cast<std::int32_t>(wi)) my[sl] = WallSlot{};
       }
     }
@@ -94,6 +96,7 @@ void WallReach::update(const std::vector<Wall>& walls, const Vec3* x, const doub
   candidates.clear();
   for (std::size_t i = 0; i < n; ++i)
     if (m_out[i] != 0u) candidates.push_back(static_cast<std::uint32_t>(i));
+  slots.hold(candidates, every);
 }
 
 }  // namespace fl::dem::detail

@@ -7,6 +7,7 @@
 
 #include "dem/vec.hpp"
 #include "dem/wall_contacts.hpp"
+#include "dem/wall_slots.hpp"
 #include "dem/walls.hpp"
 
 #include <cstddef>
@@ -21,9 +22,10 @@ struct WallReach {
   std::vector<std::uint32_t> candidates;  // particles with a non-zero mask, ascending
 
   /// For the n particles at x (radii rad) and the list's skin; a particle's slot for a wall out
-  /// of its reach is freed here, as the full test would have done at the next step.
+  /// of its reach is freed here, as the full test would have done at the next step, and the
+  /// slot table holds blocks for exactly the particles the pass will visit.
   void update(const std::vector<Wall>& walls, const Vec3* x, const double* rad, std::size_t n, double skin,
-              WallSlot* slots, int nthreads);
+              WallSlotTable& slots, int nthreads);
 };
 
 }  // namespace fl::dem::detail
