@@ -31,6 +31,15 @@ if(FLOWLAYER_BUILD_TESTS)
            COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/numpy/check_sweep.py $<TARGET_FILE:flowlayer>
                    $<TARGET_FILE:bench_make_dump> ${CMAKE_CURRENT_BINARY_DIR}/sweep_numpy_check)
   set_tests_properties(bench.SweepAgreesWithNumpy PROPERTIES LABELS numpy SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # Bad input to the dump generator and the timing script: the value named, a non-zero exit.
+  add_test(NAME bench.MakeDumpNamesACountThatIsNotANumber COMMAND bench_make_dump --particles 12x --out unused.dump)
+  set_tests_properties(bench.MakeDumpNamesACountThatIsNotANumber PROPERTIES PASS_REGULAR_EXPRESSION
+                                                                            "--particles '12x': not a whole number")
+  add_test(NAME bench.MakeDumpExitsNonZeroOnAnUnknownOption COMMAND bench_make_dump --size 3 --out unused.dump)
+  set_tests_properties(bench.MakeDumpExitsNonZeroOnAnUnknownOption PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME bench.SweepVsNumpyNamesBadRounds COMMAND env ROUNDS=2x bash
+                                                         ${CMAKE_CURRENT_SOURCE_DIR}/numpy/sweep_vs_numpy.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(bench.SweepVsNumpyNamesBadRounds PROPERTIES PASS_REGULAR_EXPRESSION "ROUNDS='2x': must be a whole")
   # Bad input to the benchmark: an option value that is not a number is named, and the exit is non-zero.
   add_test(NAME bench.DrumSideNamesAnOptionThatIsNotANumber COMMAND bench_drum_side params --shear-modulus 3.3e7x)
   set_tests_properties(bench.DrumSideNamesAnOptionThatIsNotANumber PROPERTIES PASS_REGULAR_EXPRESSION
