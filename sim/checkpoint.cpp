@@ -57,6 +57,16 @@ dem::ContactState get_contact(const std::vector<double>& d, std::size_t row) {
   s.roll_torque = dem::Vec3(d[6 * row + 3], d[6 * row + 4], d[6 * row + 5]);
   return s;
 }
+std::string stored_frame_fields(const FrameFields& fields) {
+  const std::string list = to_string(fields);
+  return list.empty() ? "none" : list;
+}
+FrameFields loaded_frame_fields(const std::string& text, const std::string& file) {
+  for (const FrameFields fields :
+       {FrameFields{false, false}, FrameFields{true, false}, FrameFields{false, true}, FrameFields{true, true}})
+    if (stored_frame_fields(fields) == text) return fields;
+  throw InputError(file, 0, "/frame_fields", "must be none, force, contacts or force,contacts", text);
+}
 }  // namespace
 
 std::string new_run_id() {
@@ -87,6 +97,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   f.f64["frame_interval"] = c.frame_interval;
   f.f64["checkpoint_every"] = c.checkpoint_every;
   f.provenance = c.provenance;
+  if (c.frame_fields) f.text["frame_fields"] = stored_frame_fields(*c.frame_fields);
   for (const auto& [name, value] : c.setup_progress) f.f64[kProgress + name] = value;
   f.i64_arrays["id"] = {s.particles.id, 1};
   f.f64_arrays["position"] = vec3s(s.particles.position);
@@ -145,6 +156,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   c.setup_toml = f.get_text("setup_toml");
   if (f.has("run_id")) c.run_id = f.get_text("run_id");
   c.provenance = f.provenance;
+  if (f.has("frame_fields")) c.frame_fields = loaded_frame_fields(f.get_text("frame_fields"), file);
   dem::SystemState& s = c.system;
   s.time = f.get_f64("time");
   s.dt = f.get_f64("dt");

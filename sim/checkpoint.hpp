@@ -7,6 +7,7 @@
 
 #include "analysis/io/provenance.hpp"
 #include "dem/state.hpp"
+#include "sim/frame_fields.hpp"
 #include "sim/setup.hpp"
 
 #include <cstdint>
@@ -36,6 +37,10 @@ struct Checkpoint {
   double next_checkpoint = 0.0;   ///< [s] time of the next scheduled checkpoint
   double frame_interval = 0.0;    ///< [s] between frames
   double checkpoint_every = 0.0;  ///< [s] between scheduled checkpoints (0 = none)
+  /// Checkpoints: the optional per-particle fields every frame of the run carries, stored as the
+  /// string `frame_fields` ("force,contacts", "force", "contacts" or "none"); nullopt: a checkpoint
+  /// of a flowlayer version before they were stored.
+  std::optional<FrameFields> frame_fields;
   /// The execution that wrote it (the state file's /provenance; nullopt: none stored).
   std::optional<io::Provenance> provenance;
 };

@@ -256,6 +256,7 @@ class Loop {
       c.next_checkpoint = next_checkpoint_;
       c.frame_interval = o_.frame_interval;
       c.checkpoint_every = o_.checkpoint_every;
+      c.frame_fields = o_.frame_fields;
     }
     return c;
   }
@@ -345,6 +346,22 @@ void restore_checkpoint(SetupRun& run, const Checkpoint& c, const fs::path& out)
   run.restore_progress(c.setup_progress, file);
 }
 
+/// The fields a resumed run's frames carry: the checkpoint's (those of the frames already written);
+/// --frame-fields naming others is refused. A checkpoint without them (an earlier version) takes
+/// the options'.
+FrameFields resumed_frame_fields(const Checkpoint& ckpt, const DriverOptions& o) {
+  if (!ckpt.frame_fields) return o.frame_fields;
+  if (o.frame_fields_given && !(o.frame_fields == *ckpt.frame_fields)) {
+    const auto shown = [](const FrameFields& f) { return f == FrameFields{} ? std::string("none") : to_string(f); };
+    throw InputError("", 0, "--frame-fields",
+                     fmt::format("differs from the fields of the run being resumed ({}, stored in {}): resume without "
+                                 "--frame-fields, or start anew with --overwrite",
+                                 shown(*ckpt.frame_fields), checkpoint_path(o.out).string()),
+                     shown(o.frame_fields));
+  }
+  return *ckpt.frame_fields;
+}
+
 DriverResult run_resumed(SetupRun& run, const Checkpoint& ckpt, DriverOptions options, bool checkpoint_every_given) {
   options.frame_interval = ckpt.frame_interval;
   // The run keeps the setup it started with: the checkpoints of the resumed run carry it, not the
@@ -352,6 +369,7 @@ DriverResult run_resumed(SetupRun& run, const Checkpoint& ckpt, DriverOptions op
   options.setup_toml = ckpt.setup_toml;
   options.meta.setup_text = ckpt.setup_toml;
   if (!checkpoint_every_given) options.checkpoint_every = ckpt.checkpoint_every;
+  options.frame_fields = resumed_frame_fields(ckpt, options);
   Loop loop(run, options, ckpt.run_id);
   loop.open_resumed(ckpt, checkpoint_every_given);
   return loop.run(run.system().time());

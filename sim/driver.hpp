@@ -71,7 +71,10 @@ struct DriverOptions {
   std::string setup_toml;     ///< the resolved setup, stored in the run file and checkpoints
   analysis::SetupMeta meta;   ///< the run file's setup metadata (meta.setup_text = setup_toml)
   double frame_interval = 0.05;
-  FrameFields frame_fields;       ///< the optional per-particle fields of every frame
+  FrameFields frame_fields;  ///< the optional per-particle fields of every frame
+  /// frame_fields was asked for (--frame-fields): a resumed run refuses fields other than its
+  /// checkpoint's; not asked for, it takes the checkpoint's.
+  bool frame_fields_given = false;
   double first_frame = 0.0;       ///< [s] time of the first regular frame
   double checkpoint_every = 1.0;  ///< [s] of simulated time between checkpoints; 0 = only at the end
   std::optional<double> stop_at;  ///< [s] stop with a checkpoint (a run split on purpose)

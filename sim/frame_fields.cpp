@@ -23,6 +23,12 @@ FrameFields parse_frame_fields(const std::string& list, const std::string& optio
   return f;
 }
 
+std::string to_string(const FrameFields& f) {
+  if (f.force && f.contacts) return "force,contacts";
+  if (f.force) return "force";
+  return f.contacts ? "contacts" : "";
+}
+
 std::vector<std::int32_t> contact_counts(const dem::System& sys) {
   const dem::Particles& p = sys.particles();
   std::vector<std::int32_t> n(p.size(), 0);

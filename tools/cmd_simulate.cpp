@@ -173,6 +173,7 @@ int run_drum(const SimulateOptions& options) {
   d.meta = sim::drum_meta(p, d.setup_toml);
   d.frame_interval = o.frame_interval;
   d.frame_fields = sim::parse_frame_fields(o.control.frame_fields, "--frame-fields");
+  d.frame_fields_given = o.control.frame_fields_given;
   d.first_frame = o.frames_from.value_or(p.rotation_start() + o.skip_rotation);
   d.checkpoint_every = o.control.checkpoint_every;
   d.stop_at = o.control.stop_at;

@@ -34,6 +34,7 @@ void RunControl::add_to(CLI::App* cmd) {
 
 void RunControl::after_parse(const CLI::App& cmd) {
   checkpoint_given = cmd.count("--checkpoint-every") > 0;
+  frame_fields_given = cmd.count("--frame-fields") > 0;
   if (resume) reject_with_resume(cmd);
 }
 
@@ -65,6 +66,7 @@ sim::DriverOptions driver_options(const std::string& out, const RunControl& c, d
   d.out = out;
   d.frame_interval = frame_interval;
   d.frame_fields = sim::parse_frame_fields(c.frame_fields, "--frame-fields");
+  d.frame_fields_given = c.frame_fields_given;
   d.first_frame = first_frame;
   d.checkpoint_every = c.checkpoint_every;
   d.stop_at = c.stop_at;

@@ -17,8 +17,9 @@ struct RunControl {
   double checkpoint_every = 1.0;  ///< [s] of simulated time; 0 = only on a signal or --stop-at
   std::optional<double> stop_at;
   bool resume = false, overwrite = false;
-  std::string frame_fields;       ///< --frame-fields: force, contacts (sim::parse_frame_fields)
-  bool checkpoint_given = false;  ///< --checkpoint-every was given (set by the verb's callback)
+  std::string frame_fields;         ///< --frame-fields: force, contacts (sim::parse_frame_fields)
+  bool checkpoint_given = false;    ///< --checkpoint-every was given (set by the verb's callback)
+  bool frame_fields_given = false;  ///< --frame-fields was given (a resume must name the checkpoint's)
 
   void add_to(CLI::App* cmd);
   /// In the verb's callback: notes whether --checkpoint-every was given and, with --resume,

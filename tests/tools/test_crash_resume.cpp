@@ -330,3 +330,32 @@ TEST_F(CrashResume, AFullDiskEndsTheRunCleanlyAndTheRunResumesBitForBitAfterward
     EXPECT_EQ(debris(o), "");
   }
 }
+
+// The run's --frame-fields are stored in its checkpoints: killed in the middle and resumed
+// without the option, it still writes force and contacts in every frame (bit for bit the
+// uninterrupted run); a resume that names other fields is refused, naming both, and leaves the
+// unfinished run as it was.
+TEST_F(CrashResume, AResumeKeepsTheFrameFieldsOfTheRunAndRefusesOthers) {
+  reference();
+  const fs::path o = out(), rdir = dir_ / "run";
+  const long middle = static_cast<long>(points_.size()) * 2 / 3;
+  ASSERT_EQ(run(args(o), rdir, middle), 1000 + SIGKILL);
+  ASSERT_TRUE(fs::exists(o.string() + ".ckpt")) << "killed after the first checkpoint";
+  const std::string ckpt_before = slurp(o.string() + ".ckpt");
+  for (const char* other : {"force", "contacts"}) {
+    EXPECT_EQ(run({"simulate", "drum", "--out", o.string(), "--resume", "--frame-fields", other}, rdir), 2);
+    const std::string err = slurp(rdir / "stderr.txt");
+    EXPECT_NE(err.find("--frame-fields"), std::string::npos) << err;
+    EXPECT_NE(err.find("'" + std::string(other) + "'"), std::string::npos) << "names the value given: " << err;
+    EXPECT_NE(err.find("(force,contacts,"), std::string::npos) << "names the run's fields: " << err;
+    EXPECT_FALSE(fs::exists(o));
+    EXPECT_EQ(slurp(o.string() + ".ckpt"), ckpt_before) << "the checkpoint is untouched";
+  }
+  ASSERT_EQ(run({"simulate", "drum", "--out", o.string(), "--resume"}, rdir), 0) << slurp(rdir / "stderr.txt");
+  EXPECT_EQ(compare_runs(ref(), o), "");
+  for (const auto& f : read_all(o)) {
+    EXPECT_TRUE(f.force.has_value()) << "t = " << f.time;
+    EXPECT_EQ(f.contacts.size(), f.size()) << "t = " << f.time;
+  }
+  EXPECT_EQ(debris(o), "");
+}
