@@ -10,6 +10,7 @@ add_library(flowlayer_io
   detail/text.cpp
   detail/csv.cpp
   detail/hdf5.cpp
+  detail/global_heap.cpp
   provenance.cpp
   detail/xdmf.cpp
   detail/durable.cpp

@@ -1,5 +1,6 @@
 #include "analysis/io/provenance.hpp"
 
+#include "analysis/io/detail/global_heap.hpp"
 #include "analysis/io/detail/hdf5.hpp"
 #include "analysis/io/detail/provenance.hpp"
 #include "analysis/io/error.hpp"
@@ -176,6 +177,7 @@ FileProvenance read_provenance(const fs::path& path) {
     H5Eclear2(H5E_DEFAULT);
     throw InputError(file, 0, "", "is not an HDF5 file");
   }
+  detail::check_global_heaps(file);
   const H5Id f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) throw InputError(file, 0, "", "cannot open HDF5 file: " + detail::hdf5_error_text());
   FileProvenance out;

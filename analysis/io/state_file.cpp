@@ -1,6 +1,7 @@
 #include "analysis/io/state_file.hpp"
 
 #include "analysis/io/detail/durable.hpp"
+#include "analysis/io/detail/global_heap.hpp"
 #include "analysis/io/detail/hdf5.hpp"
 #include "analysis/io/detail/provenance.hpp"
 #include "analysis/io/error.hpp"
@@ -199,6 +200,7 @@ StateFile read_state_file(const fs::path& path, const std::string& format) {
     H5Eclear2(H5E_DEFAULT);
     throw InputError(file, 0, "", "is not an HDF5 file (or its header is truncated or corrupt)");
   }
+  detail::check_global_heaps(file);
   H5Id f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.valid())
     throw InputError(file, 0, "", "cannot open HDF5 file (truncated or corrupt?): " + detail::hdf5_error_text());

@@ -10,6 +10,7 @@ flowlayer_add_gtest(NAME test_io PREFIX "io." DISCOVERY_TIMEOUT 60
     test_provenance.cpp
     test_series.cpp
     test_xdmf.cpp
+    test_global_heap.cpp
   LIBS flowlayer_io ${HDF5_C_LIBRARIES} ZLIB::ZLIB GTest::gtest)
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_io PRIVATE FLOWLAYER_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

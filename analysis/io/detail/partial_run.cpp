@@ -2,6 +2,7 @@
 
 #include "analysis/io/crash_point.hpp"
 #include "analysis/io/detail/durable.hpp"
+#include "analysis/io/detail/global_heap.hpp"
 #include "analysis/io/detail/provenance.hpp"
 #include "analysis/io/error.hpp"
 
@@ -48,6 +49,7 @@ void copy_root_group(hid_t src, hid_t dst, const char* name, const std::string& 
 
 H5Id open_read_only(const fs::path& path) {
   silence_hdf5();
+  check_global_heaps(path.string());
   H5Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.valid())
     throw InputError(path.string(), 0, "", "cannot open HDF5 file (truncated or corrupt?): " + hdf5_error_text());

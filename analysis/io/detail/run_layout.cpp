@@ -1,5 +1,6 @@
 #include "analysis/io/detail/run_layout.hpp"
 
+#include "analysis/io/detail/global_heap.hpp"
 #include "analysis/io/error.hpp"
 
 #include <algorithm>
@@ -447,6 +448,7 @@ OpenedRun open_run(const fs::path& path) {
     H5Eclear2(H5E_DEFAULT);
     throw InputError(file, 0, "", "is not an HDF5 file (or its header is truncated or corrupt)");
   }
+  check_global_heaps(file);
   OpenedRun r;
   r.file = H5Id(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!r.file.valid()) {
