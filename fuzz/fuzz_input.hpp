@@ -12,12 +12,22 @@
 
 namespace fl::fuzz {
 
-/// Write `data` to a file of this process in the temporary directory (one file, reused for
-/// every input) and return its path.
+/// Where the input files go: /dev/shm (memory, no disk write) when the system has it, else the
+/// temporary directory.
+inline std::filesystem::path scratch_directory() {
+  std::error_code ec;
+  if (std::filesystem::is_directory("/dev/shm", ec)) return "/dev/shm";
+  return std::filesystem::temp_directory_path();
+}
+
+/// The path of this process's input file with this suffix (one file, reused for every input).
+inline std::filesystem::path scratch_path(const char* suffix) {
+  return scratch_directory() / ("flowlayer_fuzz_" + std::to_string(static_cast<long>(::getpid())) + suffix);
+}
+
+/// Write `data` to this process's input file with this suffix and return its path.
 inline std::filesystem::path as_file(const std::uint8_t* data, std::size_t size, const char* suffix) {
-  static const std::filesystem::path path =
-      std::filesystem::temp_directory_path() /
-      ("flowlayer_fuzz_" + std::to_string(static_cast<long>(::getpid())) + suffix);
+  const auto path = scratch_path(suffix);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;

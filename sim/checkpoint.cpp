@@ -201,7 +201,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path, const std::string&
   const auto& wst = f.get_f64_array("wall_state", 6, nw);
   constexpr std::int64_t kInt32Max = std::numeric_limits<std::int32_t>::max();
   for (std::size_t k = 0; k < nw; ++k) {  // rows of (particle id, wall index, slot)
-    const auto at = [&file, k](const char* col) { return fmt::format("/wall_ids[{}].{}", k, col); };
+    const auto at = [k](const char* col) { return fmt::format("/wall_ids[{}].{}", k, col); };
     const auto wall = static_cast<std::int32_t>(in_range(wid[3 * k + 1], file, at("wall"), 0, kInt32Max));
     const auto slot = static_cast<std::int32_t>(in_range(wid[3 * k + 2], file, at("slot"), 0, kInt32Max));
     s.walls.push_back({wid[3 * k], wall, slot, get_contact(wst, k)});
