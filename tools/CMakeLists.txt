@@ -4,6 +4,7 @@
 add_library(flowlayer_cli
   cli_util.cpp
   analysis_options.cpp
+  option_checks.cpp
 )
 target_include_directories(flowlayer_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flowlayer_cli PUBLIC flowlayer_frame flowlayer_analysis flowlayer_io CLI11::CLI11 fmt::fmt

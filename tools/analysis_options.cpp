@@ -1,5 +1,6 @@
 // flowlayer CLI — the shared plumbing of the analysis verbs (tools/analysis_options.hpp).
 #include "tools/analysis_options.hpp"
+#include "tools/option_checks.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -92,9 +93,12 @@ void add_reader_options(CLI::App* c, Common& o) {
   c->add_option("--format", o.format, "Input format: auto, run, liggghts, edem")
       ->check(CLI::IsMember({"auto", "run", "hdf5", "liggghts", "lammps", "dump", "edem", "csv"}))
       ->default_str("auto");
-  c->add_option("--density", o.density, "[kg/m^3] particle density for dumps/CSV without a mass column");
-  c->add_option("--dt", o.dt, "[s] LIGGGHTS/LAMMPS time step: frame time = TIMESTEP * dt");
-  c->add_option("--length-scale", o.length_scale, "[m per file unit] for dumps/CSV in other units (1e-3 for mm)");
+  c->add_option("--density", o.density, "[kg/m^3] particle density for dumps/CSV without a mass column")
+      ->check(positive_up_to(1e5, "a density in kg/m^3"));
+  c->add_option("--dt", o.dt, "[s] LIGGGHTS/LAMMPS time step: frame time = TIMESTEP * dt")
+      ->check(positive_up_to(1e3, "a time step in s"));
+  c->add_option("--length-scale", o.length_scale, "[m per file unit] for dumps/CSV in other units (1e-3 for mm)")
+      ->check(positive_up_to(1e6, "metres per file unit"));
 }
 
 void add_setup_options(CLI::App* c, Common& o) {
@@ -102,7 +106,8 @@ void add_setup_options(CLI::App* c, Common& o) {
                 "Setup filter: drum (Vx>=0, Vz<=0, inside 0.95 R), ledge (retained side of the edge), "
                 "incline or generic (none). Default: the setup stored in the file, else generic")
       ->check(CLI::IsMember({"drum", "ledge", "incline", "generic"}));
-  c->add_option("--drum-radius", o.drum_radius, "[m] drum inner radius (implies --setup drum)");
+  c->add_option("--drum-radius", o.drum_radius, "[m] drum inner radius (implies --setup drum)")
+      ->check(positive_up_to(1000, "a radius in m"));
   c->add_option("--drum-center", o.drum_center, "[m] drum axis position X,Z (default 0,0; implies --setup drum)");
   c->add_option("--ledge-x", o.ledge_x,
                 "[m] position of the ledge edge on the ledge axis (the paper's Q_ledge,x; implies --setup ledge)");
@@ -111,7 +116,8 @@ void add_setup_options(CLI::App* c, Common& o) {
   c->add_option("--ledge-sign", o.ledge_sign,
                 "Retained side: +1 keeps P[axis] > edge, -1 keeps P[axis] < edge (default +1)")
       ->check(CLI::IsMember({-1, 1}));
-  c->add_option("--gravity", o.gravity, "[m/s^2] gravity magnitude for eq. 14 (default: file setup, else 9.81)");
+  c->add_option("--gravity", o.gravity, "[m/s^2] gravity magnitude for eq. 14 (default: file setup, else 9.81)")
+      ->check(positive_up_to(1000, "an acceleration in m/s^2"));
   c->add_option("--plane", o.plane, "Flow plane: auto (yz for ledge, else xz), xz or yz")
       ->check(CLI::IsMember({"auto", "xz", "yz"}))
       ->default_str("auto");
@@ -135,7 +141,8 @@ void add_layer_options(CLI::App* c, Common& o, bool with_intervals) {
                 "Speed that is normalised and selected: 3d (Algorithm 1, default) or inplane (Appendix D prose)")
       ->check(CLI::IsMember({"3d", "inplane"}))
       ->default_str("3d");
-  c->add_option("--wall-fraction", o.wall_fraction, "Drum filter: keep distance from the axis < F * R (default 0.95)");
+  c->add_option("--wall-fraction", o.wall_fraction, "Drum filter: keep distance from the axis < F * R (default 0.95)")
+      ->check(positive_up_to(1, "a fraction of the radius"));
   c->add_option("--quasi-static-below", o.qs_below, "Regime bound: quasi-static for I below (default 1e-3)");
   c->add_option("--gaseous-above", o.gas_above, "Regime bound: gaseous for I above (default 0.3)");
 }

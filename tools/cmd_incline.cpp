@@ -9,6 +9,7 @@
 #include "sim/setup_io.hpp"
 #include "sim/snapshot.hpp"
 #include "tools/commands.hpp"
+#include "tools/option_checks.hpp"
 #include "tools/run_control.hpp"
 
 #include <fmt/core.h>
@@ -134,16 +135,26 @@ void register_simulate_incline(CLI::App& app) {
                   "100, 38 % T_R)")
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
-    c->add_option("--rate", o->rate, "Tilting rate [deg/s] (0.556 or 1.90)");
+    c->add_option("--rate", o->rate, "Tilting rate [deg/s] (0.556 or 1.90)")
+        ->check(positive_up_to(1000, "a tilting rate in deg/s"));
     c->add_option("--periodic-width", o->periodic_width,
-                  "Reduction: a periodic slice of this width [m] instead of the walled channel (mass scaled)");
-    c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)");
-    c->add_option("--tilt-angle", o->tilt_angle, "Final tilt angle [deg] (default 39.9 = 21 s at 1.90 deg/s)");
-    c->add_option("--after-tilt", o->after_tilt, "Time after the tilt stops [s]");
+                  "Reduction: a periodic slice of this width [m] instead of the walled channel (mass scaled)")
+        ->check(in_range(0, 10, "a width in m, 0 = the walled channel"));
+    c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)")
+        ->check(positive_up_to(100, "a mass in kg"));
+    c->add_option("--tilt-angle", o->tilt_angle, "Final tilt angle [deg] (default 39.9 = 21 s at 1.90 deg/s)")
+        ->check(positive_up_to(80, "an angle in deg"));
+    c->add_option("--after-tilt", o->after_tilt, "Time after the tilt stops [s]")
+        ->check(in_range(0, 1e6, "a time in s"));
     o->contact.add_to(c);
-    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
-    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
-    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")
+        ->capture_default_str()
+        ->check(positive_up_to(1e6, "a time in s"));
+    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)")
+        ->check(in_range(0, 1e6, "a time in s"));
+    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")
+        ->capture_default_str()
+        ->check(in_range(0, 4096, "a thread count, 0 = all cores"));
     c->add_option("--seed", o->seed, "Seed of the particle factory (default: the setup file's, else 1)");
     o->control.add_to(c);
     c->callback([o, c]() {

@@ -9,6 +9,7 @@
 #include "sim/setup_io.hpp"
 #include "sim/snapshot.hpp"
 #include "tools/commands.hpp"
+#include "tools/option_checks.hpp"
 #include "tools/run_control.hpp"
 
 #include <fmt/core.h>
@@ -120,13 +121,21 @@ void register_simulate_ledge(CLI::App& app) {
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
     c->add_option("--width-over-d50", o->width_over_d50,
-                  "Periodic width as W/D50 (D50 = 1.52 mm); mass and rate scale with it (Table A.1)");
-    c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)");
+                  "Periodic width as W/D50 (D50 = 1.52 mm); mass and rate scale with it (Table A.1)")
+        ->check(positive_up_to(1e4, "a width in D50"));
+    c->add_option("--fill-mass", o->fill_mass, "Fill mass [kg] (rate scaled to keep the fill time)")
+        ->check(positive_up_to(100, "a mass in kg"));
     o->contact.add_to(c);
-    c->add_option("--max-time", o->max_time, "Cap on the simulated time [s]");
-    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")->capture_default_str();
-    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)");
-    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+    c->add_option("--max-time", o->max_time, "Cap on the simulated time [s]")
+        ->check(positive_up_to(1e6, "a time in s"));
+    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")
+        ->capture_default_str()
+        ->check(positive_up_to(1e6, "a time in s"));
+    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)")
+        ->check(in_range(0, 1e6, "a time in s"));
+    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")
+        ->capture_default_str()
+        ->check(in_range(0, 4096, "a thread count, 0 = all cores"));
     c->add_option("--seed", o->seed,
                   "Seed of the particle factory (one per repetition) (default: the setup file's, else 1)");
     o->control.add_to(c);

@@ -11,6 +11,7 @@
 #include "sim/snapshot.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
+#include "tools/option_checks.hpp"
 #include "tools/run_control.hpp"
 
 #include <fmt/core.h>
@@ -229,18 +230,25 @@ void register_simulate(CLI::App& app) {
                   "Setup file (TOML, e.g. datasets/setups/drum.toml) applied over the protocol; the options below "
                   "override it");
   cmd->add_option("--out,-o", o->out, "Run file to write (written atomically)")->capture_default_str();
-  cmd->add_option("--rpm", o->rpm, "Drum speed [rpm]");
-  cmd->add_option("--fill-mass", o->fill_mass, "Mass of particles to fill [kg] (default 0.0275)");
-  cmd->add_option("--fill-rate", o->fill_rate, "Filling rate [kg/s]");
-  cmd->add_option("--settle", o->settle, "Settling time after filling [s]");
-  cmd->add_option("--rotate", o->rotate, "Rotation time [s]");
+  cmd->add_option("--rpm", o->rpm, "Drum speed [rpm]")->check(in_range(-1000, 1000, "a drum speed in rpm"));
+  cmd->add_option("--fill-mass", o->fill_mass, "Mass of particles to fill [kg] (default 0.0275)")
+      ->check(positive_up_to(100, "a mass in kg"));
+  cmd->add_option("--fill-rate", o->fill_rate, "Filling rate [kg/s]")->check(positive_up_to(1000, "a rate in kg/s"));
+  cmd->add_option("--settle", o->settle, "Settling time after filling [s]")->check(in_range(0, 1e4, "a time in s"));
+  cmd->add_option("--rotate", o->rotate, "Rotation time [s]")->check(in_range(0, 1e4, "a time in s"));
   o->contact.add_to(cmd);
-  cmd->add_option("--frame-interval", o->frame_interval, "Time between written frames [s]")->capture_default_str();
-  cmd->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: rotation start)");
+  cmd->add_option("--frame-interval", o->frame_interval, "Time between written frames [s]")
+      ->capture_default_str()
+      ->check(positive_up_to(1e6, "a time in s"));
+  cmd->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: rotation start)")
+      ->check(in_range(0, 1e6, "a time in s"));
   cmd->add_option("--skip-rotation", o->skip_rotation,
                   "Write frames from this long after the rotation starts [s] (ignored with --frames-from)")
-      ->capture_default_str();
-  cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(0, 1e6, "a time in s"));
+  cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(in_range(0, 4096, "a thread count, 0 = all cores"));
   cmd->add_option("--seed", o->seed, "Seed of the particle factory (default: the setup file's, else 1)");
   o->control.add_to(cmd);
   cmd->add_option("--save-bed", o->save_bed,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "sim/setup_io.hpp"
+#include "tools/option_checks.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -43,10 +44,14 @@ Params protocol_params(sim::SetupKind kind, const std::string& protocol, const s
 struct ContactOptions {
   std::optional<double> shear_modulus, timestep_fraction, mu_s, mu_r;
   void add_to(CLI::App* cmd) {
-    cmd->add_option("--shear-modulus", shear_modulus, "Particle shear modulus G [Pa]");
-    cmd->add_option("--timestep-fraction", timestep_fraction, "Time step as a fraction of the Rayleigh time");
-    cmd->add_option("--mu-s", mu_s, "Particle-particle static friction");
-    cmd->add_option("--mu-r", mu_r, "Particle-particle rolling friction");
+    cmd->add_option("--shear-modulus", shear_modulus, "Particle shear modulus G [Pa]")
+        ->check(positive_up_to(1e12, "a shear modulus in Pa"));
+    cmd->add_option("--timestep-fraction", timestep_fraction, "Time step as a fraction of the Rayleigh time")
+        ->check(positive_up_to(1, "a fraction of the Rayleigh time"));
+    cmd->add_option("--mu-s", mu_s, "Particle-particle static friction")
+        ->check(in_range(0, 10, "a friction coefficient"));
+    cmd->add_option("--mu-r", mu_r, "Particle-particle rolling friction")
+        ->check(in_range(0, 10, "a friction coefficient"));
   }
   /// Override the given values in a setup's parameters (DrumParams, LedgeParams, InclineParams).
   template <class Params>

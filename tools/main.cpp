@@ -6,6 +6,7 @@
 #include "sim/build_info.hpp"
 #include "tools/cli_util.hpp"
 #include "tools/commands.hpp"
+#include "tools/option_checks.hpp"
 
 #include <fmt/core.h>
 
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   fl::tools::register_campaign_commands(app);
   fl::tools::register_diagnose(app);
   fl::tools::register_export(app);
+  fl::tools::require_finite_numbers(app);
   if (argc <= 1) {
     std::cout << app.help();
     return 0;

@@ -1,4 +1,5 @@
 #include "tools/run_control.hpp"
+#include "tools/option_checks.hpp"
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
@@ -19,9 +20,11 @@ namespace fs = std::filesystem;
 void RunControl::add_to(CLI::App* cmd) {
   cmd->add_option("--checkpoint-every", checkpoint_every,
                   "Write OUT.ckpt every this many simulated seconds (0 = only on a signal or --stop-at)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(0, 1e6, "a time in s, 0 = only at the end"));
   cmd->add_option("--stop-at", stop_at,
-                  "Stop at this simulated time [s] with a checkpoint (split a long run; continue with --resume)");
+                  "Stop at this simulated time [s] with a checkpoint (split a long run; continue with --resume)")
+      ->check(positive_up_to(1e6, "a time in s"));
   cmd->add_flag("--resume", resume,
                 "Continue the run named by --out from OUT.ckpt (interrupted or stopped), with the setup stored in it");
   cmd->add_flag("--overwrite", overwrite,

@@ -8,6 +8,7 @@ flowlayer_add_gtest(NAME test_tools DISCOVERY_TIMEOUT 30 ENVIRONMENT "OMP_WAIT_P
     test_provenance_cli.cpp
     test_series_cli.cpp
     test_frame_fields_cli.cpp
+    test_option_values.cpp
     test_crash_resume.cpp
   LIBS flowlayer_sim flowlayer_io ${HDF5_C_LIBRARIES})
 target_include_directories(test_tools PRIVATE ${HDF5_INCLUDE_DIRS})
