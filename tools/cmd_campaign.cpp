@@ -12,6 +12,7 @@
 #include "sim/campaign/runner.hpp"
 #include "sim/campaign/slurm.hpp"
 #include "tools/commands.hpp"
+#include "tools/option_checks.hpp"
 
 #include <fmt/core.h>
 
@@ -202,7 +203,9 @@ void register_campaign_commands(CLI::App& app) {
   add_verb(c, "run", "Run every run without a record, one 1-thread worker per core; resumable", a, run,
            [&](CLI::App* v) {
              file_dir(v);
-             v->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")->capture_default_str();
+             v->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")
+                 ->capture_default_str()
+                 ->check(in_range(0, 4096, "a count of runs, 0 = one per core"));
              v->add_flag("--retry-failed", a->retry_failed, "Run the failed runs again");
            });
   add_verb(c, "propose",

@@ -8,6 +8,7 @@
 #include "sim/setup_runs.hpp"
 #include "tools/analysis_options.hpp"
 #include "tools/commands.hpp"
+#include "tools/option_checks.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -126,7 +127,9 @@ void register_diagnose(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--levels", a->levels, "Sampled values per cause besides the base value")->capture_default_str();
   c->add_option("--dir", a->dir, "Work directory of the runs (a campaign; default OUT/runs): resumable");
-  c->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")->capture_default_str();
+  c->add_option("--workers", a->workers, "Parallel 1-thread runs (0 = one per core)")
+      ->capture_default_str()
+      ->check(in_range(0, 4096, "a count of runs, 0 = one per core"));
   c->add_flag("--retry-failed", a->retry_failed, "Run failed runs again");
   c->add_option("--out", a->out, "Report directory (report.md, report.json, residuals.png)")->required();
   c->callback([a]() {

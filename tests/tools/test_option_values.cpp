@@ -46,6 +46,8 @@ std::vector<Row> table() {
       {"kpi incline in.h5 --out OUT", "--psi3-fraction", kNotFinite},
       {"diagnose --measured m.toml --dir OUT", "--rpm", kNotFinite},
       {"diagnose --measured m.toml --dir OUT", "--density", kNotFinite},
+      {"diagnose --measured m.toml --dir OUT", "--workers", {"-1", "100000"}},
+      {"campaign run c.toml --dir OUT", "--workers", {"-1", "100000"}},
   };
   for (const char* o :
        {"--fill-mass", "--fill-rate", "--settle", "--rotate", "--frame-interval", "--frames-from", "--skip-rotation",
