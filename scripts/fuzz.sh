@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Run the libFuzzer harnesses of a FLOWLAYER_FUZZ build (doc/reliability.md).
 #   scripts/fuzz.sh BUILD_DIR [RUNS] [MAX_SECONDS] [HARNESS...]
+# FUZZ_FLAGS adds libFuzzer flags, e.g. "-fork=1 -ignore_crashes=1 -ignore_timeouts=1" to go on
+# past findings (counted in the log) where a library's own defects are found at once.
 # Each harness starts from a corpus seeded with the test data files of its format
 # (BUILD_DIR/fuzz-corpus/NAME), writes crashing inputs to BUILD_DIR/fuzz-artifacts/NAME/ and
 # its log to BUILD_DIR/fuzz-NAME.log, and stops after RUNS executions (default 1000000) or
@@ -86,7 +88,7 @@ for h in "${harnesses[@]}"; do
   done
   echo "== $h: up to $runs executions or $seconds s" >&2
   # shellcheck disable=SC2046
-  if ! ASAN_OPTIONS=$(harness_asan "$h") "$build/fuzz/$h" $(harness_flags "$h") -runs="$runs" -max_total_time="$seconds" -max_len="$(max_len "$h")" -timeout=10 -print_final_stats=1 \
+  if ! ASAN_OPTIONS=$(harness_asan "$h") "$build/fuzz/$h" $(harness_flags "$h") ${FUZZ_FLAGS:-} -runs="$runs" -max_total_time="$seconds" -max_len="$(max_len "$h")" -timeout=10 -print_final_stats=1 \
       -artifact_prefix="$artifacts/" "$corpus" >"$build/fuzz-$h.log" 2>&1; then
     echo "$h: crashed, see $build/fuzz-$h.log and $artifacts/" >&2
     status=1
