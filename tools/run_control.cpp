@@ -1,4 +1,5 @@
 #include "tools/run_control.hpp"
+#include "tools/option_checks.hpp"
 
 #include "analysis/io/error.hpp"
 #include "analysis/io/runfile.hpp"
@@ -19,9 +20,11 @@ namespace fs = std::filesystem;
 void RunControl::add_to(CLI::App* cmd) {
   cmd->add_option("--checkpoint-every", checkpoint_every,
                   "Write OUT.ckpt every this many simulated seconds (0 = only on a signal or --stop-at)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(0, 1e6, "a time in s, 0 = only at the end"));
   cmd->add_option("--stop-at", stop_at,
-                  "Stop at this simulated time [s] with a checkpoint (split a long run; continue with --resume)");
+                  "Stop at this simulated time [s] with a checkpoint (split a long run; continue with --resume)")
+      ->check(positive_up_to(1e6, "a time in s"));
   cmd->add_flag("--resume", resume,
                 "Continue the run named by --out from OUT.ckpt (interrupted or stopped), with the setup stored in it");
   cmd->add_flag("--overwrite", overwrite,
@@ -34,6 +37,7 @@ void RunControl::add_to(CLI::App* cmd) {
 
 void RunControl::after_parse(const CLI::App& cmd) {
   checkpoint_given = cmd.count("--checkpoint-every") > 0;
+  frame_fields_given = cmd.count("--frame-fields") > 0;
   if (resume) reject_with_resume(cmd);
 }
 
@@ -65,6 +69,7 @@ sim::DriverOptions driver_options(const std::string& out, const RunControl& c, d
   d.out = out;
   d.frame_interval = frame_interval;
   d.frame_fields = sim::parse_frame_fields(c.frame_fields, "--frame-fields");
+  d.frame_fields_given = c.frame_fields_given;
   d.first_frame = first_frame;
   d.checkpoint_every = c.checkpoint_every;
   d.stop_at = c.stop_at;

@@ -12,6 +12,7 @@ add_library(flowlayer_io
   detail/dump_atoms.cpp
   detail/csv.cpp
   detail/hdf5.cpp
+  detail/global_heap.cpp
   provenance.cpp
   detail/xdmf.cpp
   detail/durable.cpp
