@@ -106,11 +106,14 @@ def test_a_bad_dump_raises_with_the_cli_message(tmp_path):
     assert p.returncode == 2 and str(e.value) in p.stderr
 
 
-def test_a_bad_option_raises_with_the_cli_message(tmp_path):
+def test_a_bad_option_is_refused_by_both_naming_it_and_its_value(tmp_path):
+    # The CLI checks its options while parsing (the option's whole range); the module the
+    # reader's own condition: both name the option and the value, neither reads the file.
     with pytest.raises(flowlayer.InputError) as e:
         flowlayer.read_frames(tmp_path / "x.h5", density=-1.0)
+    assert e.value.field == "--density" and e.value.value == "-1"
     p = cli("inspect", tmp_path / "x.h5", "--density", "-1", check=False)
-    assert p.returncode == 2 and str(e.value) in p.stderr and e.value.field == "--density"
+    assert p.returncode == 2 and "--density" in p.stderr and "(value '-1')" in p.stderr
     with pytest.raises(TypeError, match="unexpected keyword argument 'densty'"):
         flowlayer.read_frames(tmp_path / "x.h5", densty=1.0)
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # check_records.sh ROOT — the documents are records, not a work diary.
 #
-# Scans every regular file under ROOT/doc and ROOT/datasets and the file ROOT/README.md, line by
-# line, and prints FILE:LINE: RULE: TEXT for each offence; exits 1 if there is any, 0 if none,
+# Scans every regular file under ROOT/doc and ROOT/datasets (in a git checkout those git does not
+# ignore) and the file ROOT/README.md, line by line, and prints FILE:LINE: RULE: TEXT for each offence; exits 1 if there is any, 0 if none,
 # 2 on a usage error. Rules:
 #
 # (a) Machine paths. An absolute path is a "/" at the start of a line or after a blank or one of
@@ -27,12 +27,29 @@ set -euo pipefail
 exec python3 - "$1" <<'PY'
 import os, re, sys
 
+import subprocess
+
 root = os.path.abspath(sys.argv[1])
-files = []
-for top in ("doc", "datasets"):
-    for dirpath, dirnames, filenames in os.walk(os.path.join(root, top)):
-        dirnames.sort()
-        files += [os.path.join(dirpath, f) for f in sorted(filenames)]
+
+
+def listed(root):
+    """In a git checkout, the files git tracks or would track (not those it ignores: run files of
+    runs in progress); elsewhere every file."""
+    try:
+        out = subprocess.run(["git", "-C", root, "ls-files", "-z", "--cached", "--others", "--exclude-standard",
+                              "--", "doc", "datasets"], capture_output=True, check=True).stdout
+        names = sorted(n for n in out.decode().split("\0") if n)
+        return [os.path.join(root, n) for n in names if os.path.isfile(os.path.join(root, n))]
+    except (OSError, subprocess.CalledProcessError):
+        found = []
+        for top in ("doc", "datasets"):
+            for dirpath, dirnames, filenames in os.walk(os.path.join(root, top)):
+                dirnames.sort()
+                found += [os.path.join(dirpath, f) for f in sorted(filenames)]
+        return found
+
+
+files = listed(root)
 if os.path.isfile(os.path.join(root, "README.md")):
     files.append(os.path.join(root, "README.md"))
 
