@@ -12,6 +12,10 @@ if [ -z "$pv" ]; then
   echo "skipped: no pvpython or pvbatch on PATH (ParaView; Debian 12: apt-get install paraview python3-paraview)"
   exit 77
 fi
+if [ ! -x "$exe" ]; then
+  echo "skipped: $exe is not built (a build of the readers' tests alone, such as CI's sanitizer subset)"
+  exit 77
+fi
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 mkdir "$dir/run"
