@@ -31,9 +31,7 @@ struct InclineOptions {
   std::string out = "incline.h5";
   std::optional<double> rate, periodic_width, fill_mass, tilt_angle, after_tilt;
   ContactOptions contact;
-  double frame_interval = 0.1;
-  std::optional<double> frames_from;
-  int threads = 0;
+  HeapRunOptions run;                 ///< --frame-interval, --frames-from, --threads
   std::optional<std::uint64_t> seed;  ///< given: over the setup file's seed
   RunControl control;
 };
@@ -55,7 +53,7 @@ dem::InclineParams incline_params(const InclineOptions& o) {
   o.contact.apply(p);
   if (o.tilt_angle) p.tilt_angle_deg = *o.tilt_angle;
   if (o.after_tilt) p.after_tilt = *o.after_tilt;
-  p.threads = o.threads;
+  p.threads = o.run.threads;
   if (o.seed) p.seed = *o.seed;
   try {
     p.validate();
@@ -100,9 +98,9 @@ int run_incline(const InclineOptions& o) {
   dem::InclineParams p =
       resume ? sim::incline_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
              : incline_params(o);
-  p.threads = o.threads;
+  p.threads = o.run.threads;
   sim::DriverOptions d =
-      driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time()), "incline");
+      driver_options(o.out, o.control, o.run.frame_interval, o.run.frames_from.value_or(p.hatch_time()), "incline");
   d.setup_toml = sim::to_toml(p);
   d.meta = sim::incline_meta(p, d.setup_toml);
   sim::InclineRun run(p);
@@ -147,14 +145,7 @@ void register_simulate_incline(CLI::App& app) {
     c->add_option("--after-tilt", o->after_tilt, "Time after the tilt stops [s]")
         ->check(in_range(0, 1e6, "a time in s"));
     o->contact.add_to(c);
-    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")
-        ->capture_default_str()
-        ->check(positive_up_to(1e6, "a time in s"));
-    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)")
-        ->check(in_range(0, 1e6, "a time in s"));
-    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")
-        ->capture_default_str()
-        ->check(in_range(0, 4096, "a thread count, 0 = all cores"));
+    o->run.add_to(c);
     c->add_option("--seed", o->seed, "Seed of the particle factory (default: the setup file's, else 1)");
     o->control.add_to(c);
     c->callback([o, c]() {

@@ -31,9 +31,7 @@ struct LedgeOptions {
   std::string out = "ledge.h5";
   std::optional<double> width_over_d50, max_time, fill_mass;
   ContactOptions contact;
-  double frame_interval = 0.1;
-  std::optional<double> frames_from;
-  int threads = 0;
+  HeapRunOptions run;                 ///< --frame-interval, --frames-from, --threads
   std::optional<std::uint64_t> seed;  ///< given: over the setup file's seed
   RunControl control;
 };
@@ -53,7 +51,7 @@ dem::LedgeParams ledge_params(const LedgeOptions& o) {
   }
   o.contact.apply(p);
   if (o.max_time) p.max_time = *o.max_time;
-  p.threads = o.threads;
+  p.threads = o.run.threads;
   if (o.seed) p.seed = *o.seed;
   try {
     p.validate();
@@ -69,9 +67,9 @@ int run_ledge(const LedgeOptions& o) {
   dem::LedgeParams p =
       resume ? sim::ledge_from_toml(resume->setup_toml, sim::checkpoint_path(o.out).string() + ":/setup_toml")
              : ledge_params(o);
-  p.threads = o.threads;
+  p.threads = o.run.threads;
   sim::DriverOptions d =
-      driver_options(o.out, o.control, o.frame_interval, o.frames_from.value_or(p.hatch_time), "ledge");
+      driver_options(o.out, o.control, o.run.frame_interval, o.run.frames_from.value_or(p.hatch_time), "ledge");
   d.setup_toml = sim::to_toml(p);
   d.meta = sim::ledge_meta(p, d.setup_toml);
   sim::LedgeRun run(p);
@@ -128,14 +126,7 @@ void register_simulate_ledge(CLI::App& app) {
     o->contact.add_to(c);
     c->add_option("--max-time", o->max_time, "Cap on the simulated time [s]")
         ->check(positive_up_to(1e6, "a time in s"));
-    c->add_option("--frame-interval", o->frame_interval, "Time between frames [s]")
-        ->capture_default_str()
-        ->check(positive_up_to(1e6, "a time in s"));
-    c->add_option("--frames-from", o->frames_from, "Write frames from this time on [s] (default: hatch time)")
-        ->check(in_range(0, 1e6, "a time in s"));
-    c->add_option("--threads", o->threads, "OpenMP threads (0 = all cores)")
-        ->capture_default_str()
-        ->check(in_range(0, 4096, "a thread count, 0 = all cores"));
+    o->run.add_to(c);
     c->add_option("--seed", o->seed,
                   "Seed of the particle factory (one per repetition) (default: the setup file's, else 1)");
     o->control.add_to(c);

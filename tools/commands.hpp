@@ -63,4 +63,22 @@ struct ContactOptions {
   }
 };
 
+/// The frame schedule and thread count of the heap setups (`simulate ledge`, `simulate incline`),
+/// whose frames start at the hatch by default: one registration for both.
+struct HeapRunOptions {
+  double frame_interval = 0.1;        ///< [s]
+  std::optional<double> frames_from;  ///< [s] unset: the hatch time
+  int threads = 0;                    ///< 0: all cores
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--frame-interval", frame_interval, "Time between frames [s]")
+        ->capture_default_str()
+        ->check(positive_up_to(1e6, "a time in s"));
+    cmd->add_option("--frames-from", frames_from, "Write frames from this time on [s] (default: hatch time)")
+        ->check(in_range(0, 1e6, "a time in s"));
+    cmd->add_option("--threads", threads, "OpenMP threads (0 = all cores)")
+        ->capture_default_str()
+        ->check(in_range(0, 4096, "a thread count, 0 = all cores"));
+  }
+};
+
 }  // namespace fl::tools

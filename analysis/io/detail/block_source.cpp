@@ -30,15 +30,9 @@ bool blank_or_stop(std::string_view s, std::string_view stop, bool& is_stop) {
 BlockSource::BlockSource(const std::filesystem::path& path, std::size_t block)
     : file_(path.string()), block_(std::max<std::size_t>(block, 16)) {
   analysis::resize_huge(buf_, block_);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(file_, 0, "", "file does not exist");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(file_, 0, "", "is a directory, not a file");
-  gzFile f = gzopen(file_.c_str(), "rb");
-  if (f == nullptr) throw InputError(file_, 0, "", "cannot open file for reading");
-  gzbuffer(f, 1 << 17);
-  gz_ = f;
-  file_size_ = std::filesystem::file_size(path, ec);
-  if (ec) file_size_ = UINT64_MAX;
+  const GzFile f = open_gz_file(path);
+  gz_ = f.handle;
+  file_size_ = f.size;
 }
 
 BlockSource::~BlockSource() {

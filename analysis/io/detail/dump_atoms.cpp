@@ -18,6 +18,16 @@ namespace {
 constexpr std::size_t kParallelLines = 2048;  // fewer lines are parsed on one thread
 
 /// split_blanks into `out`.
+/// Scaled (fractional) coordinates of a possibly triclinic box into lengths, in place.
+void unscale(const DumpBox& b, double* p) {
+  const double x = b.lo[0] + p[0] * (b.hi[0] - b.lo[0]) + p[1] * b.xy + p[2] * b.xz;
+  const double y = b.lo[1] + p[1] * (b.hi[1] - b.lo[1]) + p[2] * b.yz;
+  const double z = b.lo[2] + p[2] * (b.hi[2] - b.lo[2]);
+  p[0] = x;
+  p[1] = y;
+  p[2] = z;
+}
+
 void split(std::string_view s, std::vector<std::string_view>& out) {
   out.clear();
   const char* p = s.data();
@@ -62,15 +72,7 @@ void parse_row(const AtomContext& c, const BlockLine& l, std::vector<std::string
   }
   const auto k = static_cast<Eigen::Index>(i);
   double p[3] = {num(cols.pos[0]), num(cols.pos[1]), num(cols.pos[2])};
-  if (cols.pos_kind == PosKind::Scaled || cols.pos_kind == PosKind::ScaledUnwrapped) {
-    const DumpBox& b = c.box;
-    const double x = b.lo[0] + p[0] * (b.hi[0] - b.lo[0]) + p[1] * b.xy + p[2] * b.xz;
-    const double y = b.lo[1] + p[1] * (b.hi[1] - b.lo[1]) + p[2] * b.yz;
-    const double z = b.lo[2] + p[2] * (b.hi[2] - b.lo[2]);
-    p[0] = x;
-    p[1] = y;
-    p[2] = z;
-  }
+  if (cols.pos_kind == PosKind::Scaled || cols.pos_kind == PosKind::ScaledUnwrapped) unscale(c.box, p);
   const double ls = c.length_scale;
   for (int a = 0; a < 3; ++a) {
     out.position(k, a) = p[a] * ls;
@@ -170,15 +172,7 @@ bool fast_row(const AtomContext& c, const std::vector<std::uint8_t>& role, std::
   out.id[i] = id;
   const auto k = static_cast<Eigen::Index>(i);
   double* pos = v + kPos;
-  if (cols.pos_kind == PosKind::Scaled || cols.pos_kind == PosKind::ScaledUnwrapped) {
-    const DumpBox& b = c.box;
-    const double x = b.lo[0] + pos[0] * (b.hi[0] - b.lo[0]) + pos[1] * b.xy + pos[2] * b.xz;
-    const double y = b.lo[1] + pos[1] * (b.hi[1] - b.lo[1]) + pos[2] * b.yz;
-    const double z = b.lo[2] + pos[2] * (b.hi[2] - b.lo[2]);
-    pos[0] = x;
-    pos[1] = y;
-    pos[2] = z;
-  }
+  if (cols.pos_kind == PosKind::Scaled || cols.pos_kind == PosKind::ScaledUnwrapped) unscale(c.box, pos);
   const double ls = c.length_scale;
   for (int a = 0; a < 3; ++a) {
     out.position(k, a) = pos[a] * ls;

@@ -13,16 +13,23 @@
 
 namespace fl::io::detail {
 
-LineSource::LineSource(const std::filesystem::path& path) : file_(path.string()), buf_(1 << 16) {
+GzFile open_gz_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(file_, 0, "", "file does not exist");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(file_, 0, "", "is a directory, not a file");
-  gzFile f = gzopen(file_.c_str(), "rb");
-  if (f == nullptr) throw InputError(file_, 0, "", "cannot open file for reading");
+  if (!std::filesystem::exists(path, ec)) throw InputError(file, 0, "", "file does not exist");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(file, 0, "", "is a directory, not a file");
+  gzFile f = gzopen(file.c_str(), "rb");
+  if (f == nullptr) throw InputError(file, 0, "", "cannot open file for reading");
   gzbuffer(f, 1 << 17);
-  gz_ = f;
-  file_size_ = std::filesystem::file_size(path, ec);
-  if (ec) file_size_ = UINT64_MAX;
+  GzFile out{f, std::filesystem::file_size(path, ec)};
+  if (ec) out.size = UINT64_MAX;
+  return out;
+}
+
+LineSource::LineSource(const std::filesystem::path& path) : file_(path.string()), buf_(1 << 16) {
+  const GzFile f = open_gz_file(path);
+  gz_ = f.handle;
+  file_size_ = f.size;
 }
 
 std::uint64_t LineSource::remaining_bound() const {

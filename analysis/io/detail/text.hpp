@@ -11,6 +11,15 @@
 namespace fl::io::detail {
 
 /// Reads lines from a plain or gzip-compressed file (zlib detects gzip by its magic number).
+/// A plain or gzip file opened for reading through zlib (gzopen reads both): `handle` is its
+/// gzFile, `size` the bytes on disk (UINT64_MAX when unknown). fl::InputError naming the file
+/// when it does not exist, is a directory or cannot be opened.
+struct GzFile {
+  void* handle = nullptr;
+  std::uint64_t size = UINT64_MAX;
+};
+GzFile open_gz_file(const std::filesystem::path& path);
+
 class LineSource {
  public:
   /// Longer lines are refused (no snapshot format needs them; a gzip bomb would fill memory).
